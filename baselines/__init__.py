@@ -1,0 +1,1 @@
+"""Reference controllers, written only against the public controller interface."""

@@ -1,0 +1,256 @@
+"""``cvtsc-bench``: run controllers on scenarios and inspect scenarios.
+
+Errors in the user's input print one line on stderr and exit non-zero (2); ``--debug`` shows
+the traceback instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any, NoReturn
+
+from cvtsc_bench.errors import CvtscError
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (no usage block)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _cav_rate(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"CAV rate must be a number in [0, 1], got {text!r}"
+        ) from None
+    if not 0.0 <= value <= 1.0 or math.isnan(value):
+        raise argparse.ArgumentTypeError(f"CAV rate must be in [0, 1], got {text}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="cvtsc-bench",
+        description="Courteous virtual traffic signals: a SUMO benchmark for mixed traffic.",
+    )
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = sub.add_parser("run", help="run a controller on a scenario for some episodes")
+    where = run.add_mutually_exclusive_group(required=True)
+    where.add_argument("--scenario", help="shipped scenario id or name (t3, tulla, corridor)")
+    where.add_argument("--net", type=Path, help="your own SUMO .net.xml")
+    run.add_argument("--routes", type=Path, help="route file for --net (default: generated)")
+    run.add_argument(
+        "--cav-types",
+        default="cav",
+        help="comma-separated vTypes that are CAVs in --routes (default: cav)",
+    )
+    run.add_argument("--controller", default="rs", help="name, module:Class or file.py:Class")
+    run.add_argument(
+        "--cav-rate", type=_cav_rate, default=None, help="share of CAVs in [0, 1] (default 0.5)"
+    )
+    run.add_argument(
+        "--demand", help="flow range in v/h (1000-2000), 'train', or counts (morning|afternoon)"
+    )
+    run.add_argument("--episodes", type=_positive_int, default=5)
+    run.add_argument("--duration", type=_positive_float, help="episode length in s")
+    run.add_argument("--seed", type=int, default=0, help="seed of episode 0 (episode i: seed+i)")
+    run.add_argument("--workers", type=_positive_int, default=1, help="worker processes")
+    run.add_argument("--out", type=Path, help="folder for route files and CSVs")
+    run.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    run.add_argument("--gui", action="store_true", help="watch the run in sumo-gui")
+    run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    run.set_defaults(func=_cmd_run)
+
+    scen = sub.add_parser("scenarios", help="list scenarios, or show one")
+    scen.add_argument("action", nargs="?", choices=["list", "show"], default="list")
+    scen.add_argument("name", nargs="?", help="scenario to show")
+    scen.add_argument("--net", type=Path, help="show a SUMO .net.xml instead")
+    scen.set_defaults(func=_cmd_scenarios)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except CvtscError as exc:
+        if args.debug:
+            raise
+        print(f"cvtsc-bench: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("cvtsc-bench: interrupted; no results written", file=sys.stderr)
+        return 130
+
+
+def _scenario_from_args(args: argparse.Namespace) -> Any:
+    from cvtsc_bench.scenario import custom_scenario, get_scenario
+
+    if args.net is not None:
+        types = tuple(t.strip() for t in args.cav_types.split(",") if t.strip())
+        return custom_scenario(args.net, args.routes, cav_types=types)
+    if args.routes is not None:
+        raise CvtscError("--routes goes with --net (shipped scenarios generate their demand)")
+    return get_scenario(args.scenario)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from cvtsc_bench.runner import RunConfig, result_json, run, write_outputs
+
+    scenario = _scenario_from_args(args)
+    cav_rate = args.cav_rate
+    if cav_rate is None and scenario.route_file is None:
+        cav_rate = 0.5
+    spec = scenario.parse_demand(args.demand)  # validate before starting any worker
+    config = RunConfig(
+        scenario=scenario,
+        controller=args.controller,
+        cav_rate=cav_rate,
+        demand=spec.label if args.demand else None,
+        episodes=args.episodes,
+        duration=args.duration,
+        seed=args.seed,
+        workers=1 if args.gui else args.workers,
+        gui=args.gui,
+    )
+    result = run(config, progress=not (args.no_progress or args.json))
+    if args.out is not None:
+        write_outputs(result, args.out)
+    if args.json:
+        print(json.dumps(result_json(result), default=_json_default))
+    else:
+        print(format_table(result))
+        if args.out is not None:
+            print(f"results written to {args.out}")
+    return 0
+
+
+def _json_default(value: Any) -> Any:
+    return str(value)
+
+
+def _pct(x: float) -> str:
+    return "-" if x != x else f"{100 * x:.1f}%"
+
+
+def _sec(x: float) -> str:
+    return "-" if x != x else f"{x:.1f}"
+
+
+def format_table(result: Any) -> str:
+    """A plain-text results table: overall, per group, per intersection."""
+    from cvtsc_bench.runner import result_duration
+
+    s = result.summary
+    c = result.config
+    head = (
+        f"{c.scenario.id}  controller={result.controller_name}  cav_rate="
+        f"{'route file' if c.cav_rate is None else f'{c.cav_rate:g}'}  "
+        f"demand={result.episodes[0].demand}  episodes={len(result.episodes)}  "
+        f"duration={result_duration(result):g}s  seeds={c.seed}..{c.seed + c.episodes - 1}"
+    )
+    rows = [("all vehicles", s)]
+    names = {"main_hv": "main-road HV", "main_cav": "main-road CAV", "side": "side road"}
+    rows += [(names[g], s["groups"][g]) for g in names]
+    rows += [(f"junction {j}", f) for j, f in s.get("intersections", {}).items()]
+    header = (
+        f"{'':16}{'due':>8}{'through':>9}{'TT mean':>9}{'TT std':>8}"
+        f"{'rel mean':>9}{'rel std':>8}{'median':>8}{'q1':>7}{'q3':>7}"
+    )
+    lines = [head, header]
+    for label, f in rows:
+        lines.append(
+            f"{label:16}{f['due']:>8}{_pct(f['throughput']):>9}{_sec(f['travel_time_mean']):>9}"
+            f"{_sec(f['travel_time_std']):>8}{_sec(f['released_travel_time_mean']):>9}"
+            f"{_sec(f['released_travel_time_std']):>8}{_sec(f['released_travel_time_median']):>8}"
+            f"{_sec(f['released_travel_time_q1']):>7}{_sec(f['released_travel_time_q3']):>7}"
+        )
+    lines.append(
+        f"vehicles {s['vehicles']}  arrived {s['arrived']}  trip time "
+        f"{_sec(s['trip_time_mean'])} ± {_sec(s['trip_time_std'])} s  collisions {s['collisions']}"
+        f"  teleports {s['teleports']}  emergency brakes {s['emergency_brakes']}"
+    )
+    lines.append(f"SUMO {result.sumo_version}; options: {' '.join(result.sumo_options)}")
+    return "\n".join(lines)
+
+
+def _cmd_scenarios(args: argparse.Namespace) -> int:
+    from cvtsc_bench.scenario import custom_scenario, get_scenario, shipped_scenarios
+
+    if args.action == "list" and args.net is None:
+        print(f"{'id':14}{'agents':>7}{'routes':>7}  title")
+        for sid, scenario in shipped_scenarios().items():
+            net = scenario.network()
+            print(f"{sid:14}{len(net.intersections):>7}{len(net.routes):>7}  {scenario.title}")
+        return 0
+    if args.net is not None:
+        scenario = custom_scenario(args.net)
+    elif args.name:
+        scenario = get_scenario(args.name)
+    else:
+        raise CvtscError("scenarios show needs a NAME or --net FILE")
+    print(describe_scenario(scenario))
+    return 0
+
+
+def describe_scenario(scenario: Any) -> str:
+    """Agents, movements with priorities, action sets and observation size of a scenario."""
+    from cvtsc_bench.env import FEATURES
+
+    net = scenario.network()
+    lines = [f"{scenario.id}: {scenario.title}", f"net: {scenario.net_file}"]
+    lines.append(
+        f"zone {scenario.zone_range:g} m; demand default {scenario.default_demand}; "
+        f"episodes train {scenario.train_duration:g} s, test {scenario.test_duration:g} s"
+    )
+    lines.append(f"routes ({len(net.routes)}): {', '.join(r.name for r in net.routes)}")
+    for inter in net.intersections:
+        slots = sum(s.capacity for s in inter.segments)
+        n_feat = len(FEATURES) + len(inter.movements)
+        lines.append(f"agent {inter.id}:")
+        for m in inter.movements:
+            road = "main road" if m.main_road else "side road"
+            yields = ", ".join(inter.movements[i].name for i in sorted(m.yields_to))
+            rule = f"yields to {yields}" if yields else "priority"
+            lines.append(f"  movement {m.index} {m.name:10} {road:10} {rule}")
+        for k, name in enumerate(inter.action_names()):
+            lines.append(f"  action {k}: halt CAVs on {name}")
+        lines.append(
+            f"  observation: {len(inter.segments)} lane segments, {slots} slots x {n_feat} "
+            f"features = {slots * n_feat}"
+        )
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

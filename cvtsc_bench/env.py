@@ -1,0 +1,701 @@
+"""The benchmark env: a native PettingZoo ``ParallelEnv`` in which each intersection is an agent.
+
+One step is one second of simulation. An agent's action halts CAVs on a set of priority
+movements at the stop line (a *courteous virtual signal*); human drivers are never commanded
+and vehicles past the stop line are never touched. Acceleration, gaps and collision avoidance
+stay with SUMO's driver models. The env knows nothing about which scenario it runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import shutil
+import tempfile
+import weakref
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from cvtsc_bench.demand import (
+    DemandEpisode,
+    DemandSpec,
+    counts_demand,
+    random_demand,
+    read_route_file,
+    write_route_file,
+)
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.network import Intersection, Network
+from cvtsc_bench.scenario import Scenario, get_scenario
+from cvtsc_bench.sim import SumoSession, read_statistics
+
+# traci constants (plain ints, identical for libsumo)
+_CMD_GET_VEHICLE_VARIABLE = 0xA4
+_VAR_LANE_ID = 0x51
+_VAR_LANEPOSITION = 0x56
+_VAR_SPEED = 0x40
+_VAR_POSITION = 0x42
+
+STOP_MARGIN = 0.5
+"""m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
+STOP_DURATION = 1e6
+"""s: a courtesy stop lasts until it is cancelled."""
+TIME_SCALE = 100.0
+"""s: time in zone is observed in units of 100 s."""
+FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
+"""Per-vehicle features of one observation slot, followed by a one-hot of its movement."""
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Per released vehicle the reward is ``eta_a * travel_time + eta_b`` (paper Sec. III-D)."""
+
+    eta_a: float = 0.0027
+    eta_b: float = 0.946
+
+
+@dataclass
+class Passage:
+    """One vehicle's way through one intersection."""
+
+    junction: str
+    movement: int
+    t_ref: float
+    """When the vehicle was due at this intersection: its scheduled spawn time, or its release
+    from the previous intersection on its route."""
+    release: float | None = None
+
+
+@dataclass
+class VehicleRecord:
+    """What the env knows of one vehicle over an episode."""
+
+    id: str
+    scheduled: float
+    is_cav: bool
+    route: tuple[str, ...]
+    passages: list[Passage] = field(default_factory=list)
+    arrival: float | None = None
+    last_release: float | None = None
+
+
+@dataclass(frozen=True)
+class ZoneVehicle:
+    """A vehicle inside an intersection's zone this step."""
+
+    id: str
+    segment: int
+    lane: str
+    distance: float
+    """Along the road to the stop line (m); negative once past it, inside the junction."""
+    speed: float
+    entered: float
+    is_cav: bool
+    movement: int
+    on_approach: bool
+    """True on a lane that ends at this junction's stop line (where a stop can be set)."""
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """Everything an episode produced, for :mod:`cvtsc_bench.metrics`."""
+
+    scenario: str
+    duration: float
+    seed: int
+    cav_rate: float | None
+    demand: str
+    vehicles: tuple[VehicleRecord, ...]
+    movements: dict[str, tuple[tuple[str, bool], ...]]
+    """junction -> (movement name, main road) per movement index."""
+    safety: dict[str, int]
+    sumo_options: tuple[str, ...]
+
+
+class _Agent:
+    """Per-intersection bookkeeping: lane lookup, observation layout, zone, stops."""
+
+    def __init__(self, inter: Intersection, zone_range: float, duration: float) -> None:
+        self.inter = inter
+        self.zone_range = zone_range
+        self.lane_info: dict[str, tuple[int, bool, float, float, float]] = {}
+        self.slot_start: list[int] = []
+        slot = 0
+        for k, seg in enumerate(inter.segments):
+            self.lane_info[seg.lane] = (
+                k,
+                seg.kind == "approach",
+                seg.offset,
+                seg.length,
+                seg.centre_offset,
+            )
+            self.slot_start.append(slot)
+            slot += seg.capacity
+        self.n_slots = slot
+        self.n_features = len(FEATURES) + len(inter.movements)
+        self.last_edge_lanes = {
+            seg.lane
+            for seg in inter.segments
+            if seg.kind == "approach" and seg.offset == 0.0 and not seg.lane.startswith(":")
+        }
+        self.movement_lanes: dict[int, list[str]] = {}
+        self.observation_space = self._space(duration)
+        self.action_space = spaces.Discrete(len(inter.actions))
+        self.reset()
+
+    def _space(self, duration: float) -> spaces.Box:
+        n_mov = len(self.inter.movements)
+        internal = [s.offset + s.length for s in self.inter.segments if s.kind == "internal"]
+        dist_low = -max(internal, default=0.0) / self.zone_range
+        low = np.array([0.0, min(dist_low, 0.0), 0.0, 0.0, 0.0] + [0.0] * n_mov, np.float32)
+        high = np.array([1.0, 1.0, 2.0, duration / TIME_SCALE, 1.0] + [1.0] * n_mov, np.float32)
+        return spaces.Box(
+            low=np.tile(low, self.n_slots), high=np.tile(high, self.n_slots), dtype=np.float32
+        )
+
+    def reset(self) -> None:
+        self.tracked: dict[str, float] = {}
+        self.movement_of: dict[str, int] = {}
+        self.commanded: dict[str, tuple[str, float, int]] = {}
+        self.zone: list[ZoneVehicle] = []
+        self.action = 0
+
+
+class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
+    """Courteous virtual traffic signals on any scenario; agents are intersection ids.
+
+    Args:
+        scenario: a :class:`Scenario` or a shipped scenario id/name such as ``"t3"``.
+        cav_rate: share of CAVs in [0, 1]. For a user route file, None means "CAVs are the
+            vehicles whose vType is in the scenario's ``cav_types``".
+        demand: ``"1000-2000"`` (test levels), ``"train"``, or a counts period (``"morning"``).
+        duration: episode length in s (default: the scenario's, for that demand).
+        seed: seed of the first episode; ``reset()`` without a seed moves to the next one.
+        reward: the reward's equity factors.
+        backend: ``"libsumo"`` (default, one per process) or ``"traci"``.
+        gui: run sumo-gui on the same simulation.
+    """
+
+    metadata = {  # noqa: RUF012 - PettingZoo reads this class attribute
+        "name": "cvtsc_v0",
+        "render_modes": ["rgb_array"],
+        "is_parallelizable": True,
+        "render_fps": 1,
+    }
+
+    def __init__(
+        self,
+        scenario: Scenario | str,
+        cav_rate: float | None = 0.5,
+        demand: str | None = None,
+        duration: float | None = None,
+        seed: int | None = None,
+        render_mode: str | None = None,
+        reward: RewardConfig | None = None,
+        backend: str = "libsumo",
+        gui: bool = False,
+        sumo_options: tuple[str, ...] = (),
+    ) -> None:
+        self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
+        if cav_rate is None and self.scenario.route_file is None:
+            raise CvtscError("cav_rate is required unless the scenario has its own route file")
+        if cav_rate is not None and not (
+            isinstance(cav_rate, int | float) and 0.0 <= float(cav_rate) <= 1.0
+        ):
+            raise CvtscError(f"CAV rate must be in [0, 1], got {cav_rate!r}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise CvtscError(
+                f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                f"got {render_mode!r}"
+            )
+        self.cav_rate = None if cav_rate is None else float(cav_rate)
+        self.render_mode = render_mode
+        self.reward_config = reward or RewardConfig()
+        self.network: Network = self.scenario.network()
+        self.demand_spec: DemandSpec = self.scenario.parse_demand(demand)
+        if self.scenario.route_file is not None:
+            self._fixed_routes = read_route_file(self.scenario.route_file, self.network)
+            default_duration = self.scenario.test_duration
+        else:
+            self._fixed_routes = None
+            default_duration = self.scenario.episode_duration(self.demand_spec)
+        self.duration = float(duration if duration is not None else default_duration)
+        if not self.duration > 0:
+            raise CvtscError(f"episode duration must be positive, got {duration!r}")
+        self.extra_sumo_options = tuple(sumo_options)
+        self._agents = {
+            inter.id: _Agent(inter, self.scenario.zone_range, self.duration)
+            for inter in self.network.intersections
+        }
+        self.possible_agents = list(self._agents)
+        self.agents: list[str] = []
+        self._session = SumoSession(backend=backend, gui=gui)
+        self._workdir = Path(tempfile.mkdtemp(prefix="cvtsc-"))
+        self._cleanup = weakref.finalize(self, shutil.rmtree, self._workdir, ignore_errors=True)
+        self._next_seed = 0 if seed is None else int(seed)
+        self.seed: int | None = None
+        self.route_file: Path | None = None
+        self.demand_episode: DemandEpisode | None = None
+        self._vehicles: dict[str, VehicleRecord] = {}
+        self._decel: dict[str, float] = {}
+        self._positions: dict[str, tuple[float, float]] = {}
+        self._time = 0.0
+        self._record: EpisodeRecord | None = None
+        self._closed = False
+
+    # ------------------------------------------------------------------ PettingZoo API
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self._agent(agent).observation_space
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        return self._agent(agent).action_space
+
+    def reset(
+        self, seed: int | None = None, options: dict | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        if self._closed:
+            raise ValueError("this env is closed; make a new one")
+        self.seed = int(seed) if seed is not None else self._next_seed
+        self._next_seed = self.seed + 1
+        self._record = None
+        self._vehicles = {}
+        self._decel = {}
+        self._positions = {}
+        for agent in self._agents.values():
+            agent.reset()
+        self._start_simulation()
+        self.agents = list(self.possible_agents)
+        self._time = float(self._api.simulation.getTime())
+        # No vehicle is inserted before the first step, and libsumo may still hold the last
+        # episode's subscription results: every zone starts empty.
+        observations = {a: self._observation(self._agents[a]) for a in self.agents}
+        infos = {a: self._info(self._agents[a], []) for a in self.agents}
+        return observations, infos
+
+    def step(
+        self, actions: dict[str, int]
+    ) -> tuple[
+        dict[str, np.ndarray],
+        dict[str, float],
+        dict[str, bool],
+        dict[str, bool],
+        dict[str, dict],
+    ]:
+        if not self.agents:
+            raise ValueError("step() called before reset() or after the episode ended")
+        self._check_actions(actions)
+        for agent_id, state in self._agents.items():
+            state.action = int(actions[agent_id])
+            self._apply_courtesy(state)
+        self._api.simulationStep()
+        self._time = float(self._api.simulation.getTime())
+        self._track_departures_and_arrivals()
+        released: dict[str, list[tuple[str, float]]] = {}
+        self._positions.clear()
+        for agent_id, state in self._agents.items():
+            released[agent_id] = self._observe_zone(state)
+        cfg = self.reward_config
+        observations = {a: self._observation(self._agents[a]) for a in self.agents}
+        rewards = {
+            a: float(sum(cfg.eta_a * tau + cfg.eta_b for _, tau in released[a]))
+            for a in self.agents
+        }
+        infos = {a: self._info(self._agents[a], released[a]) for a in self.agents}
+        done = self._time >= self.duration - 1e-9
+        terminations = {a: False for a in self.agents}
+        truncations = {a: done for a in self.agents}
+        if done:
+            self._finish_episode()
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array":
+            return None
+        from cvtsc_bench.render import render_zones
+
+        return render_zones(self)
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        self._session.close()
+        self.agents = []
+        self._cleanup()
+
+    # ------------------------------------------------------------------ extras
+
+    @property
+    def time(self) -> float:
+        """Simulation time in seconds."""
+        return self._time
+
+    def intersection(self, agent: str) -> Intersection:
+        """The intersection an agent controls (movements, actions, segments)."""
+        return self._agent(agent).inter
+
+    def zone_vehicles(self, agent: str) -> list[ZoneVehicle]:
+        """Vehicles in an agent's zone after the last step."""
+        return list(self._agent(agent).zone)
+
+    def halted_vehicles(self, agent: str) -> list[str]:
+        """CAVs currently holding a courtesy stop from this agent."""
+        return sorted(self._agent(agent).commanded)
+
+    def vehicle_position(self, vid: str) -> tuple[float, float] | None:
+        """Last (x, y) of a vehicle seen in a zone (tracked only when rendering)."""
+        return self._positions.get(vid)
+
+    def episode_record(self) -> EpisodeRecord:
+        """Per-vehicle results of the finished episode (after truncation)."""
+        if self._record is None:
+            raise ValueError("no finished episode: step until truncation first")
+        return self._record
+
+    @property
+    def sumo(self) -> Any:
+        """The live SUMO API (libsumo module or traci connection) for advanced use."""
+        return self._api
+
+    # ------------------------------------------------------------------ internals
+
+    @property
+    def _api(self) -> Any:
+        if not self._session.running:
+            raise ValueError("no simulation is running: call reset() first")
+        return self._session.api
+
+    def _agent(self, agent: str) -> _Agent:
+        try:
+            return self._agents[agent]
+        except KeyError:
+            raise ValueError(
+                f"unknown agent {agent!r}; agents: {', '.join(self.possible_agents)}"
+            ) from None
+
+    def _check_actions(self, actions: dict[str, int]) -> None:
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions must be a dict agent -> int, got {type(actions).__name__}")
+        unknown = [a for a in actions if a not in self._agents]
+        if unknown:
+            raise ValueError(
+                f"unknown agent(s) {', '.join(map(str, unknown))}; "
+                f"agents: {', '.join(self.possible_agents)}"
+            )
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"no action for agent(s) {', '.join(missing)}")
+        for agent, action in actions.items():
+            n = self._agents[agent].action_space.n
+            if isinstance(action, bool) or not isinstance(action, int | np.integer):
+                raise ValueError(
+                    f"action for {agent} must be an int in [0, {n - 1}], got {action!r}"
+                )
+            if not 0 <= int(action) < n:
+                raise ValueError(f"action for {agent} must be in [0, {n - 1}], got {action}")
+
+    def _sumo_args(self) -> list[str]:
+        assert self.route_file is not None and self.seed is not None
+        return [
+            "-n",
+            str(self.network.path),
+            "-r",
+            str(self.route_file),
+            *self.scenario.sumo_options,
+            *self.extra_sumo_options,
+            "--seed",
+            str(self.seed % 2**31),
+            "--end",
+            str(self.duration),
+            "--statistic-output",
+            str(self._workdir / "statistics.xml"),
+            "--no-step-log",
+            "true",
+            "--no-warnings",
+            "true",
+        ]
+
+    @property
+    def sumo_options(self) -> tuple[str, ...]:
+        """The SUMO options of the current episode (recorded with results)."""
+        return (*self.scenario.sumo_options, *self.extra_sumo_options, "--seed", str(self.seed))
+
+    def _start_simulation(self) -> None:
+        assert self.seed is not None
+        if self._fixed_routes is not None:
+            self.route_file = self.scenario.route_file
+            self.demand_episode = None
+            for vid, (depart, vtype, edges) in self._fixed_routes.items():
+                if depart <= self.duration:
+                    self._add_vehicle(vid, depart, self._is_cav_custom(vid, vtype), edges)
+        else:
+            self.demand_episode = self._generate_demand(self.seed)
+            routes = {r.name: r.edges for r in self.network.routes}
+            self.route_file = self._workdir / f"episode-{self.seed}.rou.xml"
+            rate = self.cav_rate if self.cav_rate is not None else 0.0
+            write_route_file(self.route_file, self.demand_episode, self.network.routes, rate)
+            for v in self.demand_episode.vehicles:
+                self._add_vehicle(v.id, v.depart, v.is_cav(rate), routes[v.route])
+        stats = self._workdir / "statistics.xml"
+        stats.unlink(missing_ok=True)
+        self._session.start(self._sumo_args())
+        variables = [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED]
+        if self.render_mode is not None:
+            variables.append(_VAR_POSITION)
+        for agent in self._agents.values():
+            self._api.junction.subscribeContext(
+                agent.inter.id,
+                _CMD_GET_VEHICLE_VARIABLE,
+                self.scenario.zone_range + 1.0,
+                variables,
+            )
+
+    def _generate_demand(self, seed: int) -> DemandEpisode:
+        spec = self.demand_spec
+        if spec.kind == "counts":
+            table = self.scenario.counts
+            assert table is not None
+            return counts_demand(self.network.routes, table, spec.period, seed)
+        return random_demand(self.network.routes, spec, self.duration, seed)
+
+    def _is_cav_custom(self, vid: str, vtype: str) -> bool:
+        if self.cav_rate is None:
+            return vtype in self.scenario.cav_types
+        digest = hashlib.blake2b(f"{self.seed}:{vid}".encode(), digest_size=8).digest()
+        return int.from_bytes(digest, "big") / 2**64 < self.cav_rate
+
+    def _add_vehicle(
+        self, vid: str, scheduled: float, is_cav: bool, route: tuple[str, ...]
+    ) -> VehicleRecord:
+        record = VehicleRecord(id=vid, scheduled=scheduled, is_cav=is_cav, route=route)
+        self._vehicles[vid] = record
+        return record
+
+    def _track_departures_and_arrivals(self) -> None:
+        api = self._api
+        for vid in api.simulation.getDepartedIDList():
+            if vid not in self._vehicles:  # e.g. from a <flow> of a user route file
+                scheduled = api.vehicle.getDeparture(vid) - api.vehicle.getDepartDelay(vid)
+                vtype = api.vehicle.getTypeID(vid)
+                self._add_vehicle(
+                    vid, scheduled, self._is_cav_custom(vid, vtype), api.vehicle.getRoute(vid)
+                )
+        for vid in api.simulation.getArrivedIDList():
+            record = self._vehicles.get(vid)
+            if record is not None:
+                record.arrival = self._time
+
+    def _movement_for(self, agent: _Agent, vid: str, lane: str) -> int:
+        cached = agent.movement_of.get(vid)
+        if cached is not None:
+            return cached
+        inter = agent.inter
+        movement = inter.internal_movement.get(lane, -1)
+        if movement < 0:
+            record = self._vehicles.get(vid)
+            if record is not None and not record.route:  # a trip: SUMO chose the route
+                record.route = tuple(self._api.vehicle.getRoute(vid))
+            route = record.route if record else tuple(self._api.vehicle.getRoute(vid))
+            for a, b in itertools.pairwise(route):
+                if a in inter.incoming_edges and b in inter.outgoing_edges:
+                    found = inter.movement_index(a, b)
+                    if found is not None:
+                        movement = found
+                        break
+        agent.movement_of[vid] = movement
+        return movement
+
+    def _observe_zone(self, agent: _Agent) -> list[tuple[str, float]]:
+        """Refresh the zone snapshot; return the vehicles released this step with τ."""
+        inter = agent.inter
+        results = self._api.junction.getContextSubscriptionResults(inter.id)
+        zone: list[ZoneVehicle] = []
+        released: list[tuple[str, float]] = []
+        seen: set[str] = set()
+        for vid, values in results.items():
+            lane = values[_VAR_LANE_ID]
+            info = agent.lane_info.get(lane)
+            if info is None:
+                continue
+            seg, approach, offset, length, centre_offset = info
+            pos = values[_VAR_LANEPOSITION]
+            if approach:
+                distance = offset + length - pos
+                if distance + centre_offset > self.scenario.zone_range:
+                    continue
+            else:
+                distance = -(offset + pos)
+            seen.add(vid)
+            if _VAR_POSITION in values:
+                self._positions[vid] = values[_VAR_POSITION]
+            entered = agent.tracked.setdefault(vid, self._time)
+            record = self._vehicles.get(vid)
+            zone.append(
+                ZoneVehicle(
+                    id=vid,
+                    segment=seg,
+                    lane=lane,
+                    distance=distance,
+                    speed=values[_VAR_SPEED],
+                    entered=entered,
+                    is_cav=bool(record and record.is_cav),
+                    movement=self._movement_for(agent, vid, lane),
+                    on_approach=lane in agent.last_edge_lanes,
+                )
+            )
+        for vid in [v for v in agent.tracked if v not in seen]:
+            # left the zone: released if it is on an outgoing edge of this junction
+            movement = agent.movement_of.pop(vid, -1)
+            del agent.tracked[vid]
+            record = self._vehicles.get(vid)
+            if record is None or record.arrival is not None:
+                continue
+            edge = self._road_of(vid)
+            if edge in inter.outgoing_edges:
+                t_ref = record.last_release if record.last_release is not None else record.scheduled
+                record.passages.append(Passage(inter.id, movement, t_ref, self._time))
+                record.last_release = self._time
+                released.append((vid, self._time - t_ref))
+        zone.sort(key=lambda z: (z.segment, z.distance))
+        agent.zone = zone
+        return released
+
+    def _road_of(self, vid: str) -> str:
+        try:
+            return str(self._api.vehicle.getRoadID(vid))
+        except Exception:  # vehicle gone (collision removal)
+            return ""
+
+    def _apply_courtesy(self, agent: _Agent) -> None:
+        """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
+        api = self._api
+        halted = agent.inter.actions[agent.action]
+        keep: set[str] = set()
+        for zv in agent.zone:
+            if not (zv.is_cav and zv.on_approach and zv.movement in halted):
+                continue
+            if zv.id in agent.commanded:
+                keep.add(zv.id)
+                continue
+            decel = self._decel.get(zv.id)
+            if decel is None:
+                decel = self._decel[zv.id] = float(api.vehicle.getDecel(zv.id))
+            if zv.distance < zv.speed**2 / (2.0 * decel) + STOP_MARGIN:
+                continue  # too close to stop comfortably: it ignores the command
+            edge, index = zv.lane.rsplit("_", 1)
+            lane_length = agent.lane_info[zv.lane][3]
+            try:
+                api.vehicle.setStop(zv.id, edge, lane_length, int(index), STOP_DURATION)
+            except Exception:
+                continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
+            agent.commanded[zv.id] = (edge, lane_length, int(index))
+            keep.add(zv.id)
+        for vid in [v for v in agent.commanded if v not in keep]:
+            del agent.commanded[vid]
+            self._cancel_stop(vid)
+
+    def _cancel_stop(self, vid: str) -> None:
+        api = self._api
+        try:
+            if api.vehicle.isStopped(vid):
+                api.vehicle.resume(vid)
+            else:
+                api.vehicle.replaceStop(vid, 0, "")
+        except Exception:
+            pass  # the vehicle left the simulation or already passed
+
+    def _observation(self, agent: _Agent) -> np.ndarray:
+        n_feat = agent.n_features
+        obs = np.zeros((agent.n_slots, n_feat), dtype=np.float32)
+        capacity = [s.capacity for s in agent.inter.segments]
+        filled = [0] * len(capacity)
+        zone_range = self.scenario.zone_range
+        max_time = self.duration / TIME_SCALE
+        for zv in agent.zone:  # sorted by segment, then distance to the stop line
+            k = zv.segment
+            if filled[k] >= capacity[k]:
+                continue
+            row = obs[agent.slot_start[k] + filled[k]]
+            filled[k] += 1
+            row[0] = 1.0
+            row[1] = zv.distance / zone_range
+            row[2] = min(zv.speed / _REFERENCE_SPEED, 2.0)
+            row[3] = min((self._time - zv.entered) / TIME_SCALE, max_time)
+            row[4] = 1.0 if zv.is_cav else 0.0
+            if zv.movement >= 0:
+                row[len(FEATURES) + zv.movement] = 1.0
+        space = agent.observation_space
+        return np.clip(obs.reshape(-1), space.low, space.high)
+
+    def _info(self, agent: _Agent, released: list[tuple[str, float]]) -> dict[str, Any]:
+        return {
+            "needs_action": any(zv.is_cav for zv in agent.zone),
+            "released": released,
+            "time": self._time,
+            "halted": len(agent.commanded),
+        }
+
+    def _finish_episode(self) -> None:
+        """Close SUMO (flushing its statistics) and assemble the episode record."""
+        api = self._api
+        for vid in api.simulation.getPendingVehicles():
+            if vid not in self._vehicles:
+                scheduled = self._time - api.vehicle.getDepartDelay(vid)
+                self._add_vehicle(
+                    vid,
+                    scheduled,
+                    self._is_cav_custom(vid, api.vehicle.getTypeID(vid)),
+                    tuple(api.vehicle.getRoute(vid)),
+                )
+        self._session.close()
+        safety = read_statistics(self._workdir / "statistics.xml")
+        for record in self._vehicles.values():
+            pending = self._next_passage(record)
+            if pending is not None:
+                record.passages.append(pending)
+        self._record = EpisodeRecord(
+            scenario=self.scenario.id,
+            duration=self.duration,
+            seed=int(self.seed or 0),
+            cav_rate=self.cav_rate,
+            demand=self.demand_spec.label if self._fixed_routes is None else "route-file",
+            vehicles=tuple(sorted(self._vehicles.values(), key=lambda r: (r.scheduled, r.id))),
+            movements={
+                a.inter.id: tuple((m.name, m.main_road) for m in a.inter.movements)
+                for a in self._agents.values()
+            },
+            safety=safety,
+            sumo_options=self.sumo_options,
+        )
+
+    def _next_passage(self, record: VehicleRecord) -> Passage | None:
+        """The intersection a vehicle was due at but had not passed when the episode ended."""
+        if record.arrival is not None:
+            return None
+        passed = {p.junction for p in record.passages}
+        t_ref = record.last_release if record.last_release is not None else record.scheduled
+        for a, b in zip(record.route, record.route[1:], strict=False):
+            for agent in self._agents.values():
+                inter = agent.inter
+                if a in inter.incoming_edges and b in inter.outgoing_edges:
+                    if inter.id in passed:
+                        break
+                    movement = inter.movement_index(a, b)
+                    return Passage(inter.id, -1 if movement is None else movement, t_ref)
+        return None
+
+
+_REFERENCE_SPEED = 13.89
+"""m/s (50 km/h): speeds are observed relative to this."""
+
+
+def parallel_env(scenario: Scenario | str, **kwargs: Any) -> CvtscParallelEnv:
+    """A PettingZoo ``ParallelEnv`` for ``scenario`` (see :class:`CvtscParallelEnv`)."""
+    return CvtscParallelEnv(scenario, **kwargs)

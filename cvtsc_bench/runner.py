@@ -1,0 +1,324 @@
+"""Running a controller on a scenario for several episodes, in parallel worker processes.
+
+Each episode is independent: its own seed, its own SUMO (libsumo, one per process) and a fresh
+controller instance, so the results are identical whatever the number of workers.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import multiprocessing
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from cvtsc_bench.controllers import controller_label, load_controller
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.metrics import PASSAGE_FIELDS, TRIP_FIELDS, passage_rows, summarize, trip_rows
+from cvtsc_bench.scenario import Scenario
+from cvtsc_bench.sumo_home import sumo_version
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """What to run: one controller, one scenario setting, ``episodes`` seeds from ``seed``."""
+
+    scenario: Scenario
+    controller: str
+    cav_rate: float | None = 0.5
+    demand: str | None = None
+    episodes: int = 5
+    duration: float | None = None
+    seed: int = 0
+    workers: int = 1
+    gui: bool = False
+
+
+@dataclass
+class EpisodeResult:
+    """One finished episode: its figures, per-vehicle rows and route file."""
+
+    index: int
+    seed: int
+    summary: dict[str, Any]
+    passages: list[dict[str, Any]]
+    trips: list[dict[str, Any]]
+    safety: dict[str, int]
+    route_xml: str
+    demand: str
+
+
+@dataclass
+class RunResult:
+    """All episodes of a run plus the pooled figures."""
+
+    config: RunConfig
+    controller_name: str
+    episodes: list[EpisodeResult] = field(default_factory=list)
+    summary: dict[str, Any] = field(default_factory=dict)
+    sumo_version: str = ""
+    sumo_options: tuple[str, ...] = ()
+
+
+def run_episode(config: RunConfig, index: int) -> EpisodeResult:
+    """Run episode ``index`` (seed ``config.seed + index``) with a fresh controller."""
+    seed = config.seed + index
+    controller = load_controller(config.controller)
+    label = controller_label(config.controller, controller)
+    env = CvtscParallelEnv(
+        config.scenario,
+        cav_rate=config.cav_rate,
+        demand=config.demand,
+        duration=config.duration,
+        seed=seed,
+        gui=config.gui,
+    )
+    try:
+        observations, infos = env.reset(seed=seed)
+        reset = getattr(controller, "reset", None)
+        if callable(reset):
+            _call_controller(label, index, env, reset, env)
+        while env.agents:
+            actions = _call_controller(label, index, env, controller.act, observations, infos)
+            _validate_actions(label, index, env, actions)
+            observations, _rewards, _terms, _truncs, infos = env.step(actions)
+        record = env.episode_record()
+        route_xml = Path(env.route_file).read_text() if env.route_file else ""
+    finally:
+        env.close()
+    passages = passage_rows(record, index)
+    trips = trip_rows(record, index)
+    return EpisodeResult(
+        index=index,
+        seed=seed,
+        summary=summarize(passages, trips, [record.safety]),
+        passages=passages,
+        trips=trips,
+        safety=record.safety,
+        route_xml=route_xml,
+        demand=record.demand,
+    )
+
+
+def _call_controller(
+    label: str, index: int, env: CvtscParallelEnv, fn: Callable[..., Any], *args: Any
+) -> Any:
+    try:
+        return fn(*args)
+    except CvtscError:
+        raise
+    except Exception as exc:
+        raise CvtscError(
+            f"controller {label} raised {type(exc).__name__} in episode {index} "
+            f"at t={env.time:g}s: {exc}"
+        ) from None
+
+
+def _validate_actions(label: str, index: int, env: CvtscParallelEnv, actions: Any) -> None:
+    where = f"controller {label} returned an invalid action in episode {index} at t={env.time:g}s"
+    if not isinstance(actions, dict):
+        raise CvtscError(f"{where}: expected a dict agent -> int, got {type(actions).__name__}")
+    for agent in env.agents:
+        if agent not in actions:
+            raise CvtscError(f"{where}: no action for agent {agent}")
+    for agent, action in actions.items():
+        if agent not in env.possible_agents:
+            raise CvtscError(f"{where}: unknown agent {agent!r}")
+        space = env.action_space(agent)
+        try:
+            ok = (
+                not isinstance(action, bool)
+                and int(action) == action
+                and space.contains(int(action))
+            )
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise CvtscError(f"{where}: {agent} -> {action!r} (valid: 0..{space.n - 1})")
+        actions[agent] = int(action)
+
+
+def run(config: RunConfig, progress: bool = True) -> RunResult:
+    """Run every episode (in ``config.workers`` processes) and pool the figures."""
+    if config.episodes < 1:
+        raise CvtscError(f"episodes must be at least 1, got {config.episodes}")
+    if config.workers < 1:
+        raise CvtscError(f"workers must be at least 1, got {config.workers}")
+    probe = load_controller(config.controller)  # fail fast, in this process, on a bad spec
+    result = RunResult(
+        config=config,
+        controller_name=controller_label(config.controller, probe),
+        sumo_version=sumo_version(),
+    )
+    bar = _progress_bar(config, progress)
+    episodes: dict[int, EpisodeResult] = {}
+    workers = min(config.workers, config.episodes)
+    try:
+        if workers == 1:
+            for i in range(config.episodes):
+                episodes[i] = run_episode(config, i)
+                _advance(bar, episodes[i])
+        else:
+            context = multiprocessing.get_context("spawn")
+            with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+                futures = {pool.submit(run_episode, config, i): i for i in range(config.episodes)}
+                try:
+                    for future in as_completed(futures):
+                        episode = future.result()
+                        episodes[episode.index] = episode
+                        _advance(bar, episode)
+                except BaseException:
+                    for f in futures:
+                        f.cancel()
+                    raise
+    finally:
+        if bar is not None:
+            bar.close()
+    result.episodes = [episodes[i] for i in range(config.episodes)]
+    result.summary = summarize(
+        [row for e in result.episodes for row in e.passages],
+        [row for e in result.episodes for row in e.trips],
+        [e.safety for e in result.episodes],
+    )
+    env_options = config.scenario.sumo_options
+    result.sumo_options = (*env_options, "--seed", f"{config.seed}+episode")
+    return result
+
+
+def _progress_bar(config: RunConfig, enabled: bool) -> Any:
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(
+        total=config.episodes,
+        desc=f"{config.scenario.id} {config.controller}",
+        unit="episode",
+        dynamic_ncols=True,
+    )
+
+
+def _advance(bar: Any, episode: EpisodeResult) -> None:
+    if bar is None:
+        return
+    s = episode.summary
+    bar.set_postfix(
+        throughput=f"{100 * s['throughput']:.1f}%", travel=f"{s['travel_time_mean']:.1f}s"
+    )
+    bar.update(1)
+
+
+def result_json(result: RunResult) -> dict[str, Any]:
+    """The one JSON object ``cvtsc-bench run --json`` prints."""
+    c = result.config
+    s = result.summary
+    return {
+        "scenario": c.scenario.id,
+        "controller": result.controller_name,
+        "cav_rate": c.cav_rate,
+        "demand": result.episodes[0].demand if result.episodes else c.demand,
+        "episodes": len(result.episodes),
+        "seed": c.seed,
+        "duration": result_duration(result),
+        "vehicles": s["vehicles"],
+        "throughput": s["throughput"],
+        "travel_time_mean": s["travel_time_mean"],
+        "travel_time_std": s["travel_time_std"],
+        "released_travel_time_mean": s["released_travel_time_mean"],
+        "released_travel_time_std": s["released_travel_time_std"],
+        "groups": s["groups"],
+        **({"intersections": s["intersections"]} if "intersections" in s else {}),
+        "trip_time_mean": s["trip_time_mean"],
+        "trip_time_std": s["trip_time_std"],
+        "collisions": s["collisions"],
+        "teleports": s["teleports"],
+        "emergency_brakes": s["emergency_brakes"],
+        "sumo_version": result.sumo_version,
+        "sumo_options": list(result.sumo_options),
+    }
+
+
+def result_duration(result: RunResult) -> float:
+    c = result.config
+    if c.duration is not None:
+        return float(c.duration)
+    spec = c.scenario.parse_demand(c.demand)
+    return c.scenario.episode_duration(spec)
+
+
+def write_outputs(result: RunResult, out: Path) -> None:
+    """Write route files and CSVs into ``out`` atomically: all of them, or none."""
+    out.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".staging-", dir=out))
+    try:
+        routes = staging / "routes"
+        routes.mkdir()
+        for e in result.episodes:
+            if e.route_xml:
+                (routes / f"episode-{e.index:03d}-seed-{e.seed}.rou.xml").write_text(e.route_xml)
+        episode_fields = [
+            "episode",
+            "seed",
+            "demand",
+            "vehicles",
+            "throughput",
+            "travel_time_mean",
+            "travel_time_std",
+            "released_travel_time_mean",
+            "released_travel_time_std",
+            "trip_time_mean",
+            "collisions",
+            "teleports",
+            "emergency_brakes",
+        ]
+        _write_csv(
+            staging / "episodes.csv",
+            episode_fields,
+            [
+                {"episode": e.index, "seed": e.seed, "demand": e.demand, **e.summary}
+                for e in result.episodes
+            ],
+        )
+        _write_csv(
+            staging / "vehicles.csv",
+            list(PASSAGE_FIELDS),
+            [row for e in result.episodes for row in e.passages],
+        )
+        _write_csv(
+            staging / "trips.csv",
+            list(TRIP_FIELDS),
+            [row for e in result.episodes for row in e.trips],
+        )
+        config = asdict(result.config)
+        config["scenario"] = result.config.scenario.id
+        (staging / "summary.json").write_text(
+            json.dumps({**result_json(result), "config": config}, indent=2, default=str) + "\n"
+        )
+        for item in staging.iterdir():
+            target = out / item.name
+            if target.is_dir():
+                shutil.rmtree(target)
+            os.replace(item, target)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def _write_csv(path: Path, fields: list[str], rows: list[dict[str, Any]]) -> None:
+    with open(path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: _fmt(row.get(k, "")) for k in fields})
+
+
+def _fmt(value: Any) -> Any:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return value

@@ -1,0 +1,210 @@
+"""What a scenario is: a net plus one small declaration, versioned (``t3-v0``).
+
+Shipped scenarios live in ``scenarios/NAME/`` (installed as ``cvtsc_bench.scenarios``) as plain
+SUMO sources, the built ``.net.xml`` and a ``scenario.toml``. A user's own net becomes a
+scenario through :func:`custom_scenario`. The env never branches on a scenario's name.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field, replace
+from functools import cache
+from importlib import resources
+from pathlib import Path
+
+from cvtsc_bench.demand import VEHICLE_SPACING, CountTable, DemandSpec, load_counts, parse_demand
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.network import Network, load_network
+
+PINNED_SUMO_OPTIONS: tuple[str, ...] = (
+    "--time-to-teleport",
+    "-1",
+    "--collision.check-junctions",
+    "true",
+    "--collision.action",
+    "remove",
+    "--step-length",
+    "1",
+)
+"""Options every scenario runs with (a scenario may add more); ``--seed`` is set per episode."""
+
+
+@dataclass(frozen=True)
+class BuildSpec:
+    """How the committed ``.net.xml`` is rebuilt from its plain sources with netconvert."""
+
+    nodes: str
+    edges: str
+    connections: str = ""
+    options: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A scenario: everything needed to simulate and score it, as data."""
+
+    name: str
+    version: int
+    title: str
+    net_file: Path
+    directory: Path | None = None
+    build: BuildSpec | None = None
+    zone_range: float = 150.0
+    vehicle_spacing: float = VEHICLE_SPACING
+    flow_range: tuple[float, float] = (0.0, 3000.0)
+    default_demand: str = "1000-2000"
+    counts_file: Path | None = None
+    train_duration: float = 1200.0
+    test_duration: float = 3600.0
+    sumo_options: tuple[str, ...] = PINNED_SUMO_OPTIONS
+    route_file: Path | None = None
+    cav_types: tuple[str, ...] = ("cav",)
+    agents: tuple[str, ...] | None = None
+    notes: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def id(self) -> str:
+        return f"{self.name}-v{self.version}"
+
+    @property
+    def counts(self) -> CountTable | None:
+        return load_counts(self.counts_file) if self.counts_file else None
+
+    @property
+    def demand_periods(self) -> tuple[str, ...]:
+        table = self.counts
+        return tuple(table.periods) if table else ()
+
+    def network(self) -> Network:
+        """The parsed net (cached per scenario file and zone settings)."""
+        return _cached_network(
+            str(self.net_file), self.zone_range, self.vehicle_spacing, self.agents
+        )
+
+    def parse_demand(self, text: str | None) -> DemandSpec:
+        return parse_demand(text or self.default_demand, self.demand_periods)
+
+    def episode_duration(self, spec: DemandSpec) -> float:
+        """Default episode length for a demand: the counts' span, or the test duration."""
+        if spec.kind == "counts" and self.counts is not None:
+            return self.counts.duration(spec.period)
+        if spec.kind == "train":
+            return self.train_duration
+        return self.test_duration
+
+
+@cache
+def _cached_network(
+    net_file: str, zone_range: float, spacing: float, agents: tuple[str, ...] | None
+) -> Network:
+    return load_network(net_file, zone_range, spacing, list(agents) if agents else None)
+
+
+def scenarios_root() -> Path:
+    """Folder holding the shipped scenarios (inside the installed package)."""
+    return Path(str(resources.files("cvtsc_bench.scenarios")))
+
+
+def _from_declaration(directory: Path) -> Scenario:
+    decl_path = directory / "scenario.toml"
+    try:
+        decl = tomllib.loads(decl_path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise CvtscError(f"cannot read scenario declaration {decl_path}: {exc}") from None
+    build = decl.get("build")
+    zone = decl.get("zone", {})
+    demand = decl.get("demand", {})
+    episode = decl.get("episode", {})
+    sumo = decl.get("sumo", {})
+    return Scenario(
+        name=decl["name"],
+        version=int(decl["version"]),
+        title=decl.get("title", decl["name"]),
+        net_file=directory / decl["net"],
+        directory=directory,
+        build=BuildSpec(
+            nodes=build["nodes"],
+            edges=build["edges"],
+            connections=build.get("connections", ""),
+            options=tuple(build.get("options", ())),
+        )
+        if build
+        else None,
+        zone_range=float(zone.get("range", 150.0)),
+        vehicle_spacing=float(zone.get("vehicle_spacing", VEHICLE_SPACING)),
+        flow_range=tuple(demand.get("flow_range", (0.0, 3000.0))),  # type: ignore[arg-type]
+        default_demand=str(demand.get("default", "1000-2000")),
+        counts_file=directory / demand["counts"] if demand.get("counts") else None,
+        train_duration=float(episode.get("train", 1200)),
+        test_duration=float(episode.get("test", 3600)),
+        sumo_options=PINNED_SUMO_OPTIONS + tuple(sumo.get("options", ())),
+        notes={k: str(v) for k, v in decl.get("notes", {}).items()},
+    )
+
+
+@cache
+def shipped_scenarios() -> dict[str, Scenario]:
+    """All shipped scenarios by id (``t3-v0``)."""
+    found: dict[str, Scenario] = {}
+    root = scenarios_root()
+    for directory in sorted(p for p in root.iterdir() if (p / "scenario.toml").is_file()):
+        scenario = _from_declaration(directory)
+        found[scenario.id] = scenario
+    return found
+
+
+def get_scenario(name: str) -> Scenario:
+    """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version)."""
+    shipped = shipped_scenarios()
+    if name in shipped:
+        return shipped[name]
+    versions = [s for s in shipped.values() if s.name == name]
+    if versions:
+        return max(versions, key=lambda s: s.version)
+    raise CvtscError(f"unknown scenario {name!r}; valid: {', '.join(sorted(shipped))}")
+
+
+def custom_scenario(
+    net_file: str | Path,
+    route_file: str | Path | None = None,
+    cav_types: tuple[str, ...] = ("cav",),
+    zone_range: float = 150.0,
+) -> Scenario:
+    """A scenario for any SUMO net (and optionally its route file)."""
+    net_path = Path(net_file)
+    scenario = Scenario(
+        name=f"custom:{net_path.stem.removesuffix('.net')}",
+        version=0,
+        title=f"custom net {net_path.name}",
+        net_file=net_path,
+        zone_range=zone_range,
+        route_file=Path(route_file) if route_file else None,
+        cav_types=tuple(cav_types),
+    )
+    scenario.network()  # fail early with one clear line on a bad net
+    return scenario
+
+
+def with_overrides(scenario: Scenario, **changes: object) -> Scenario:
+    """A copy of ``scenario`` with some fields changed (e.g. ``agents``)."""
+    return replace(scenario, **changes)  # type: ignore[arg-type]
+
+
+def build_net(scenario: Scenario, out: Path) -> Path:
+    """Rebuild a shipped scenario's net from its plain sources into ``out`` (netconvert)."""
+    import subprocess
+
+    from cvtsc_bench.sumo_home import sumo_binary
+
+    if scenario.build is None or scenario.directory is None:
+        raise CvtscError(f"{scenario.id} has no plain sources to build from")
+    b = scenario.build
+    cmd = [sumo_binary("netconvert"), "--node-files", b.nodes, "--edge-files", b.edges]
+    if b.connections:
+        cmd += ["--connection-files", b.connections]
+    cmd += [*b.options, "-o", str(Path(out).resolve())]
+    done = subprocess.run(cmd, cwd=scenario.directory, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise CvtscError(f"netconvert failed for {scenario.id}: {done.stderr.strip()[:300]}")
+    return Path(out)

@@ -1,0 +1,55 @@
+"""Locating SUMO: the PyPI ``eclipse-sumo`` package provides it, so SUMO_HOME is optional.
+
+Nothing here fails at import; :func:`sumo_binary` raises a clear error only when a binary is
+actually needed and cannot be found.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+from cvtsc_bench.errors import CvtscError
+
+
+def ensure_sumo_home() -> str | None:
+    """Set SUMO_HOME from the installed ``sumo`` package when it is unset; return it."""
+    home = os.environ.get("SUMO_HOME")
+    if home:
+        return home
+    try:
+        import sumo  # the eclipse-sumo wheel
+    except ImportError:
+        return None
+    home = str(sumo.SUMO_HOME)
+    os.environ["SUMO_HOME"] = home
+    return home
+
+
+def sumo_binary(name: str = "sumo") -> str:
+    """Path of a SUMO executable (``sumo``, ``sumo-gui``, ``netconvert``)."""
+    home = ensure_sumo_home()
+    if home:
+        candidate = Path(home) / "bin" / name
+        if candidate.exists():
+            return str(candidate)
+    found = shutil.which(name)
+    if found:
+        return found
+    raise CvtscError(
+        f"cannot find the SUMO program {name!r}: install it with `pip install eclipse-sumo` "
+        "or set SUMO_HOME"
+    )
+
+
+def sumo_version() -> str:
+    """The SUMO version, e.g. ``1.28.0``, taken from the installed ``eclipse-sumo`` wheel."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    for dist in ("eclipse-sumo", "libsumo", "traci"):
+        try:
+            return version(dist)
+        except PackageNotFoundError:
+            continue
+    return "unknown"

@@ -1,0 +1,1 @@
+"""Shipped scenario data (installed as ``cvtsc_bench.scenarios``): one folder per scenario."""
