@@ -36,6 +36,7 @@ MAX_FLOW_CHANGE = 1500.0
 VEHICLE_TYPE_ATTRS = 'length="5" minGap="2.5" accel="2.6" decel="4.5" sigma="0.5" maxSpeed="50"'
 VEHICLE_SPACING = 7.5
 """length + minGap of the shipped vehicle types: a jammed lane holds one vehicle per 7.5 m."""
+SUMO_DEFAULT_TYPES = ("DEFAULT_VEHTYPE", "DEFAULT_PEDTYPE", "DEFAULT_BIKETYPE", "DEFAULT_TAXITYPE")
 CAV_TYPE = "cav"
 HV_TYPE = "hv"
 
@@ -275,6 +276,7 @@ def read_route_file(path: Path, network) -> dict[str, tuple[float, str, tuple[st
             )
         return edges
 
+    known_types = {t.get("id") for t in root.iter("vType")} | set(SUMO_DEFAULT_TYPES)
     named_routes: dict[str, tuple[str, ...]] = {}
     for route in root.iter("route"):
         if route.get("id"):
@@ -287,6 +289,9 @@ def read_route_file(path: Path, network) -> dict[str, tuple[float, str, tuple[st
             continue
         vid = element.get("id", "")
         who = f"{element.tag} {vid}"
+        vtype = element.get("type", "DEFAULT_VEHTYPE")
+        if vtype not in known_types:
+            raise CvtscError(f"route file {Path(path).name}: {who} uses unknown vType {vtype!r}")
         if element.tag == "trip" or (element.tag == "flow" and element.get("from")):
             ends = tuple(e for e in (element.get("from"), element.get("to")) if e)
             check(ends, who)
@@ -310,5 +315,5 @@ def read_route_file(path: Path, network) -> dict[str, tuple[float, str, tuple[st
             continue  # 'triggered' and similar: registered at insertion
         if math.isnan(depart):
             continue
-        vehicles[vid] = (depart, element.get("type", "DEFAULT_VEHTYPE"), edges)
+        vehicles[vid] = (depart, vtype, edges)
     return vehicles

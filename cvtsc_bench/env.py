@@ -13,7 +13,7 @@ import itertools
 import shutil
 import tempfile
 import weakref
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -293,7 +293,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         for agent_id, state in self._agents.items():
             state.action = int(actions[agent_id])
             self._apply_courtesy(state)
-        self._api.simulationStep()
+        try:
+            self._api.simulationStep()
+        except Exception as exc:  # SUMO quit on an error in its inputs
+            self._session.close()
+            self.agents = []
+            raise CvtscError(f"SUMO stopped at t={self._time:g}s: {exc}") from None
         self._time = float(self._api.simulation.getTime())
         self._track_departures_and_arrivals()
         released: dict[str, list[tuple[str, float]]] = {}
@@ -462,7 +467,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         if spec.kind == "counts":
             table = self.scenario.counts
             assert table is not None
-            return counts_demand(self.network.routes, table, spec.period, seed)
+            episode = counts_demand(self.network.routes, table, spec.period, seed)
+            if episode.duration > self.duration:  # a shorter run: the first part of the counts
+                kept = tuple(v for v in episode.vehicles if v.depart < self.duration)
+                episode = replace(episode, vehicles=kept, duration=self.duration)
+            return episode
         return random_demand(self.network.routes, spec, self.duration, seed)
 
     def _is_cav_custom(self, vid: str, vtype: str) -> bool:

@@ -151,7 +151,11 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
         raise CvtscError(f"episodes must be at least 1, got {config.episodes}")
     if config.workers < 1:
         raise CvtscError(f"workers must be at least 1, got {config.workers}")
-    probe = load_controller(config.controller)  # fail fast, in this process, on a bad spec
+    # fail fast, in this process and before any worker starts, on a bad controller or setting
+    probe = load_controller(config.controller)
+    CvtscParallelEnv(
+        config.scenario, cav_rate=config.cav_rate, demand=config.demand, duration=config.duration
+    ).close()
     result = RunResult(
         config=config,
         controller_name=controller_label(config.controller, probe),
@@ -160,6 +164,7 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
     bar = _progress_bar(config, progress)
     episodes: dict[int, EpisodeResult] = {}
     workers = min(config.workers, config.episodes)
+    failed = True
     try:
         if workers == 1:
             for i in range(config.episodes):
@@ -178,8 +183,10 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
                     for f in futures:
                         f.cancel()
                     raise
+        failed = False
     finally:
         if bar is not None:
+            bar.leave = not failed  # an error leaves only its own line on the terminal
             bar.close()
     result.episodes = [episodes[i] for i in range(config.episodes)]
     result.summary = summarize(

@@ -182,7 +182,11 @@ def custom_scenario(
         route_file=Path(route_file) if route_file else None,
         cav_types=tuple(cav_types),
     )
-    scenario.network()  # fail early with one clear line on a bad net
+    network = scenario.network()  # fail early with one clear line on a bad net
+    if scenario.route_file is not None:
+        from cvtsc_bench.demand import read_route_file
+
+        read_route_file(scenario.route_file, network)
     return scenario
 
 

@@ -25,11 +25,11 @@ def route_file(path: Path, vehicles: list[tuple[str, str, str, float]]) -> Path:
         "S-W": "S2C C2W",
         "S-E": "S2C C2E",
     }
-    lines = [
-        "<routes>",
-        '  <vType id="cav" length="5" minGap="2.5" accel="2.6" decel="4.5" sigma="0"/>',
-        '  <vType id="hv" length="5" minGap="2.5" accel="2.6" decel="4.5" sigma="0"/>',
-    ]
+    lines = ["<routes>"]
+    for vtype in sorted({v[1] for v in vehicles} | {"cav", "hv"}):
+        lines.append(
+            f'  <vType id="{vtype}" length="5" minGap="2.5" accel="2.6" decel="4.5" sigma="0"/>'
+        )
     for name, e in edges.items():
         lines.append(f'  <route id="{name}" edges="{e}"/>')
     for vid, vtype, route, depart in sorted(vehicles, key=lambda v: v[3]):
