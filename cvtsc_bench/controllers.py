@@ -32,7 +32,8 @@ BUILTIN: dict[str, str] = {
 class Controller:
     """Base class of controllers (subclassing it is optional: duck typing works too)."""
 
-    name = "controller"
+    name = ""
+    """Short name for results tables; empty means the class name."""
 
     def reset(self, env: Any) -> None:
         """Called at the start of every episode with the env (spaces, intersections)."""

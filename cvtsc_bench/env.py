@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import math
 import shutil
 import tempfile
 import weakref
+from array import array
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -123,27 +125,25 @@ class _Agent:
     def __init__(self, inter: Intersection, zone_range: float, duration: float) -> None:
         self.inter = inter
         self.zone_range = zone_range
-        self.lane_info: dict[str, tuple[int, bool, float, float, float]] = {}
+        # lane -> (segment, base, limit, stop position): the distance to the stop line is
+        # base - lane position; in the zone iff distance <= limit; a stop can be set at the
+        # stop position (the lane's end) only on lanes that end at this junction's stop line.
+        self.lanes: dict[str, tuple[int, float, float, float]] = {}
         self.slot_start: list[int] = []
         slot = 0
         for k, seg in enumerate(inter.segments):
-            self.lane_info[seg.lane] = (
-                k,
-                seg.kind == "approach",
-                seg.offset,
-                seg.length,
-                seg.centre_offset,
-            )
+            if seg.kind == "approach":
+                stop_at = seg.length if seg.offset == 0.0 and not seg.lane.startswith(":") else -1.0
+                entry = (k, seg.offset + seg.length, zone_range - seg.centre_offset, stop_at)
+            else:
+                entry = (k, -seg.offset, math.inf, -1.0)
+            self.lanes[seg.lane] = entry
             self.slot_start.append(slot)
             slot += seg.capacity
+        self.capacity = [seg.capacity for seg in inter.segments]
         self.n_slots = slot
         self.n_features = len(FEATURES) + len(inter.movements)
-        self.last_edge_lanes = {
-            seg.lane
-            for seg in inter.segments
-            if seg.kind == "approach" and seg.offset == 0.0 and not seg.lane.startswith(":")
-        }
-        self.movement_lanes: dict[int, list[str]] = {}
+        self.blank = array("f", bytes(4 * self.n_slots * self.n_features))
         self.observation_space = self._space(duration)
         self.action_space = spaces.Discrete(len(inter.actions))
         self.reset()
@@ -159,10 +159,12 @@ class _Agent:
         )
 
     def reset(self) -> None:
-        self.tracked: dict[str, float] = {}
-        self.movement_of: dict[str, int] = {}
+        self.tracked: dict[str, tuple[float, bool, int]] = {}
+        """vehicle in the zone -> (time it entered, is CAV, movement index or -1)"""
         self.commanded: dict[str, tuple[str, float, int]] = {}
-        self.zone: list[ZoneVehicle] = []
+        self.zone: list[tuple[int, float, str, float, float, bool, int, str]] = []
+        """(segment, distance, id, speed, entered, is CAV, movement, lane), sorted"""
+        self.has_cav = False
         self.action = 0
 
 
@@ -347,8 +349,22 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         return self._agent(agent).inter
 
     def zone_vehicles(self, agent: str) -> list[ZoneVehicle]:
-        """Vehicles in an agent's zone after the last step."""
-        return list(self._agent(agent).zone)
+        """Vehicles in an agent's zone after the last step, by segment and distance."""
+        state = self._agent(agent)
+        return [
+            ZoneVehicle(
+                id=vid,
+                segment=seg,
+                lane=lane,
+                distance=distance,
+                speed=speed,
+                entered=entered,
+                is_cav=is_cav,
+                movement=movement,
+                on_approach=state.lanes[lane][3] >= 0,
+            )
+            for seg, distance, vid, speed, entered, is_cav, movement, lane in state.zone
+        ]
 
     def halted_vehicles(self, agent: str) -> list[str]:
         """CAVs currently holding a courtesy stop from this agent."""
@@ -406,7 +422,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             if not 0 <= int(action) < n:
                 raise ValueError(f"action for {agent} must be in [0, {n - 1}], got {action}")
 
-    def _sumo_args(self) -> list[str]:
+    def sumo_arguments(self) -> list[str]:
+        """The SUMO command-line arguments of the current episode (without the binary)."""
         assert self.route_file is not None and self.seed is not None
         return [
             "-n",
@@ -450,7 +467,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 self._add_vehicle(v.id, v.depart, v.is_cav(rate), routes[v.route])
         stats = self._workdir / "statistics.xml"
         stats.unlink(missing_ok=True)
-        self._session.start(self._sumo_args())
+        self._session.start(self.sumo_arguments())
         variables = [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED]
         if self.render_mode is not None:
             variables.append(_VAR_POSITION)
@@ -502,78 +519,70 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 record.arrival = self._time
 
     def _movement_for(self, agent: _Agent, vid: str, lane: str) -> int:
-        cached = agent.movement_of.get(vid)
-        if cached is not None:
-            return cached
+        """Index of the movement a vehicle takes through ``agent`` (-1 if none)."""
         inter = agent.inter
         movement = inter.internal_movement.get(lane, -1)
-        if movement < 0:
-            record = self._vehicles.get(vid)
-            if record is not None and not record.route:  # a trip: SUMO chose the route
-                record.route = tuple(self._api.vehicle.getRoute(vid))
-            route = record.route if record else tuple(self._api.vehicle.getRoute(vid))
-            for a, b in itertools.pairwise(route):
-                if a in inter.incoming_edges and b in inter.outgoing_edges:
-                    found = inter.movement_index(a, b)
-                    if found is not None:
-                        movement = found
-                        break
-        agent.movement_of[vid] = movement
-        return movement
+        if movement >= 0:
+            return movement
+        record = self._vehicles.get(vid)
+        if record is not None and not record.route:  # a trip: SUMO chose the route
+            record.route = tuple(self._api.vehicle.getRoute(vid))
+        route = record.route if record else tuple(self._api.vehicle.getRoute(vid))
+        for a, b in itertools.pairwise(route):
+            if a in inter.incoming_edges and b in inter.outgoing_edges:
+                found = inter.movement_index(a, b)
+                if found is not None:
+                    return found
+        return -1
 
     def _observe_zone(self, agent: _Agent) -> list[tuple[str, float]]:
-        """Refresh the zone snapshot; return the vehicles released this step with τ."""
-        inter = agent.inter
-        results = self._api.junction.getContextSubscriptionResults(inter.id)
-        zone: list[ZoneVehicle] = []
-        released: list[tuple[str, float]] = []
-        seen: set[str] = set()
+        """Refresh the zone snapshot; return the vehicles released this step with τ.
+
+        This runs every second for every agent, so it works on plain tuples.
+        """
+        results = self._api.junction.getContextSubscriptionResults(agent.inter.id)
+        lanes = agent.lanes
+        tracked = agent.tracked
+        now = self._time
+        zone = []
+        has_cav = False
+        positions = self._positions if self.render_mode is not None else None
         for vid, values in results.items():
             lane = values[_VAR_LANE_ID]
-            info = agent.lane_info.get(lane)
-            if info is None:
+            entry = lanes.get(lane)
+            if entry is None:
                 continue
-            seg, approach, offset, length, centre_offset = info
-            pos = values[_VAR_LANEPOSITION]
-            if approach:
-                distance = offset + length - pos
-                if distance + centre_offset > self.scenario.zone_range:
-                    continue
-            else:
-                distance = -(offset + pos)
-            seen.add(vid)
-            if _VAR_POSITION in values:
-                self._positions[vid] = values[_VAR_POSITION]
-            entered = agent.tracked.setdefault(vid, self._time)
-            record = self._vehicles.get(vid)
-            zone.append(
-                ZoneVehicle(
-                    id=vid,
-                    segment=seg,
-                    lane=lane,
-                    distance=distance,
-                    speed=values[_VAR_SPEED],
-                    entered=entered,
-                    is_cav=bool(record and record.is_cav),
-                    movement=self._movement_for(agent, vid, lane),
-                    on_approach=lane in agent.last_edge_lanes,
+            distance = entry[1] - values[_VAR_LANEPOSITION]
+            if distance > entry[2]:
+                continue  # on a zone lane, but farther than the zone range
+            static = tracked.get(vid)
+            if static is None:
+                record = self._vehicles.get(vid)
+                static = tracked[vid] = (
+                    now,
+                    bool(record and record.is_cav),
+                    self._movement_for(agent, vid, lane),
                 )
-            )
-        for vid in [v for v in agent.tracked if v not in seen]:
-            # left the zone: released if it is on an outgoing edge of this junction
-            movement = agent.movement_of.pop(vid, -1)
-            del agent.tracked[vid]
-            record = self._vehicles.get(vid)
-            if record is None or record.arrival is not None:
-                continue
-            edge = self._road_of(vid)
-            if edge in inter.outgoing_edges:
-                t_ref = record.last_release if record.last_release is not None else record.scheduled
-                record.passages.append(Passage(inter.id, movement, t_ref, self._time))
-                record.last_release = self._time
-                released.append((vid, self._time - t_ref))
-        zone.sort(key=lambda z: (z.segment, z.distance))
+            has_cav = has_cav or static[1]
+            zone.append((entry[0], distance, vid, values[_VAR_SPEED], *static, lane))
+            if positions is not None:
+                positions[vid] = values[_VAR_POSITION]
+        zone.sort()
         agent.zone = zone
+        agent.has_cav = has_cav
+        released: list[tuple[str, float]] = []
+        if len(tracked) > len(zone):
+            inside = {z[2] for z in zone}
+            for vid in [v for v in tracked if v not in inside]:
+                movement = tracked.pop(vid)[2]
+                record = self._vehicles.get(vid)
+                if record is None or record.arrival is not None:
+                    continue
+                if self._road_of(vid) in agent.inter.outgoing_edges:
+                    t_ref = record.scheduled if record.last_release is None else record.last_release
+                    record.passages.append(Passage(agent.inter.id, movement, t_ref, now))
+                    record.last_release = now
+                    released.append((vid, now - t_ref))
         return released
 
     def _road_of(self, vid: str) -> str:
@@ -584,28 +593,32 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     def _apply_courtesy(self, agent: _Agent) -> None:
         """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
-        api = self._api
         halted = agent.inter.actions[agent.action]
+        if not halted and not agent.commanded:
+            return  # road signs rule: nothing to do
+        api = self._api
         keep: set[str] = set()
-        for zv in agent.zone:
-            if not (zv.is_cav and zv.on_approach and zv.movement in halted):
+        for _seg, distance, vid, speed, _entered, is_cav, movement, lane in agent.zone:
+            if not is_cav or movement not in halted:
                 continue
-            if zv.id in agent.commanded:
-                keep.add(zv.id)
+            stop_at = agent.lanes[lane][3]
+            if stop_at < 0:
+                continue  # inside the junction, or upstream of the stop-line lane
+            if vid in agent.commanded:
+                keep.add(vid)
                 continue
-            decel = self._decel.get(zv.id)
+            decel = self._decel.get(vid)
             if decel is None:
-                decel = self._decel[zv.id] = float(api.vehicle.getDecel(zv.id))
-            if zv.distance < zv.speed**2 / (2.0 * decel) + STOP_MARGIN:
+                decel = self._decel[vid] = float(api.vehicle.getDecel(vid))
+            if distance < speed**2 / (2.0 * decel) + STOP_MARGIN:
                 continue  # too close to stop comfortably: it ignores the command
-            edge, index = zv.lane.rsplit("_", 1)
-            lane_length = agent.lane_info[zv.lane][3]
+            edge, index = lane.rsplit("_", 1)
             try:
-                api.vehicle.setStop(zv.id, edge, lane_length, int(index), STOP_DURATION)
+                api.vehicle.setStop(vid, edge, stop_at, int(index), STOP_DURATION)
             except Exception:
                 continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
-            agent.commanded[zv.id] = (edge, lane_length, int(index))
-            keep.add(zv.id)
+            agent.commanded[vid] = (edge, stop_at, int(index))
+            keep.add(vid)
         for vid in [v for v in agent.commanded if v not in keep]:
             del agent.commanded[vid]
             self._cancel_stop(vid)
@@ -621,31 +634,41 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             pass  # the vehicle left the simulation or already passed
 
     def _observation(self, agent: _Agent) -> np.ndarray:
+        """Fill the agent's slots from its sorted zone snapshot.
+
+        Runs every second for every agent: it writes into a fresh copy of a zeroed float32
+        buffer (a memcpy) and hands that memory to numpy without another copy.
+        """
+        flat = agent.blank[:]
         n_feat = agent.n_features
-        obs = np.zeros((agent.n_slots, n_feat), dtype=np.float32)
-        capacity = [s.capacity for s in agent.inter.segments]
-        filled = [0] * len(capacity)
-        zone_range = self.scenario.zone_range
-        max_time = self.duration / TIME_SCALE
-        for zv in agent.zone:  # sorted by segment, then distance to the stop line
-            k = zv.segment
-            if filled[k] >= capacity[k]:
-                continue
-            row = obs[agent.slot_start[k] + filled[k]]
-            filled[k] += 1
-            row[0] = 1.0
-            row[1] = zv.distance / zone_range
-            row[2] = min(zv.speed / _REFERENCE_SPEED, 2.0)
-            row[3] = min((self._time - zv.entered) / TIME_SCALE, max_time)
-            row[4] = 1.0 if zv.is_cav else 0.0
-            if zv.movement >= 0:
-                row[len(FEATURES) + zv.movement] = 1.0
-        space = agent.observation_space
-        return np.clip(obs.reshape(-1), space.low, space.high)
+        filled = [0] * len(agent.capacity)
+        capacity = agent.capacity
+        slot_start = agent.slot_start
+        inv_range = 1.0 / self.scenario.zone_range
+        inv_speed = 1.0 / _REFERENCE_SPEED
+        inv_time = 1.0 / TIME_SCALE
+        now = self._time
+        first_movement = len(FEATURES)
+        for seg, distance, _vid, speed, entered, is_cav, movement, _lane in agent.zone:
+            k = filled[seg]
+            if k >= capacity[seg]:
+                continue  # more vehicles than a jam holds (short vehicles): drop the farthest
+            filled[seg] = k + 1
+            i = (slot_start[seg] + k) * n_feat
+            flat[i] = 1.0
+            flat[i + 1] = distance * inv_range
+            speed_ratio = speed * inv_speed
+            flat[i + 2] = speed_ratio if speed_ratio < 2.0 else 2.0
+            flat[i + 3] = (now - entered) * inv_time
+            if is_cav:
+                flat[i + 4] = 1.0
+            if movement >= 0:
+                flat[i + first_movement + movement] = 1.0
+        return np.frombuffer(flat, dtype=np.float32)
 
     def _info(self, agent: _Agent, released: list[tuple[str, float]]) -> dict[str, Any]:
         return {
-            "needs_action": any(zv.is_cav for zv in agent.zone),
+            "needs_action": agent.has_cav,
             "released": released,
             "time": self._time,
             "halted": len(agent.commanded),
@@ -690,7 +713,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             return None
         passed = {p.junction for p in record.passages}
         t_ref = record.last_release if record.last_release is not None else record.scheduled
-        for a, b in zip(record.route, record.route[1:], strict=False):
+        for a, b in itertools.pairwise(record.route):
             for agent in self._agents.values():
                 inter = agent.inter
                 if a in inter.incoming_edges and b in inter.outgoing_edges:

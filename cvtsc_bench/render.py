@@ -57,4 +57,8 @@ def _panel(env: CvtscParallelEnv, agent: str) -> Image.Image:
         box = (px - radius, py - radius, px + radius, py + radius)
         draw.ellipse(box, fill=color, outline=(255, 255, 255) if zv.id in halted else None)
     draw.text((6, 6), f"{agent}  t={env.time:.0f}s", fill=(0, 0, 0))
+    for k, (label, color) in enumerate((("HV", HV), ("CAV", CAV), ("halted CAV", HALTED))):
+        y = SIZE - 16 * (3 - k)
+        draw.ellipse((6, y, 16, y + 10), fill=color)
+        draw.text((22, y - 1), label, fill=(0, 0, 0))
     return img

@@ -28,12 +28,23 @@ def ensure_sumo_home() -> str | None:
 
 
 def sumo_binary(name: str = "sumo") -> str:
-    """Path of a SUMO executable (``sumo``, ``sumo-gui``, ``netconvert``)."""
-    home = ensure_sumo_home()
-    if home:
-        candidate = Path(home) / "bin" / name
-        if candidate.exists():
-            return str(candidate)
+    """Path of a SUMO executable (``sumo``, ``sumo-gui``, ``netconvert``).
+
+    Looks in SUMO_HOME/bin, then in the eclipse-sumo wheel (SUMO_HOME may point at a data-only
+    install such as the ``sumo-data`` wheel that libsumo brings), then on PATH.
+    """
+    homes = [ensure_sumo_home()]
+    try:
+        import sumo
+
+        homes.append(str(sumo.SUMO_HOME))
+    except ImportError:
+        pass
+    for home in homes:
+        if home:
+            candidate = Path(home) / "bin" / name
+            if candidate.exists():
+                return str(candidate)
     found = shutil.which(name)
     if found:
         return found

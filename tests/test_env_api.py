@@ -167,7 +167,8 @@ def test_rgb_render_shows_lanes_and_vehicles(closing: list) -> None:
     from cvtsc_bench.render import CAV, HALTED, HV, ROAD
 
     def has(img: np.ndarray, color: tuple[int, int, int]) -> bool:
-        return bool((img == np.array(color, np.uint8)).all(axis=-1).any())
+        roads = img[:-60]  # above the legend
+        return bool((roads == np.array(color, np.uint8)).all(axis=-1).any())
 
     assert has(blank, ROAD) and not has(blank, HV)
     assert has(frame, HV) and has(frame, HALTED)

@@ -1,0 +1,27 @@
+"""The README's one-file controller works as printed."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+from conftest import run_cli
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_readme_controller_runs(tmp_path: Path) -> None:
+    text = README.read_text()
+    block = re.search(r"```python\n(# my_controller\.py\n.*?)```", text, re.S)
+    assert block, "README lost its controller example"
+    path = tmp_path / "my_controller.py"
+    path.write_text(block.group(1))
+    done = run_cli(
+        "run", "--scenario", "t3", "--controller", f"{path}:HaltWhenSideWaits",
+        "--demand", "1000-2000", "--duration", "600", "--episodes", "1", "--json",
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["controller"] == "HaltWhenSideWaits"
+    assert result["vehicles"] > 100
