@@ -90,6 +90,22 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     run.set_defaults(func=_cmd_run)
 
+    train = sub.add_parser("train", help="train a learned controller (PPO)")
+    train.add_argument("--scenario", help="scenario id or name (default: from --config)")
+    train.add_argument("--controller", choices=["cvtsc", "tl"], help="what to learn")
+    train.add_argument("--cav-rate", type=_cav_rate, help="CAV share of the training traffic")
+    train.add_argument("--config", type=Path, help="TOML training config (TrainConfig fields)")
+    train.add_argument("--steps", type=_positive_int, help="simulated seconds to train for")
+    train.add_argument("--workers", type=_positive_int, help="rollout worker processes")
+    train.add_argument("--seed", type=int, help="training seed")
+    train.add_argument("--out", type=Path, help="run folder (default runs/SCENARIO-...)")
+    train.add_argument("--resume", type=Path, help="continue the run in this folder")
+    train.add_argument(
+        "--no-return-scaling", action="store_true", help="ablation: train without eq. 4"
+    )
+    train.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    train.set_defaults(func=_cmd_train)
+
     scen = sub.add_parser("scenarios", help="list scenarios, or show one")
     scen.add_argument("action", nargs="?", choices=["list", "show"], default="list")
     scen.add_argument("name", nargs="?", help="scenario to show")
@@ -152,6 +168,40 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(format_table(result))
         if args.out is not None:
             print(f"results written to {args.out}")
+    return 0
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from cvtsc_bench.learn.config import TrainConfig
+    from cvtsc_bench.learn.trainer import Trainer
+    from cvtsc_bench.scenario import get_scenario
+
+    overrides = {
+        "scenario": args.scenario,
+        "controller": args.controller,
+        "cav_rate": args.cav_rate,
+        "total_steps": args.steps,
+        "workers": args.workers,
+        "seed": args.seed,
+        "return_scaling": False if args.no_return_scaling else None,
+    }
+    if args.resume is not None:
+        trainer = Trainer.resume(args.resume, total_steps=args.steps, workers=args.workers)
+    else:
+        if args.config is not None:
+            config = TrainConfig.from_toml(args.config, **overrides)
+        else:
+            config = TrainConfig(**{k: v for k, v in overrides.items() if v is not None})
+        get_scenario(config.scenario)  # one clear line for an unknown scenario
+        out = args.out or Path("runs") / (
+            f"{config.scenario}-{config.controller}-p{round(100 * config.cav_rate)}"
+            f"{'' if config.return_scaling else '-nors'}-s{config.seed}"
+        )
+        if (out / "checkpoint.pt").exists():
+            raise CvtscError(f"{out} already holds a run: use --resume {out} or another --out")
+        trainer = Trainer(config, out)
+    final = trainer.train(progress=not args.no_progress)
+    print(f"trained {trainer.config.scenario} {trainer.config.controller}: {final}")
     return 0
 
 

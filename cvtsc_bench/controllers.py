@@ -4,7 +4,7 @@ A controller is a class with ``act(observations, infos) -> {agent: action}`` and
 ``reset(env)`` called at each episode start. It loads by
 
 * a registered name (``rs``), from :data:`BUILTIN` or the ``cvtsc_bench.controllers``
-  entry-point group,
+  entry-point group; ``NAME-VARIANT`` (``cvtsc-a5``) passes ``variant=VARIANT`` to NAME,
 * ``module:Class`` (an importable module), or
 * ``path/to/file.py:Class`` (one file, the usual way to submit).
 """
@@ -25,6 +25,11 @@ ENTRY_POINT_GROUP = "cvtsc_bench.controllers"
 
 BUILTIN: dict[str, str] = {
     "rs": "cvtsc_bench.baselines.road_signs:RoadSigns",
+    "cvtsc": "cvtsc_bench.baselines.cvtsc:CvtscAgent",
+    "tl": "cvtsc_bench.baselines.cvtsc:LearnedTrafficLights",
+    "fixed-time": "cvtsc_bench.baselines.signals:FixedTime",
+    "max-pressure": "cvtsc_bench.baselines.signals:MaxPressure",
+    "courteous": "cvtsc_bench.baselines.courteous:RuleCourteous",
 }
 """Registered names of the shipped controllers -> ``module:Class``."""
 
@@ -34,6 +39,9 @@ class Controller:
 
     name = ""
     """Short name for results tables; empty means the class name."""
+    controls = "cav"
+    """``cav``: courtesy stops on the unsignalized junction (actions: halt sets);
+    ``signals``: the scenario's signalized variant (actions: green phases, 3 s amber)."""
 
     def reset(self, env: Any) -> None:
         """Called at the start of every episode with the env (spaces, intersections)."""
@@ -85,6 +93,10 @@ def load_controller(spec: str, **kwargs: Any) -> Any:
     """Instantiate the controller named by ``spec`` (a name, module:Class or file.py:Class)."""
     names = registered_names()
     target = names.get(spec)
+    base, _, variant = spec.partition("-")
+    if target is None and variant and base in names and ":" not in spec:
+        target = names[base]  # e.g. cvtsc-a5: the cvtsc controller, variant a5
+        kwargs = {**kwargs, "variant": variant}
     if target is None:
         if ":" not in spec:
             raise CvtscError(

@@ -47,6 +47,8 @@ STOP_MARGIN = 0.5
 """m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
+AMBER = 3
+"""s of amber whenever a signalized junction changes phase."""
 TIME_SCALE = 100.0
 """s: time in zone is observed in units of 100 s."""
 FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
@@ -122,9 +124,14 @@ class EpisodeRecord:
 class _Agent:
     """Per-intersection bookkeeping: lane lookup, observation layout, zone, stops."""
 
-    def __init__(self, inter: Intersection, zone_range: float, duration: float) -> None:
+    def __init__(
+        self, inter: Intersection, zone_range: float, duration: float, signals: bool
+    ) -> None:
         self.inter = inter
         self.zone_range = zone_range
+        self.signals = signals
+        self.phases = inter.signal_phases if signals else ()
+        self.green_states = [self._green(phase) for phase in self.phases]
         # lane -> (segment, base, limit, stop position): the distance to the stop line is
         # base - lane position; in the zone iff distance <= limit; a stop can be set at the
         # stop position (the lane's end) only on lanes that end at this junction's stop line.
@@ -145,8 +152,25 @@ class _Agent:
         self.n_features = len(FEATURES) + len(inter.movements)
         self.blank = array("f", bytes(4 * self.n_slots * self.n_features))
         self.observation_space = self._space(duration)
-        self.action_space = spaces.Discrete(len(inter.actions))
+        self.action_space = spaces.Discrete(len(self.phases) if signals else len(inter.actions))
         self.reset()
+
+    def _green(self, phase: frozenset[int]) -> str:
+        """Signal state of a green phase: G for priority, g where it must yield, r otherwise."""
+        chars = []
+        for movement in self.inter.tls_links:
+            if movement not in phase:
+                chars.append("r")
+            elif self.inter.movements[movement].yields_to & phase:
+                chars.append("g")
+            else:
+                chars.append("G")
+        return "".join(chars)
+
+    def amber_state(self, target: int) -> str:
+        """Amber from the current phase towards ``target``: links losing green go yellow."""
+        now, nxt = self.green_states[self.phase], self.green_states[target]
+        return "".join("y" if c in "Gg" and n == "r" else c for c, n in zip(now, nxt, strict=True))
 
     def _space(self, duration: float) -> spaces.Box:
         n_mov = len(self.inter.movements)
@@ -166,6 +190,10 @@ class _Agent:
         """(segment, distance, id, speed, entered, is CAV, movement, lane), sorted"""
         self.has_cav = False
         self.action = 0
+        self.phase = 0
+        """Signalized variant: the green phase shown (or left, during amber)."""
+        self.amber_left = 0
+        self.target = 0
 
 
 class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
@@ -202,6 +230,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         backend: str = "libsumo",
         gui: bool = False,
         sumo_options: tuple[str, ...] = (),
+        signals: bool = False,
     ) -> None:
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
         if cav_rate is None and self.scenario.route_file is None:
@@ -218,7 +247,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.cav_rate = None if cav_rate is None else float(cav_rate)
         self.render_mode = render_mode
         self.reward_config = reward or RewardConfig()
-        self.network: Network = self.scenario.network()
+        self.signals = bool(signals)
+        self.network: Network = (
+            self.scenario.signals_network() if self.signals else self.scenario.network()
+        )
         self.demand_spec: DemandSpec = self.scenario.parse_demand(demand)
         if self.scenario.route_file is not None:
             self._fixed_routes = read_route_file(self.scenario.route_file, self.network)
@@ -231,7 +263,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
         self.extra_sumo_options = tuple(sumo_options)
         self._agents = {
-            inter.id: _Agent(inter, self.scenario.zone_range, self.duration)
+            inter.id: _Agent(inter, self.scenario.zone_range, self.duration, self.signals)
             for inter in self.network.intersections
         }
         self.possible_agents = list(self._agents)
@@ -274,6 +306,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._start_simulation()
         self.agents = list(self.possible_agents)
         self._time = float(self._api.simulation.getTime())
+        for agent in self._agents.values():
+            if agent.signals:
+                self._api.trafficlight.setRedYellowGreenState(
+                    agent.inter.tls_id, agent.green_states[0]
+                )
         # No vehicle is inserted before the first step, and libsumo may still hold the last
         # episode's subscription results: every zone starts empty.
         observations = {a: self._observation(self._agents[a]) for a in self.agents}
@@ -294,7 +331,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._check_actions(actions)
         for agent_id, state in self._agents.items():
             state.action = int(actions[agent_id])
-            self._apply_courtesy(state)
+            if state.signals:
+                self._apply_signals(state)
+            else:
+                self._apply_courtesy(state)
         try:
             self._api.simulationStep()
         except Exception as exc:  # SUMO quit on an error in its inputs
@@ -623,6 +663,19 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             del agent.commanded[vid]
             self._cancel_stop(vid)
 
+    def _apply_signals(self, agent: _Agent) -> None:
+        """Signalized variant: the action is the wanted green phase; changes pass via amber."""
+        tls = self._api.trafficlight
+        if agent.amber_left > 0:
+            agent.amber_left -= 1
+            if agent.amber_left == 0:
+                agent.phase = agent.target
+                tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
+        elif agent.action != agent.phase:
+            agent.target = agent.action
+            agent.amber_left = AMBER
+            tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
+
     def _cancel_stop(self, vid: str) -> None:
         api = self._api
         try:
@@ -660,7 +713,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             speed_ratio = speed * inv_speed
             flat[i + 2] = speed_ratio if speed_ratio < 2.0 else 2.0
             flat[i + 3] = (now - entered) * inv_time
-            if is_cav:
+            if is_cav and not agent.signals:  # lights apply to everyone: no CAV flag
                 flat[i + 4] = 1.0
             if movement >= 0:
                 flat[i + first_movement + movement] = 1.0
@@ -668,10 +721,13 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     def _info(self, agent: _Agent, released: list[tuple[str, float]]) -> dict[str, Any]:
         return {
-            "needs_action": agent.has_cav,
+            "needs_action": (bool(agent.zone) and agent.amber_left == 0)
+            if agent.signals
+            else agent.has_cav,
             "released": released,
             "time": self._time,
             "halted": len(agent.commanded),
+            "vehicles": len(agent.zone),
         }
 
     def _finish_episode(self) -> None:

@@ -69,6 +69,42 @@ class Intersection:
     outgoing_edges: frozenset[str]
     internal_movement: dict[str, int] = field(hash=False, compare=False)
     """Internal lane id -> the movement it belongs to."""
+    tls_links: tuple[int, ...] = ()
+    """Signalized variant only: the movement index of each traffic-light link index."""
+    tls_id: str = ""
+    """Signalized variant only: the traffic light controlling this junction."""
+
+    @property
+    def signal_phases(self) -> tuple[frozenset[int], ...]:
+        """Green phases for the signalized variant, derived from the road's own rules.
+
+        1. every main-road movement (those that yield go permissively, ``g``);
+        2. for each set of main-road movements that yield to other main-road movements
+           (left turns), a protected phase with the main-road movements compatible with them;
+        3. one phase per side-road approach with all its movements.
+        """
+        main = [m for m in self.movements if m.main_road]
+        phases: list[frozenset[int]] = [frozenset(m.index for m in main)]
+        for turn in (m for m in main if m.yields_to):
+            compatible = {
+                m.index
+                for m in main
+                if m.index not in turn.yields_to and turn.index not in m.yields_to
+            }
+            phases.append(frozenset(compatible | {turn.index}))
+        for edge in sorted({m.from_edge for m in self.movements if not m.main_road}):
+            phases.append(frozenset(m.index for m in self.movements if m.from_edge == edge))
+        unique: list[frozenset[int]] = []
+        for phase in phases:
+            if phase and phase not in unique:
+                unique.append(phase)
+        return tuple(unique)
+
+    def phase_names(self) -> list[str]:
+        return [
+            "(" + ", ".join(self.movements[i].name for i in sorted(p)) + ")"
+            for p in self.signal_phases
+        ]
 
     def movement_index(self, from_edge: str, to_edge: str) -> int | None:
         """Index of the movement ``from_edge -> to_edge``, or None if there is none."""
@@ -116,11 +152,14 @@ def load_network(
     zone_range: float = 150.0,
     vehicle_spacing: float = 7.5,
     agents: list[str] | None = None,
+    signalized: bool = False,
 ) -> Network:
     """Parse ``net_path`` into a :class:`Network`.
 
     ``vehicle_spacing`` (vehicle length plus minimum gap) sets each segment's capacity;
     ``agents`` restricts the controllable junctions to these ids (default: all eligible).
+    ``signalized``: the net is a scenario's signalized variant, whose agents are its
+    traffic-light junctions (``agents`` then names them).
     Raises :class:`CvtscError` with one clear line for a missing, corrupt or uncontrollable net.
     """
     import sumolib
@@ -138,13 +177,18 @@ def load_network(
     if not net.getEdges(withInternal=False):
         raise CvtscError(f"net file {path} has no edges: is it a SUMO .net.xml?")
 
-    eligible = [node for node in net.getNodes() if _is_controllable(node)]
+    def eligible_node(node) -> bool:
+        if signalized:
+            return node.getType().startswith("traffic_light")
+        return _is_controllable(node)
+
+    eligible = [node for node in net.getNodes() if eligible_node(node)]
     if agents is not None:
         known = {node.getID(): node for node in net.getNodes()}
         missing = [a for a in agents if a not in known]
         if missing:
             raise CvtscError(f"junction(s) {', '.join(missing)} not in net {path.name}")
-        not_ok = [a for a in agents if not _is_controllable(known[a])]
+        not_ok = [a for a in agents if not eligible_node(known[a])]
         if not_ok:
             raise CvtscError(
                 f"junction(s) {', '.join(not_ok)} in {path.name} are not priority junctions "
@@ -260,6 +304,12 @@ def _build_intersection(
     cx, cy = node.getCoord()
     segments: list[LaneSegment] = []
     internal_movement: dict[str, int] = {}
+    tls_id = ""
+    tls_links: dict[int, int] = {}
+    for c in conns:
+        if c.getTLSID():
+            tls_id = c.getTLSID()
+            tls_links[c.getTLLinkIndex()] = link_movement[c.getJunctionIndex()]
     # approach lanes, walking upstream until the zone ends
     walked: set[str] = set()
     for edge in sorted(incoming, key=lambda e: e.getID()):
@@ -305,6 +355,8 @@ def _build_intersection(
             e.getID() for e in node.getOutgoing() if e.getFunction() != "internal"
         ),
         internal_movement=internal_movement,
+        tls_links=tuple(tls_links[i] for i in sorted(tls_links)),
+        tls_id=tls_id,
     )
 
 

@@ -67,6 +67,11 @@ class RunResult:
     sumo_options: tuple[str, ...] = ()
 
 
+def uses_signals(controller: Any) -> bool:
+    """Controllers that drive traffic lights declare ``controls = "signals"``."""
+    return getattr(controller, "controls", "cav") == "signals"
+
+
 def run_episode(config: RunConfig, index: int) -> EpisodeResult:
     """Run episode ``index`` (seed ``config.seed + index``) with a fresh controller."""
     seed = config.seed + index
@@ -79,6 +84,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         duration=config.duration,
         seed=seed,
         gui=config.gui,
+        signals=uses_signals(controller),
     )
     try:
         observations, infos = env.reset(seed=seed)
@@ -154,7 +160,11 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
     # fail fast, in this process and before any worker starts, on a bad controller or setting
     probe = load_controller(config.controller)
     CvtscParallelEnv(
-        config.scenario, cav_rate=config.cav_rate, demand=config.demand, duration=config.duration
+        config.scenario,
+        cav_rate=config.cav_rate,
+        demand=config.demand,
+        duration=config.duration,
+        signals=uses_signals(probe),
     ).close()
     result = RunResult(
         config=config,

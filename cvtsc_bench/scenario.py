@@ -82,6 +82,26 @@ class Scenario:
             str(self.net_file), self.zone_range, self.vehicle_spacing, self.agents
         )
 
+    @property
+    def signals_net_file(self) -> Path:
+        """The signalized variant's net: the same net with a traffic light at every agent."""
+        if self.directory is not None:
+            return self.directory / self.net_file.name.replace(".net.xml", ".signals.net.xml")
+        return _built_signals_net(str(self.net_file), self.agent_ids())
+
+    def agent_ids(self) -> tuple[str, ...]:
+        return tuple(i.id for i in self.network().intersections)
+
+    def signals_network(self) -> Network:
+        """The parsed signalized variant (agents: the same junctions, now traffic lights)."""
+        return _cached_network(
+            str(self.signals_net_file),
+            self.zone_range,
+            self.vehicle_spacing,
+            self.agent_ids(),
+            signalized=True,
+        )
+
     def parse_demand(self, text: str | None) -> DemandSpec:
         return parse_demand(text or self.default_demand, self.demand_periods)
 
@@ -96,9 +116,47 @@ class Scenario:
 
 @cache
 def _cached_network(
-    net_file: str, zone_range: float, spacing: float, agents: tuple[str, ...] | None
+    net_file: str,
+    zone_range: float,
+    spacing: float,
+    agents: tuple[str, ...] | None,
+    signalized: bool = False,
 ) -> Network:
-    return load_network(net_file, zone_range, spacing, list(agents) if agents else None)
+    return load_network(
+        net_file, zone_range, spacing, list(agents) if agents else None, signalized=signalized
+    )
+
+
+def signals_netconvert_args(net_file: Path, agents: tuple[str, ...], out: Path) -> list[str]:
+    """netconvert arguments that turn a net into its signalized variant."""
+    return [
+        "--sumo-net-file",
+        str(net_file),
+        "--tls.set",
+        ",".join(agents),
+        "--tls.default-type",
+        "static",
+        "-o",
+        str(out),
+    ]
+
+
+@cache
+def _built_signals_net(net_file: str, agents: tuple[str, ...]) -> Path:
+    """Build (once per process) the signalized variant of a user's net in a temp folder."""
+    import subprocess
+    import tempfile
+
+    from cvtsc_bench.sumo_home import sumo_binary
+
+    out = Path(tempfile.mkdtemp(prefix="cvtsc-signals-")) / (
+        Path(net_file).name.replace(".net.xml", "") + ".signals.net.xml"
+    )
+    cmd = [sumo_binary("netconvert"), *signals_netconvert_args(Path(net_file), agents, out)]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise CvtscError(f"cannot build the signalized variant of {net_file}: {done.stderr[:300]}")
+    return out
 
 
 def scenarios_root() -> Path:
@@ -209,6 +267,19 @@ def build_net(scenario: Scenario, out: Path) -> Path:
         cmd += ["--connection-files", b.connections]
     cmd += [*b.options, "-o", str(Path(out).resolve())]
     done = subprocess.run(cmd, cwd=scenario.directory, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise CvtscError(f"netconvert failed for {scenario.id}: {done.stderr.strip()[:300]}")
+    return Path(out)
+
+
+def build_signals_net(scenario: Scenario, out: Path) -> Path:
+    """Build a scenario's signalized variant from its committed net into ``out``."""
+    import subprocess
+
+    from cvtsc_bench.sumo_home import sumo_binary
+
+    args = signals_netconvert_args(scenario.net_file, scenario.agent_ids(), Path(out).resolve())
+    done = subprocess.run([sumo_binary("netconvert"), *args], capture_output=True, text=True)
     if done.returncode != 0:
         raise CvtscError(f"netconvert failed for {scenario.id}: {done.stderr.strip()[:300]}")
     return Path(out)

@@ -191,7 +191,11 @@ def test_unknown_scenario_lists_valid_ones(capsys) -> None:
 
 
 def test_unknown_controller_lists_valid_ones(capsys) -> None:
-    _bad(capsys, ["run", "--scenario", "t3", "--controller", "magic"], "valid names: rs")
+    _bad(
+        capsys,
+        ["run", "--scenario", "t3", "--controller", "magic"],
+        "valid names: courteous, cvtsc, fixed-time, max-pressure, rs, tl",
+    )
 
 
 @pytest.mark.parametrize("rate", ["1.5", "-0.1", "half"])

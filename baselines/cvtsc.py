@@ -1,0 +1,93 @@
+"""CVTSC: the paper's learned courteous controller (PPO agents shipped in baselines/agents/).
+
+``cvtsc`` picks, for the env's scenario, the agent trained nearest the env's CAV rate (as the
+paper did for tulla); ``cvtsc-a5`` (or any agent name in the scenario's ``index.toml``) picks
+one explicitly. Agents act greedily, and only where a CAV is in the zone.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cvtsc_bench.controllers import Controller
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.learn.policy import AgentFile
+
+
+def agents_folder(scenario_name: str) -> Path:
+    return Path(str(resources.files("cvtsc_bench.baselines"))) / "agents" / scenario_name
+
+
+def agent_index(scenario_name: str) -> dict[str, dict[str, Any]]:
+    """Shipped agents of a scenario: name -> {file, cav_rate, nearest}."""
+    path = agents_folder(scenario_name) / "index.toml"
+    if not path.is_file():
+        return {}
+    return tomllib.loads(path.read_text())
+
+
+def choose_agent(scenario_name: str, cav_rate: float | None, variant: str | None) -> str:
+    """The agent name to use: ``variant`` if given, else the nearest CAV rate."""
+    index = agent_index(scenario_name)
+    if not index:
+        raise CvtscError(f"no trained CVTSC agent ships for scenario {scenario_name!r}")
+    if variant is not None:
+        if variant not in index:
+            raise CvtscError(
+                f"no agent {variant!r} for {scenario_name}; shipped: {', '.join(sorted(index))}"
+            )
+        return variant
+    rate = 0.5 if cav_rate is None else cav_rate
+    candidates = {k: v for k, v in index.items() if v.get("nearest", True)}
+    if not candidates:
+        raise CvtscError(f"no CVTSC agent ships for scenario {scenario_name!r}")
+    return min(candidates, key=lambda k: (abs(candidates[k]["cav_rate"] - rate), k))
+
+
+class CvtscAgent(Controller):
+    """Greedy shipped PPO policy per intersection."""
+
+    name = "cvtsc"
+    controls = "cav"
+
+    def __init__(self, variant: str | None = None) -> None:
+        self.variant = variant
+        self.policies: dict[str, Any] = {}
+        self.agent_name = ""
+
+    def reset(self, env: Any) -> None:
+        scenario = env.scenario.name
+        self.agent_name = choose_agent(scenario, env.cav_rate, self.variant)
+        entry = agent_index(scenario)[self.agent_name]
+        agent = AgentFile.load(agents_folder(scenario) / entry["file"])
+        self.policies = {}
+        for a in env.possible_agents:
+            obs_dim = int(np.prod(env.observation_space(a).shape))
+            if agent.policy.obs_dim != obs_dim or agent.policy.n_actions != env.action_space(a).n:
+                raise CvtscError(
+                    f"agent {self.agent_name} was trained for another layout than {a} of "
+                    f"{env.scenario.id} ({agent.policy.obs_dim} inputs, {obs_dim} given)"
+                )
+            self.policies[a] = agent.policy
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        return {
+            a: self.policies[a].act(obs, greedy=True)[0] if infos[a]["needs_action"] else 0
+            for a, obs in observations.items()
+        }
+
+
+class LearnedTrafficLights(CvtscAgent):
+    """TL: a PPO policy choosing the green phase every second on the signalized variant
+    (the paper's learned signal baseline, Yan et al. 2020); same reward and trainer."""
+
+    name = "tl"
+    controls = "signals"
+
+    def __init__(self, variant: str | None = None) -> None:
+        super().__init__(variant or "tl")

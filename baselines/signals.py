@@ -1,0 +1,76 @@
+"""Non-learned traffic-light controllers for the signalized variant (``controls = "signals"``).
+
+Both use only the public interface: the env's intersections (phases, movements) and zone
+vehicles. A phase change always passes through the env's 3 s amber.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from cvtsc_bench.controllers import Controller
+
+
+class FixedTime(Controller):
+    """Cycles through the green phases with fixed durations (the main-road phase longest)."""
+
+    name = "fixed-time"
+    controls = "signals"
+
+    def __init__(self, main: float = 30.0, other: float = 15.0) -> None:
+        self.main, self.other = main, other
+
+    def reset(self, env: Any) -> None:
+        self.env = env
+        self.plans = {}
+        for agent in env.possible_agents:
+            n = env.action_space(agent).n
+            durations = [self.main] + [self.other] * (n - 1)
+            self.plans[agent] = durations
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        actions = {}
+        for agent in observations:
+            durations = self.plans[agent]
+            cycle = sum(durations) + 3 * len(durations)  # greens plus ambers
+            t = self.env.time % cycle
+            for phase, green in enumerate(durations):
+                if t < green + 3:
+                    actions[agent] = phase
+                    break
+                t -= green + 3
+        return actions
+
+
+class MaxPressure(Controller):
+    """Gives green to the phase with the most vehicles waiting on its movements (queue form
+    of max-pressure: outgoing lanes of an isolated junction run free), with a minimum green."""
+
+    name = "max-pressure"
+    controls = "signals"
+
+    def __init__(self, min_green: float = 5.0, halting_speed: float = 2.0) -> None:
+        self.min_green, self.halting_speed = min_green, halting_speed
+
+    def reset(self, env: Any) -> None:
+        self.env = env
+        self.current = dict.fromkeys(env.possible_agents, 0)
+        self.since = dict.fromkeys(env.possible_agents, 0.0)
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        actions = {}
+        for agent in observations:
+            phases = self.env.intersection(agent).signal_phases
+            if self.env.time - self.since[agent] < self.min_green + 3:
+                actions[agent] = self.current[agent]
+                continue
+            queued = [0] * len(self.env.intersection(agent).movements)
+            for z in self.env.zone_vehicles(agent):
+                if z.movement >= 0 and z.distance >= 0 and z.speed < self.halting_speed:
+                    queued[z.movement] += 1
+            pressure = [sum(queued[m] for m in phase) for phase in phases]
+            best = max(range(len(phases)), key=lambda p: (pressure[p], p == self.current[agent]))
+            if best != self.current[agent]:
+                self.current[agent], self.since[agent] = best, self.env.time
+            actions[agent] = best
+        return actions

@@ -1,0 +1,1 @@
+"""Learning: PPO with adaptive discounting and return scaling (paper Sec. III), CLI ``train``."""

@@ -1,0 +1,105 @@
+"""One training configuration: every field documented, stored as TOML next to each agent.
+
+The paper trained 343-2048-1024 MLPs with 32 actors; a 2-core machine cannot, so the
+defaults below are tuned for this machine (smaller networks, larger learning rate and clip).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from cvtsc_bench.errors import CvtscError
+
+
+@dataclass
+class TrainConfig:
+    """PPO settings of one agent (see the field docstrings; TOML keys are the field names)."""
+
+    scenario: str = "t3"
+    """Scenario id or name the agent is trained on."""
+    controller: str = "cvtsc"
+    """``cvtsc`` (courteous stops for CAVs) or ``tl`` (traffic lights, signalized variant)."""
+    cav_rate: float = 0.5
+    """Share of CAVs in the training traffic."""
+    demand: str = "train"
+    """Training demand: the paper's generator over the whole flow range (Sec. IV-C)."""
+    episode_duration: float = 1200.0
+    """Seconds per training episode (paper: 1200)."""
+    total_steps: int = 2_000_000
+    """Simulated seconds to train for (all workers together)."""
+    episodes_per_iteration: int = 8
+    """Training episodes collected before each PPO update."""
+    seed: int = 0
+    """Seed of network initialisation and of the training episodes."""
+    hidden: tuple[int, ...] = (256, 256)
+    """Hidden layer sizes of both the policy and the value MLP (ReLU). Paper: (2048, 1024)."""
+    learning_rate: float = 3e-4
+    """Adam learning rate for both networks (paper: 5e-6 with far larger networks)."""
+    weight_decay: float = 1e-5
+    """Adam weight decay (paper: 1e-3)."""
+    gamma: float = 0.98
+    """Discount per simulated second (paper: 0.98); a step of k seconds discounts by gamma^k."""
+    gae_lambda: float = 0.95
+    """GAE lambda per decision."""
+    clip: float = 0.2
+    """PPO clipping threshold (paper: 0.001 with 32 actors and a tiny learning rate)."""
+    epochs: int = 8
+    """Passes over each batch (paper: 8)."""
+    minibatch: int = 100
+    """Transitions per minibatch (paper: 100)."""
+    value_coef: float = 0.5
+    """Weight of the value loss."""
+    entropy_coef: float = 0.01
+    """Weight of the entropy bonus."""
+    max_grad_norm: float = 0.5
+    """Gradient clipping (global norm) per network."""
+    return_scaling: bool = True
+    """Scale returns by rho(s) = (N_c / n) ** scaling_power (paper eq. 4); False: the ablation."""
+    scaling_power: float = 0.2
+    """Exponent of the return scaling (paper: 0.2)."""
+    eta_a: float = 0.0027
+    """Reward per released vehicle: eta_a * travel time + eta_b (paper: 0.0027)."""
+    eta_b: float = 0.946
+    """See eta_a (paper: 0.946)."""
+    eval_every: int = 10
+    """Evaluate every this many iterations at the five density levels."""
+    eval_episodes: int = 2
+    """Evaluation episodes per density level."""
+    eval_duration: float = 1200.0
+    """Seconds per evaluation episode."""
+    workers: int = 2
+    """Rollout worker processes (one SUMO each)."""
+
+    @classmethod
+    def from_toml(cls, path: str | Path, **overrides: Any) -> TrainConfig:
+        try:
+            data = tomllib.loads(Path(path).read_text())
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            raise CvtscError(f"cannot read training config {path}: {exc}") from None
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise CvtscError(f"unknown field(s) in {path}: {', '.join(unknown)}")
+        data.update({k: v for k, v in overrides.items() if v is not None})
+        if "hidden" in data:
+            data["hidden"] = tuple(int(h) for h in data["hidden"])
+        return cls(**data)
+
+    def to_toml(self) -> str:
+        lines = ["# cvtsc-bench training configuration (fields: cvtsc_bench/learn/config.py)"]
+        for key, value in asdict(self).items():
+            lines.append(f"{key} = {_toml_value(value)}")
+        return "\n".join(lines) + "\n"
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, tuple | list):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return repr(value)

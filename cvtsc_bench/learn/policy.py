@@ -1,0 +1,94 @@
+"""The policy and value networks (two MLPs, ReLU), and the small agent files we ship."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from cvtsc_bench.errors import CvtscError
+
+FORMAT = "cvtsc-bench-agent-v1"
+
+
+def mlp(inputs: int, hidden: tuple[int, ...], outputs: int) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    size = inputs
+    for width in hidden:
+        layers += [nn.Linear(size, width), nn.ReLU()]
+        size = width
+    layers.append(nn.Linear(size, outputs))
+    return nn.Sequential(*layers)
+
+
+class ActorCritic(nn.Module):
+    """Separate policy (logits over actions) and value networks, as in the paper."""
+
+    def __init__(self, obs_dim: int, n_actions: int, hidden: tuple[int, ...]) -> None:
+        super().__init__()
+        self.obs_dim, self.n_actions, self.hidden = obs_dim, n_actions, tuple(hidden)
+        self.policy = mlp(obs_dim, self.hidden, n_actions)
+        self.value = mlp(obs_dim, self.hidden, 1)
+        # small last layers: start close to uniform and to zero value
+        for head, gain in ((self.policy[-1], 0.01), (self.value[-1], 1.0)):
+            nn.init.orthogonal_(head.weight, gain=gain)
+            nn.init.zeros_(head.bias)
+
+    def distribution(self, obs: torch.Tensor) -> torch.distributions.Categorical:
+        return torch.distributions.Categorical(logits=self.policy(obs))
+
+    @torch.no_grad()
+    def act(
+        self, obs: np.ndarray, generator: torch.Generator | None = None, greedy: bool = False
+    ) -> tuple[int, float, float]:
+        """(action, log-probability, value) for one observation."""
+        x = torch.as_tensor(obs, dtype=torch.float32).unsqueeze(0)
+        logits = self.policy(x)[0]
+        if greedy:
+            action = int(torch.argmax(logits))
+        else:
+            probs = torch.softmax(logits, dim=-1)
+            action = int(torch.multinomial(probs, 1, generator=generator))
+        logp = float(torch.log_softmax(logits, dim=-1)[action])
+        return action, logp, float(self.value(x)[0, 0])
+
+
+@dataclass
+class AgentFile:
+    """A trained agent as shipped: policy weights plus how it was made."""
+
+    policy: ActorCritic
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def save(self, path: Path) -> None:
+        """Write weights (float16 to keep files small) and metadata atomically."""
+        state = {k: v.to(torch.float16) for k, v in self.policy.policy.state_dict().items()}
+        payload = {
+            "format": FORMAT,
+            "obs_dim": self.policy.obs_dim,
+            "n_actions": self.policy.n_actions,
+            "hidden": list(self.policy.hidden),
+            "policy": state,
+            "meta": json.dumps(self.meta, sort_keys=True, default=str),
+        }
+        tmp = path.with_name(path.name + ".part")
+        torch.save(payload, tmp)
+        tmp.replace(path)
+
+    @classmethod
+    def load(cls, path: Path) -> AgentFile:
+        try:
+            payload = torch.load(path, map_location="cpu", weights_only=True)
+        except Exception as exc:
+            raise CvtscError(f"cannot load agent file {path}: {exc}") from None
+        if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+            raise CvtscError(f"{path} is not a cvtsc-bench agent file")
+        policy = ActorCritic(payload["obs_dim"], payload["n_actions"], tuple(payload["hidden"]))
+        policy.policy.load_state_dict({k: v.float() for k, v in payload["policy"].items()})
+        policy.eval()
+        return cls(policy=policy, meta=json.loads(payload["meta"]))

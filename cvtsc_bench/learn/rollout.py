@@ -1,0 +1,245 @@
+"""Rollouts in worker processes: one SUMO each, the current policies, decision-only transitions.
+
+A decision is taken only where ``needs_action`` is true (a CAV is in the zone); in between,
+action 0 applies (there is no CAV to halt) and the per-second rewards accumulate into the
+pending step with gamma^i. Agents of the same junction layout share one policy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import torch
+
+from cvtsc_bench.env import CvtscParallelEnv, RewardConfig
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.policy import ActorCritic
+from cvtsc_bench.learn.returns import adaptive_gae, return_scale
+from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
+from cvtsc_bench.scenario import get_scenario
+
+
+def layout_key(env: CvtscParallelEnv, agent: str) -> str:
+    """Agents whose observation and action sizes match share parameters."""
+    obs_dim = int(np.prod(env.observation_space(agent).shape))
+    return f"{obs_dim}x{env.action_space(agent).n}"
+
+
+def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> CvtscParallelEnv:
+    return CvtscParallelEnv(
+        get_scenario(config.scenario),
+        cav_rate=config.cav_rate,
+        demand=demand,
+        duration=duration,
+        seed=seed,
+        reward=RewardConfig(eta_a=config.eta_a, eta_b=config.eta_b),
+        signals=config.controller == "tl",
+    )
+
+
+def build_policies(config: TrainConfig, states: dict[str, dict] | None) -> dict[str, ActorCritic]:
+    """One ActorCritic per layout of the scenario, loaded from ``states`` when given."""
+    env = make_env(config, 10.0, "0-0", 0)
+    try:
+        layouts = {layout_key(env, a): env for a in env.possible_agents}
+        policies = {}
+        for key in layouts:
+            obs_dim, n_actions = (int(x) for x in key.split("x"))
+            policies[key] = ActorCritic(obs_dim, n_actions, config.hidden)
+    finally:
+        env.close()
+    if states:
+        for key, state in states.items():
+            policies[key].load_state_dict(
+                {k: torch.as_tensor(v) for k, v in state.items()}, strict=True
+            )
+    return policies
+
+
+@dataclass
+class _Pending:
+    obs: np.ndarray
+    action: int
+    logp: float
+    value: float  # the value net's (scaled) output
+    scale: float
+    reward: float = 0.0
+    seconds: int = 0
+
+
+@dataclass
+class Trajectory:
+    """Finished decisions of one agent in one episode."""
+
+    obs: list[np.ndarray] = field(default_factory=list)
+    actions: list[int] = field(default_factory=list)
+    logps: list[float] = field(default_factory=list)
+    values: list[float] = field(default_factory=list)
+    scales: list[float] = field(default_factory=list)
+    rewards: list[float] = field(default_factory=list)
+    seconds: list[int] = field(default_factory=list)
+
+    def add(self, p: _Pending) -> None:
+        self.obs.append(p.obs)
+        self.actions.append(p.action)
+        self.logps.append(p.logp)
+        self.values.append(p.value)
+        self.scales.append(p.scale)
+        self.rewards.append(p.reward)
+        self.seconds.append(p.seconds)
+
+
+def collect_episode(config: TrainConfig, states: dict[str, dict], seed: int) -> dict[str, Any]:
+    """One training episode; returns per-layout batches with advantages and returns."""
+    torch.set_num_threads(1)
+    policies = build_policies(config, states)
+    generator = torch.Generator().manual_seed(seed)
+    env = make_env(config, config.episode_duration, config.demand, seed)
+    gamma = config.gamma
+    try:
+        observations, infos = env.reset(seed=seed)
+        layout = {a: layout_key(env, a) for a in env.possible_agents}
+        capacity = {
+            a: sum(s.capacity for s in env.intersection(a).segments) for a in env.possible_agents
+        }
+        pending: dict[str, _Pending | None] = dict.fromkeys(env.possible_agents)
+        trajectories = {a: Trajectory() for a in env.possible_agents}
+        total_reward = 0.0
+        while env.agents:
+            actions = {}
+            for agent in env.agents:
+                if not infos[agent]["needs_action"]:
+                    actions[agent] = 0
+                    continue
+                policy = policies[layout[agent]]
+                action, logp, value = policy.act(observations[agent], generator)
+                scale = (
+                    return_scale(infos[agent]["vehicles"], capacity[agent], config.scaling_power)
+                    if config.return_scaling
+                    else 1.0
+                )
+                previous = pending[agent]
+                if previous is not None:
+                    trajectories[agent].add(previous)
+                pending[agent] = _Pending(observations[agent], action, logp, value, scale)
+                actions[agent] = action
+            observations, rewards, _, _, infos = env.step(actions)
+            for agent, reward in rewards.items():
+                total_reward += reward
+                p = pending[agent]
+                if p is not None:
+                    p.reward += gamma**p.seconds * reward
+                    p.seconds += 1
+        last_obs = observations
+        batches = _finish(config, policies, layout, trajectories, pending, last_obs, infos,
+                          capacity)  # fmt: skip
+    finally:
+        env.close()
+    decisions = sum(len(t.actions) for t in trajectories.values())
+    return {
+        "seed": seed,
+        "batches": batches,
+        "decisions": decisions,
+        "reward": total_reward,
+        "seconds": config.episode_duration,
+    }
+
+
+def _finish(
+    config: TrainConfig,
+    policies: dict[str, ActorCritic],
+    layout: dict[str, str],
+    trajectories: dict[str, Trajectory],
+    pending: dict[str, _Pending | None],
+    last_obs: dict[str, np.ndarray],
+    last_infos: dict[str, dict],
+    capacity: dict[str, int],
+) -> dict[str, dict[str, np.ndarray]]:
+    """Close each trajectory (bootstrapping past the truncation) and compute GAE."""
+    out: dict[str, dict[str, list]] = {}
+    for agent, traj in trajectories.items():
+        p = pending[agent]
+        if p is not None:
+            traj.add(p)
+        if not traj.actions:
+            continue
+        policy = policies[layout[agent]]
+        obs_last = last_obs.get(agent)
+        last_value = 0.0
+        if obs_last is not None:
+            with torch.no_grad():
+                v = float(policy.value(torch.as_tensor(obs_last).unsqueeze(0))[0, 0])
+            n_last = last_infos.get(agent, {}).get("vehicles", 0)
+            last_scale = (
+                return_scale(n_last, capacity[agent], config.scaling_power)
+                if config.return_scaling
+                else 1.0
+            )
+            last_value = v / last_scale
+        scales = np.asarray(traj.scales)
+        values_unscaled = np.asarray(traj.values) / scales
+        adv, ret = adaptive_gae(
+            np.asarray(traj.rewards),
+            np.asarray(traj.seconds),
+            values_unscaled,
+            last_value,
+            config.gamma,
+            config.gae_lambda,
+        )
+        batch = out.setdefault(
+            layout[agent], {"obs": [], "actions": [], "logps": [], "advantages": [], "returns": []}
+        )
+        batch["obs"].append(np.stack(traj.obs))
+        batch["actions"].append(np.asarray(traj.actions))
+        batch["logps"].append(np.asarray(traj.logps))
+        batch["advantages"].append(adv * scales)
+        batch["returns"].append(ret * scales)
+    return {key: {k: np.concatenate(v) for k, v in b.items()} for key, b in out.items()}
+
+
+def evaluate_episode(
+    config: TrainConfig, states: dict[str, dict] | None, demand: str, seed: int
+) -> dict[str, Any]:
+    """One greedy evaluation episode (``states=None``: road signs); the paper's figures."""
+    torch.set_num_threads(1)
+    policies = build_policies(config, states) if states is not None else None
+    env = make_env(config, config.eval_duration, demand, seed)
+    try:
+        observations, infos = env.reset(seed=seed)
+        layout = {a: layout_key(env, a) for a in env.possible_agents}
+        while env.agents:
+            actions = {
+                a: policies[layout[a]].act(observations[a], greedy=True)[0]
+                if policies is not None and infos[a]["needs_action"]
+                else 0
+                for a in env.agents
+            }
+            observations, _, _, _, infos = env.step(actions)
+        record = env.episode_record()
+    finally:
+        env.close()
+    return {
+        "demand": demand,
+        "seed": seed,
+        "passages": passage_rows(record, seed),
+        "trips": trip_rows(record, seed),
+        "safety": record.safety,
+    }
+
+
+def summarize_eval(episodes: list[dict[str, Any]]) -> dict[str, float]:
+    """Throughput and travel time mean/std per density level, pooled over its episodes."""
+    out: dict[str, float] = {}
+    for demand in sorted({e["demand"] for e in episodes}, key=lambda d: float(d.split("-")[0])):
+        group = [e for e in episodes if e["demand"] == demand]
+        s = summarize(
+            [r for e in group for r in e["passages"]],
+            [r for e in group for r in e["trips"]],
+            [e["safety"] for e in group],
+        )
+        out[f"{demand}/throughput"] = s["throughput"]
+        out[f"{demand}/travel_time_mean"] = s["travel_time_mean"]
+        out[f"{demand}/travel_time_std"] = s["travel_time_std"]
+    return out

@@ -1,0 +1,344 @@
+"""The PPO training loop: rollouts in worker processes, updates here, periodic evaluation at the
+five density levels, CSV + TensorBoard logs, checkpoints every iteration and ``--resume``.
+
+Episode seeds depend only on the config seed and the iteration, and batches are assembled in
+seed order, so a run does not depend on how many workers collected it.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import multiprocessing
+import time
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from dataclasses import asdict, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from cvtsc_bench.demand import DENSITY_LEVELS
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.policy import ActorCritic, AgentFile
+from cvtsc_bench.learn.rollout import (
+    build_policies,
+    collect_episode,
+    evaluate_episode,
+    summarize_eval,
+)
+from cvtsc_bench.sumo_home import sumo_version
+
+EVAL_SEED = 900_000
+"""Evaluation episodes use seeds from here on: never the leaderboard's test seeds."""
+
+
+class _InlineExecutor(Executor):
+    """Runs tasks in this process (``workers=1``)."""
+
+    def submit(self, fn, /, *args, **kwargs):  # type: ignore[no-untyped-def, override]
+        future: Future = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:
+            future.set_exception(exc)
+        return future
+
+
+def _states(policies: dict[str, ActorCritic]) -> dict[str, dict[str, np.ndarray]]:
+    return {k: {n: t.detach().numpy().copy() for n, t in p.state_dict().items()}
+            for k, p in policies.items()}  # fmt: skip
+
+
+class Trainer:
+    """Trains one agent (a policy per junction layout) as described by a :class:`TrainConfig`."""
+
+    def __init__(self, config: TrainConfig, out: Path) -> None:
+        self.config = config
+        self.out = Path(out)
+        torch.manual_seed(config.seed)
+        self.policies = build_policies(config, None)
+        self.optimizers = {
+            k: torch.optim.Adam(
+                p.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay
+            )
+            for k, p in self.policies.items()
+        }
+        self.iteration = 0
+        self.sim_seconds = 0.0
+        self.decisions = 0
+        self.wall = 0.0
+        self.best_score = math.inf
+        self.last_eval: dict[str, float] = {}
+        self.reference_eval: dict[str, float] = {}
+        """Road signs on the same evaluation episodes: the line the curves are read against."""
+        self.rng = np.random.default_rng(config.seed)
+
+    # ------------------------------------------------------------------ persistence
+
+    def checkpoint(self) -> None:
+        state = {
+            "config": asdict(self.config),
+            "iteration": self.iteration,
+            "sim_seconds": self.sim_seconds,
+            "decisions": self.decisions,
+            "wall": self.wall,
+            "best_score": self.best_score,
+            "last_eval": self.last_eval,
+            "reference_eval": self.reference_eval,
+            "policies": {k: p.state_dict() for k, p in self.policies.items()},
+            "optimizers": {k: o.state_dict() for k, o in self.optimizers.items()},
+            "rng": self.rng.bit_generator.state,
+            "torch_rng": torch.get_rng_state(),
+        }
+        tmp = self.out / "checkpoint.pt.part"
+        torch.save(state, tmp)
+        tmp.replace(self.out / "checkpoint.pt")
+
+    @classmethod
+    def resume(cls, out: Path, **overrides: Any) -> Trainer:
+        path = Path(out) / "checkpoint.pt"
+        if not path.is_file():
+            raise CvtscError(f"nothing to resume: {path} not found")
+        state = torch.load(path, map_location="cpu", weights_only=False)
+        data = dict(state["config"])
+        data["hidden"] = tuple(data["hidden"])
+        data.update({k: v for k, v in overrides.items() if v is not None})
+        trainer = cls(TrainConfig(**data), out)
+        for k, p in trainer.policies.items():
+            p.load_state_dict(state["policies"][k])
+        for k, o in trainer.optimizers.items():
+            o.load_state_dict(state["optimizers"][k])
+        trainer.iteration = state["iteration"]
+        trainer.sim_seconds = state["sim_seconds"]
+        trainer.decisions = state["decisions"]
+        trainer.wall = state["wall"]
+        trainer.best_score = state["best_score"]
+        trainer.last_eval = state["last_eval"]
+        trainer.reference_eval = state.get("reference_eval", {})
+        trainer.rng.bit_generator.state = state["rng"]
+        torch.set_rng_state(state["torch_rng"])
+        return trainer
+
+    def save_agent(self, name: str, extra: dict[str, Any] | None = None) -> Path:
+        """Write the shipped form of the agent (policy only) with its provenance."""
+        if len(self.policies) != 1:
+            raise CvtscError("agents with several junction layouts are not supported yet")
+        (policy,) = self.policies.values()
+        meta = {
+            "config": asdict(self.config),
+            "iteration": self.iteration,
+            "sim_seconds": self.sim_seconds,
+            "decisions": self.decisions,
+            "wall_seconds": round(self.wall, 1),
+            "sumo_version": sumo_version(),
+            "torch_version": torch.__version__,
+            "eval": self.last_eval,
+            "reference_eval_rs": self.reference_eval,
+            **(extra or {}),
+        }
+        path = self.out / name
+        AgentFile(policy, meta).save(path)
+        return path
+
+    # ------------------------------------------------------------------ the loop
+
+    def train(self, progress: bool = True) -> Path:
+        cfg = self.config
+        self.out.mkdir(parents=True, exist_ok=True)
+        (self.out / "config.toml").write_text(cfg.to_toml())
+        logger = _Logger(self.out)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=cfg.total_steps, initial=int(self.sim_seconds), unit="sim-s",
+                       desc=f"train {cfg.scenario} {cfg.controller} p={cfg.cav_rate:g}",
+                       dynamic_ncols=True)  # fmt: skip
+        executor: Executor
+        if cfg.workers > 1:
+            executor = ProcessPoolExecutor(
+                cfg.workers, mp_context=multiprocessing.get_context("spawn")
+            )
+        else:
+            executor = _InlineExecutor()
+        try:
+            with executor:
+                if not self.reference_eval:
+                    self.reference_eval = self._evaluate(executor, road_signs=True)
+                    (self.out / "reference_eval.json").write_text(
+                        json.dumps({"controller": "rs", **self.reference_eval}, indent=2) + "\n"
+                    )
+                while self.sim_seconds < cfg.total_steps:
+                    stats = self._step(executor)
+                    logger.log(stats)
+                    self.checkpoint()
+                    if bar is not None:
+                        bar.n = min(int(self.sim_seconds), cfg.total_steps)
+                        post = {"reward": f"{stats['reward_per_episode']:.1f}"}
+                        if "eval/score" in stats:
+                            post["eval_tt"] = f"{stats['eval/score']:.1f}s"
+                        bar.set_postfix(post)
+                        bar.refresh()
+        finally:
+            logger.close()
+            if bar is not None:
+                bar.close()
+        return self.save_agent("final.pt")
+
+    def _step(self, executor: Executor) -> dict[str, Any]:
+        """One iteration: collect, update, and every ``eval_every`` iterations evaluate."""
+        cfg = self.config
+        started = time.perf_counter()
+        stats: dict[str, Any] = self._iterate(executor)
+        self.iteration += 1
+        improved = False
+        if self.iteration % cfg.eval_every == 0 or self.sim_seconds >= cfg.total_steps:
+            self.last_eval = self._evaluate(executor)
+            stats.update({f"eval/{k}": v for k, v in self.last_eval.items()})
+            score = float(
+                np.mean([v for k, v in self.last_eval.items() if k.endswith("travel_time_mean")])
+            )
+            stats["eval/score"] = score
+            improved = score < self.best_score
+            self.best_score = min(score, self.best_score)
+        self.wall += time.perf_counter() - started
+        if improved:
+            self.save_agent("best.pt", {"selected_by": "mean eval travel time over the levels"})
+        stats.update(
+            iteration=self.iteration,
+            sim_seconds=self.sim_seconds,
+            decisions=self.decisions,
+            wall_seconds=round(self.wall, 2),
+        )
+        return stats
+
+    def _iterate(self, executor: Executor) -> dict[str, float]:
+        cfg = self.config
+        states = _states(self.policies)
+        base = cfg.seed * 1_000_000 + self.iteration * cfg.episodes_per_iteration
+        seeds = [base + j for j in range(cfg.episodes_per_iteration)]
+        futures = [executor.submit(collect_episode, cfg, states, s) for s in seeds]
+        episodes = [f.result() for f in futures]  # in seed order, whatever the workers
+        self.sim_seconds += sum(e["seconds"] for e in episodes)
+        self.decisions += sum(e["decisions"] for e in episodes)
+        stats: dict[str, float] = {
+            "reward_per_episode": float(np.mean([e["reward"] for e in episodes])),
+            "decisions_per_episode": float(np.mean([e["decisions"] for e in episodes])),
+        }
+        for key, policy in self.policies.items():
+            parts = [e["batches"][key] for e in episodes if key in e["batches"]]
+            if not parts:
+                continue
+            batch = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+            stats.update(self._update(policy, self.optimizers[key], batch))
+        return stats
+
+    def _update(
+        self, policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dict[str, np.ndarray]
+    ) -> dict[str, float]:
+        cfg = self.config
+        obs = torch.as_tensor(batch["obs"], dtype=torch.float32)
+        actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
+        old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
+        returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
+        adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
+        adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+        n = len(actions)
+        totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0}
+        updates = 0
+        for _ in range(cfg.epochs):
+            order = self.rng.permutation(n)
+            for start in range(0, n, cfg.minibatch):
+                idx = torch.as_tensor(order[start : start + cfg.minibatch])
+                dist = policy.distribution(obs[idx])
+                logp = dist.log_prob(actions[idx])
+                ratio = torch.exp(logp - old_logp[idx])
+                a = adv[idx]
+                policy_loss = -torch.min(
+                    ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a
+                ).mean()
+                value = policy.value(obs[idx]).squeeze(-1)
+                value_loss = ((value - returns[idx]) ** 2).mean()
+                entropy = dist.entropy().mean()
+                loss = policy_loss + cfg.value_coef * value_loss - cfg.entropy_coef * entropy
+                optimizer.zero_grad()
+                loss.backward()
+                torch.nn.utils.clip_grad_norm_(policy.parameters(), cfg.max_grad_norm)
+                optimizer.step()
+                with torch.no_grad():
+                    kl = (old_logp[idx] - logp).mean()
+                totals["policy_loss"] += policy_loss.item()
+                totals["value_loss"] += value_loss.item()
+                totals["entropy"] += entropy.item()
+                totals["approx_kl"] += kl.item()
+                updates += 1
+        stats = {k: v / max(updates, 1) for k, v in totals.items()}
+        stats["batch_size"] = float(n)
+        return stats
+
+    def _evaluate(self, executor: Executor, road_signs: bool = False) -> dict[str, float]:
+        """Greedy episodes at the five density levels (``road_signs``: the RS reference)."""
+        cfg = self.config
+        if road_signs:
+            cfg = replace(cfg, controller="cvtsc")  # RS: the unsignalized junction, action 0
+        states = None if road_signs else _states(self.policies)
+        tasks = []
+        for level, (low, high) in enumerate(DENSITY_LEVELS):
+            demand = f"{low:g}-{high:g}"
+            for i in range(cfg.eval_episodes):
+                seed = EVAL_SEED + 1000 * level + i
+                tasks.append(executor.submit(evaluate_episode, cfg, states, demand, seed))
+        return summarize_eval([t.result() for t in tasks])
+
+
+class _Logger:
+    """progress.csv (one row per iteration, columns grow as needed) and TensorBoard events."""
+
+    def __init__(self, out: Path) -> None:
+        self.path = out / "progress.csv"
+        self.rows: list[dict[str, Any]] = []
+        if self.path.exists():
+            with open(self.path, newline="") as fh:
+                self.rows = list(csv.DictReader(fh))
+        self.writer = None
+        try:
+            from tensorboardX import SummaryWriter
+
+            self.writer = SummaryWriter(str(out / "tensorboard"))
+        except ImportError:  # pragma: no cover - tensorboardX is a dependency
+            self.writer = None
+
+    def log(self, stats: dict[str, Any]) -> None:
+        self.rows.append(stats)
+        fields: list[str] = []
+        for row in self.rows:
+            fields += [k for k in row if k not in fields]
+        tmp = self.path.with_name(self.path.name + ".part")
+        with open(tmp, "w", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=fields)
+            writer.writeheader()
+            writer.writerows(self.rows)
+        tmp.replace(self.path)
+        if self.writer is not None:
+            step = int(stats["sim_seconds"])
+            for key, value in stats.items():
+                if isinstance(value, int | float) and key not in ("sim_seconds", "iteration"):
+                    self.writer.add_scalar(key, float(value), step)
+            self.writer.flush()
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
+
+
+def read_progress(out: Path) -> list[dict[str, str]]:
+    with open(Path(out) / "progress.csv", newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def describe(out: Path) -> str:
+    return json.dumps(read_progress(out)[-1], indent=2)

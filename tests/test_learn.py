@@ -1,0 +1,105 @@
+"""The trainer end to end on tiny runs: checkpoints, resume, agent files that load and act."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.policy import AgentFile
+from cvtsc_bench.learn.trainer import Trainer
+
+TINY = dict(
+    episode_duration=150.0,
+    episodes_per_iteration=2,
+    total_steps=300,
+    hidden=(32,),
+    eval_every=1,
+    eval_episodes=1,
+    eval_duration=60.0,
+    workers=1,
+    epochs=2,
+)
+
+
+def test_tiny_training_run_writes_a_checkpoint_that_loads_and_acts(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    agent_path = Trainer(TrainConfig(scenario="t3", cav_rate=0.5, **TINY), out).train(
+        progress=False
+    )
+    assert {"checkpoint.pt", "config.toml", "progress.csv", "final.pt", "best.pt"} <= {
+        p.name for p in out.iterdir()
+    }
+    assert (out / "reference_eval.json").exists()
+    assert any((out / "tensorboard").iterdir())
+    with open(out / "progress.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 1 and float(rows[0]["sim_seconds"]) == 300
+    assert rows[0]["eval/1000-2000/throughput"]
+    agent = AgentFile.load(agent_path)
+    assert agent.meta["config"]["cav_rate"] == 0.5 and agent.meta["sim_seconds"] == 300
+    env = CvtscParallelEnv("t3", cav_rate=0.5, duration=60, seed=3)
+    try:
+        observations, _ = env.reset()
+        while env.agents:
+            action = agent.policy.act(observations["C"], greedy=True)[0]
+            assert env.action_space("C").contains(action)
+            observations, *_ = env.step({"C": action})
+    finally:
+        env.close()
+
+
+def test_resume_continues_where_it_stopped(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    Trainer(TrainConfig(**TINY), out).train(progress=False)
+    resumed = Trainer.resume(out, total_steps=600)
+    assert resumed.iteration == 1 and resumed.sim_seconds == 300
+    resumed.train(progress=False)
+    with open(out / "progress.csv") as fh:
+        assert [r["iteration"] for r in csv.DictReader(fh)] == ["1", "2"]
+
+
+def test_traffic_light_agent_trains_on_the_signalized_variant(tmp_path: Path) -> None:
+    cfg = TrainConfig(controller="tl", **TINY)
+    agent = AgentFile.load(Trainer(cfg, tmp_path / "tl").train(progress=False))
+    assert agent.policy.n_actions == 3  # the three green phases of t3
+
+
+def test_no_return_scaling_changes_the_returns(tmp_path: Path) -> None:
+    from cvtsc_bench.learn.rollout import build_policies, collect_episode
+    from cvtsc_bench.learn.trainer import _states
+
+    cfg = TrainConfig(**TINY)
+    states = _states(build_policies(cfg, None))
+    scaled = collect_episode(cfg, states, seed=4)["batches"]
+    cfg.return_scaling = False
+    plain = collect_episode(cfg, states, seed=4)["batches"]
+    (key,) = scaled
+    assert np.array_equal(scaled[key]["actions"], plain[key]["actions"])
+    assert not np.allclose(scaled[key]["returns"], plain[key]["returns"])
+    # rho = (N_c / n) ** 0.2 >= 1: scaled returns are larger for these positive rewards
+    assert scaled[key]["returns"].mean() > plain[key]["returns"].mean()
+
+
+def test_train_cli_smoke(tmp_path: Path) -> None:
+    config = tmp_path / "tiny.toml"
+    config.write_text(TrainConfig(**TINY).to_toml())
+    out = tmp_path / "cli-run"
+    done = run_cli("train", "--config", str(config), "--out", str(out), "--no-progress")
+    assert done.returncode == 0, done.stderr
+    assert (out / "final.pt").exists()
+    again = run_cli("train", "--config", str(config), "--out", str(out), "--no-progress")
+    assert again.returncode != 0 and "already holds a run" in again.stderr
+
+
+def test_bad_training_config(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("learning_rat = 1\n")
+    with pytest.raises(CvtscError, match="unknown field"):
+        TrainConfig.from_toml(bad)
