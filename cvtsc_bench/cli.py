@@ -9,7 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -114,9 +116,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _exit_on_sigterm(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt  # unwinds like Ctrl-C: worker pools shut down, files stay whole
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _exit_on_sigterm)
     try:
         return int(args.func(args) or 0)
     except CvtscError as exc:
@@ -125,7 +133,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"cvtsc-bench: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("cvtsc-bench: interrupted; no results written", file=sys.stderr)
+        what = (
+            "the run folder keeps its last checkpoint"
+            if args.command == "train"
+            else ("no results written")
+        )
+        print(f"cvtsc-bench: interrupted; {what}", file=sys.stderr)
         return 130
 
 

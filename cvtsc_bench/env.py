@@ -335,28 +335,33 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 self._apply_signals(state)
             else:
                 self._apply_courtesy(state)
+        api = self._api
         try:
-            self._api.simulationStep()
+            api.simulationStep()
         except Exception as exc:  # SUMO quit on an error in its inputs
             self._session.close()
             self.agents = []
             raise CvtscError(f"SUMO stopped at t={self._time:g}s: {exc}") from None
-        self._time = float(self._api.simulation.getTime())
+        self._time = float(api.simulation.getTime())
         self._track_departures_and_arrivals()
-        released: dict[str, list[tuple[str, float]]] = {}
-        self._positions.clear()
+        if self.render_mode is not None:
+            self._positions.clear()
+        eta_a, eta_b = self.reward_config.eta_a, self.reward_config.eta_b
+        observations: dict[str, np.ndarray] = {}
+        rewards: dict[str, float] = {}
+        infos: dict[str, dict] = {}
         for agent_id, state in self._agents.items():
-            released[agent_id] = self._observe_zone(state)
-        cfg = self.reward_config
-        observations = {a: self._observation(self._agents[a]) for a in self.agents}
-        rewards = {
-            a: float(sum(cfg.eta_a * tau + cfg.eta_b for _, tau in released[a]))
-            for a in self.agents
-        }
-        infos = {a: self._info(self._agents[a], released[a]) for a in self.agents}
+            released = self._observe_zone(state)
+            observations[agent_id] = self._observation(state)
+            rewards[agent_id] = (
+                float(eta_a * sum(tau for _, tau in released) + eta_b * len(released))
+                if released
+                else 0.0
+            )
+            infos[agent_id] = self._info(state, released)
         done = self._time >= self.duration - 1e-9
-        terminations = {a: False for a in self.agents}
-        truncations = {a: done for a in self.agents}
+        terminations = dict.fromkeys(self.agents, False)
+        truncations = dict.fromkeys(self.agents, done)
         if done:
             self._finish_episode()
             self.agents = []
@@ -604,7 +609,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                     self._movement_for(agent, vid, lane),
                 )
             has_cav = has_cav or static[1]
-            zone.append((entry[0], distance, vid, values[_VAR_SPEED], *static, lane))
+            zone.append(
+                (entry[0], distance, vid, values[_VAR_SPEED], static[0], static[1], static[2], lane)
+            )
             if positions is not None:
                 positions[vid] = values[_VAR_POSITION]
         zone.sort()

@@ -43,6 +43,8 @@ class SumoSession:
         self.close()
         binary = sumo_binary("sumo-gui" if self.gui else "sumo")
         cmd = [binary, *args]
+        if self.gui:  # run at once and close at the end, as the headless binary does
+            cmd += ["--start", "true", "--quit-on-end", "true"]
         try:
             if self.backend == "libsumo":
                 if _libsumo_owner is not None and _libsumo_owner is not self:

@@ -1,0 +1,71 @@
+"""Copy a finished training run into ``baselines/agents/SCENARIO/`` as a shipped agent.
+
+    python -m cvtsc_bench.learn.ship RUN_DIR NAME [--which best|final] [--no-nearest]
+
+Writes NAME.pt (policy weights, float16), NAME.json (config, seed, steps, wall time, SUMO
+version, evaluations), NAME.toml (the config that reproduces it), NAME.png (training curves)
+and registers it in index.toml.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+from cvtsc_bench.learn.curves import plot_curves
+from cvtsc_bench.learn.policy import AgentFile
+
+AGENTS = Path(__file__).resolve().parents[2] / "baselines" / "agents"
+
+
+def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Path:
+    agent = AgentFile.load(run / f"{which}.pt")
+    config = agent.meta["config"]
+    folder = AGENTS / config["scenario"]
+    folder.mkdir(parents=True, exist_ok=True)
+    shutil.copy(run / f"{which}.pt", folder / f"{name}.pt")
+    meta = {"name": name, "selected": which, **agent.meta}
+    (folder / f"{name}.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    shutil.copy(run / "config.toml", folder / f"{name}.toml")
+    plot_curves(run, folder / f"{name}.png", f"{config['scenario']} {name}")
+    index_path = folder / "index.toml"
+    entries = {}
+    if index_path.exists():
+        import tomllib
+
+        entries = tomllib.loads(index_path.read_text())
+    entries[name] = {
+        "file": f"{name}.pt",
+        "cav_rate": float(config["cav_rate"]),
+        "controls": "signals" if config["controller"] == "tl" else "cav",
+        "nearest": bool(nearest and config["controller"] == "cvtsc"),
+    }
+    lines = ["# Shipped agents of this scenario (written by cvtsc_bench.learn.ship)"]
+    for key in sorted(entries):
+        e = entries[key]
+        lines += [
+            "",
+            f"[{key}]",
+            f'file = "{e["file"]}"',
+            f"cav_rate = {float(e['cav_rate'])}",
+            f'controls = "{e["controls"]}"',
+            f"nearest = {'true' if e['nearest'] else 'false'}",
+        ]
+    index_path.write_text("\n".join(lines) + "\n")
+    return folder / f"{name}.pt"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run", type=Path)
+    parser.add_argument("name")
+    parser.add_argument("--which", choices=["best", "final"], default="best")
+    parser.add_argument("--no-nearest", action="store_true", help="never picked by `cvtsc`")
+    args = parser.parse_args()
+    print(ship(args.run, args.name, args.which, nearest=not args.no_nearest))
+
+
+if __name__ == "__main__":
+    main()

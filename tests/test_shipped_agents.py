@@ -1,0 +1,61 @@
+"""Every shipped learned agent loads and acts on its scenario; a5 beats road signs."""
+
+from __future__ import annotations
+
+import pytest
+
+from cvtsc_bench.baselines.cvtsc import agent_index, choose_agent
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import get_scenario, shipped_scenarios
+
+SHIPPED = [
+    (scenario.name, name)
+    for scenario in shipped_scenarios().values()
+    for name in agent_index(scenario.name)
+]
+
+
+@pytest.mark.parametrize(("scenario", "name"), SHIPPED)
+def test_shipped_agent_loads_and_acts(scenario: str, name: str) -> None:
+    entry = agent_index(scenario)[name]
+    base = "tl" if entry["controls"] == "signals" else "cvtsc"
+    spec = base if name == base else f"{base}-{name}"
+    config = RunConfig(
+        scenario=get_scenario(scenario), controller=spec, cav_rate=entry["cav_rate"],
+        demand="1500-2500", episodes=1, duration=120, seed=3,
+    )  # fmt: skip
+    result = run(config, progress=False)  # the runner validates every action
+    assert result.summary["vehicles"] > 20
+
+
+def test_cvtsc_picks_the_agent_nearest_the_cav_rate() -> None:
+    names = [n for n, e in agent_index("t3").items() if e["nearest"]]
+    if not names:
+        pytest.skip("no t3 CVTSC agent shipped yet")
+    rates = {n: agent_index("t3")[n]["cav_rate"] for n in names}
+    for rate in (0.0, 0.2, 0.5, 0.8, 1.0):
+        chosen = choose_agent("t3", rate, None)
+        assert abs(rates[chosen] - rate) == min(abs(r - rate) for r in rates.values())
+    with pytest.raises(CvtscError, match="no agent 'a42'"):
+        choose_agent("t3", 0.5, "a42")
+
+
+def test_unknown_agent_name_is_a_clear_error() -> None:
+    assert load_controller("cvtsc-nope").variant == "nope"
+    config = RunConfig(scenario=get_scenario("t3"), controller="cvtsc-nope", duration=30)
+    with pytest.raises(CvtscError, match=r"nope|no trained"):
+        run(config, progress=False)
+
+
+@pytest.mark.skipif("a5" not in agent_index("t3"), reason="a5 not shipped yet")
+def test_shipped_a5_beats_road_signs_on_a_fixed_heavy_episode() -> None:
+    def mean_travel_time(controller: str) -> float:
+        config = RunConfig(
+            scenario=get_scenario("t3"), controller=controller, cav_rate=0.5,
+            demand="1500-2500", episodes=1, duration=1200, seed=424242,
+        )  # fmt: skip
+        return run(config, progress=False).summary["travel_time_mean"]
+
+    assert mean_travel_time("cvtsc-a5") < mean_travel_time("rs")
