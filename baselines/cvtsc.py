@@ -60,6 +60,12 @@ class CvtscAgent(Controller):
         self.policies: dict[str, Any] = {}
         self.agent_name = ""
 
+    def fingerprint_files(self, scenario_name: str) -> list[Path]:
+        """Weights this controller may load for a scenario (part of its leaderboard hash)."""
+        index = agent_index(scenario_name)
+        folder = agents_folder(scenario_name)
+        return [folder / "index.toml", *(folder / e["file"] for _, e in sorted(index.items()))]
+
     def reset(self, env: Any) -> None:
         scenario = env.scenario.name
         self.agent_name = choose_agent(scenario, env.cav_rate, self.variant)

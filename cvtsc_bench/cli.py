@@ -108,6 +108,14 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     train.set_defaults(func=_cmd_train)
 
+    ev = sub.add_parser("evaluate", help="evaluate a controller on a fixed, versioned suite")
+    ev.add_argument("--controller", required=True, help="name, module:Class or file.py:Class")
+    ev.add_argument("--suite", required=True, help="paper-t3, tulla-real, corridor or quick")
+    ev.add_argument("--workers", type=_positive_int, default=1, help="worker processes")
+    ev.add_argument("--out", type=Path, help="evaluation folder (default evaluations/SUITE/NAME)")
+    ev.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    ev.set_defaults(func=_cmd_evaluate)
+
     scen = sub.add_parser("scenarios", help="list scenarios, or show one")
     scen.add_argument("action", nargs="?", choices=["list", "show"], default="list")
     scen.add_argument("name", nargs="?", help="scenario to show")
@@ -215,6 +223,30 @@ def _cmd_train(args: argparse.Namespace) -> int:
         trainer = Trainer(config, out)
     final = trainer.train(progress=not args.no_progress)
     print(f"trained {trainer.config.scenario} {trainer.config.controller}: {final}")
+    return 0
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from cvtsc_bench.evaluate import Evaluation, format_tables
+    from cvtsc_bench.suite import get_suite
+
+    suite = get_suite(args.suite)
+    probe = Evaluation(suite, args.controller, Path("."))
+    out = args.out or Path("evaluations") / suite.id / probe.label
+    evaluation = Evaluation(suite, args.controller, out)
+    summary = evaluation.run(workers=args.workers, progress=not args.no_progress)
+    print(format_tables(suite, evaluation.label, summary))
+    failures = evaluation.failures()
+    if failures:
+        for line in failures[:5]:
+            print(f"failed: {line}", file=sys.stderr)
+        print(
+            f"cvtsc-bench: error: {len(failures)} episode(s) failed; see {out}/episodes/*/"
+            "*.error.json (rerun to retry them)",
+            file=sys.stderr,
+        )
+        return 1
+    print(f"evidence in {out}")
     return 0
 
 

@@ -1,0 +1,284 @@
+"""Evaluating a controller on a suite: one evidence file per episode, written as it ends.
+
+An interrupted evaluation (Ctrl-C, a killed worker, a SUMO crash) resumes by running the same
+command: finished episodes are never redone nor lost. A controller that raises or returns an
+invalid action fails its own episodes, each with an ``.error.json`` report, and nothing else.
+
+Layout of an evaluation folder::
+
+    manifest.json                 suite, controller, code fingerprint, versions
+    episodes/SETTING/NNN.json     evidence of one episode (see metrics.episode_evidence)
+    episodes/SETTING/NNN.error.json   why that episode failed (rerun to retry it)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import multiprocessing
+import os
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from cvtsc_bench.controllers import controller_label, load_controller, registered_names
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.metrics import episode_evidence, pool
+from cvtsc_bench.runner import RunConfig, run_episode
+from cvtsc_bench.scenario import get_scenario
+from cvtsc_bench.suite import Suite, Task
+from cvtsc_bench.sumo_home import sumo_version
+
+
+def package_version() -> str:
+    from cvtsc_bench import __version__
+
+    return __version__
+
+
+def controller_fingerprint(spec: str, scenario_name: str) -> str:
+    """sha256 over the controller's source file and any weights it ships for the scenario."""
+    names = registered_names()
+    base = spec.partition("-")[0]
+    target = names.get(spec) or (names.get(base) if base in names else spec)
+    module_name = target.partition(":")[0]
+    digest = hashlib.sha256()
+    if module_name.endswith(".py"):
+        files = [Path(module_name)]
+    else:
+        found = importlib.util.find_spec(module_name)
+        files = [Path(found.origin)] if found and found.origin else []
+    controller = load_controller(spec)
+    extra = getattr(controller, "fingerprint_files", None)
+    if callable(extra):
+        files += list(extra(scenario_name))
+    for path in files:
+        digest.update(path.name.encode())
+        digest.update(Path(path).read_bytes())
+    return digest.hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class EpisodeJob:
+    """Everything a worker needs for one suite episode."""
+
+    suite_id: str
+    scenario: str
+    controller: str
+    cav_rate: float
+    demand: str
+    duration: float | None
+    index: int
+    seed: int
+
+
+def run_job(job: EpisodeJob) -> dict[str, Any]:
+    """One suite episode -> its evidence (runs in a worker process)."""
+    config = RunConfig(
+        scenario=get_scenario(job.scenario),
+        controller=job.controller,
+        cav_rate=job.cav_rate,
+        demand=job.demand,
+        episodes=1,
+        duration=job.duration,
+        seed=job.seed,
+    )
+    result = run_episode(config, 0)
+    return {
+        "job": asdict(job),
+        "evidence": episode_evidence(result.passages, result.trips, result.safety),
+    }
+
+
+class Evaluation:
+    """A suite evaluation folder for one controller."""
+
+    def __init__(self, suite: Suite, controller: str, folder: Path) -> None:
+        self.suite, self.controller, self.folder = suite, controller, Path(folder)
+        self.scenario = get_scenario(suite.scenario)
+        probe = load_controller(controller)
+        self.label = controller_label(controller, probe)
+        self.fingerprint = controller_fingerprint(controller, self.scenario.name)
+
+    def manifest(self) -> dict[str, Any]:
+        return {
+            "suite": self.suite.id,
+            "scenario": self.scenario.id,
+            "controller": self.controller,
+            "label": self.label,
+            "fingerprint": self.fingerprint,
+            "package_version": package_version(),
+            "sumo_version": sumo_version(),
+        }
+
+    def _check_manifest(self) -> None:
+        path = self.folder / "manifest.json"
+        mine = self.manifest()
+        if path.exists():
+            theirs = json.loads(path.read_text())
+            for key in ("suite", "controller", "fingerprint", "sumo_version"):
+                if theirs.get(key) != mine[key]:
+                    raise CvtscError(
+                        f"{self.folder} holds an evaluation with another {key} "
+                        f"({theirs.get(key)!r}, now {mine[key]!r}): use another --out"
+                    )
+        else:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            _write_json(path, mine)
+
+    def path_of(self, task: Task) -> Path:
+        return self.folder / "episodes" / task.setting.key / f"{task.index:03d}.json"
+
+    def finished(self, task: Task) -> bool:
+        path = self.path_of(task)
+        if not path.exists():
+            return False
+        try:
+            json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError):
+            return False
+        return True
+
+    def pending(self) -> list[Task]:
+        return [t for t in self.suite.tasks() if not self.finished(t)]
+
+    def failures(self) -> list[str]:
+        return sorted(
+            json.loads(p.read_text())["error"]
+            for p in (self.folder / "episodes").glob("*/*.error.json")
+        )
+
+    def job(self, task: Task) -> EpisodeJob:
+        return EpisodeJob(
+            self.suite.id,
+            self.scenario.id,
+            self.controller,
+            task.setting.cav_rate,
+            task.setting.demand,
+            self.suite.duration,
+            task.index,
+            task.seed,
+        )
+
+    def run(self, workers: int = 1, progress: bool = True) -> dict[str, Any]:
+        """Run every pending episode; return the pooled summary per setting."""
+        self._check_manifest()
+        todo = self.pending()
+        bar = None
+        if progress and todo:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(self.suite.tasks()), initial=len(self.suite.tasks()) - len(todo),
+                       desc=f"{self.suite.id} {self.label}", unit="episode")  # fmt: skip
+        try:
+            if workers <= 1:
+                for task in todo:
+                    self._record(task, _capture(run_job, self.job(task)))
+                    if bar is not None:
+                        bar.update(1)
+            else:
+                self._run_parallel(todo, workers, bar)
+        finally:
+            if bar is not None:
+                bar.close()
+        return self.summary()
+
+    def _run_parallel(self, todo: list[Task], workers: int, bar: Any) -> None:
+        context = multiprocessing.get_context("spawn")
+        executor = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+        futures: dict[Future, Task] = {}
+        queue = list(todo)
+        try:
+            while queue or futures:
+                while queue and len(futures) < 2 * max(workers, 1):
+                    task = queue.pop(0)
+                    futures[executor.submit(_capture, run_job, self.job(task))] = task
+                done, _ = wait(futures, return_when=FIRST_COMPLETED)
+                for future in done:
+                    task = futures.pop(future)
+                    try:
+                        outcome = future.result()
+                    except BrokenProcessPool:
+                        raise CvtscError(
+                            "a worker process died (killed, or SUMO crashed); finished episodes "
+                            "are kept: run the same command again to resume"
+                        ) from None
+                    self._record(task, outcome)
+                    if bar is not None:
+                        bar.update(1)
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
+        finally:
+            executor.shutdown(wait=True, cancel_futures=True)
+
+    def _record(self, task: Task, outcome: dict[str, Any]) -> None:
+        path = self.path_of(task)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        error_path = path.with_name(f"{task.index:03d}.error.json")
+        if "error" in outcome:
+            _write_json(error_path, {"task": asdict(task), "error": outcome["error"]})
+            return
+        error_path.unlink(missing_ok=True)
+        _write_json(path, outcome)
+
+    def evidence(self) -> dict[str, list[dict[str, Any]]]:
+        """Finished episodes' evidence per setting key."""
+        out: dict[str, list[dict[str, Any]]] = {}
+        for task in self.suite.tasks():
+            if self.finished(task):
+                data = json.loads(self.path_of(task).read_text())
+                out.setdefault(task.setting.key, []).append(data["evidence"])
+        return out
+
+    def complete(self) -> bool:
+        return not self.pending()
+
+    def summary(self) -> dict[str, Any]:
+        evidence = self.evidence()
+        return {
+            setting.key: {"setting": asdict(setting), **pool(evidence[setting.key])}
+            for setting in self.suite.settings()
+            if setting.key in evidence
+        }
+
+
+def _capture(fn: Callable[..., dict[str, Any]], job: EpisodeJob) -> dict[str, Any]:
+    """Run a job; a failure becomes a report instead of an exception."""
+    try:
+        return fn(job)
+    except CvtscError as exc:
+        return {"error": f"episode {job.demand} cav {job.cav_rate:g} #{job.index}: {exc}"}
+
+
+def _write_json(path: Path, data: Any) -> None:
+    tmp = path.with_name(path.name + f".{os.getpid()}.part")
+    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    tmp.replace(path)
+
+
+def format_tables(suite: Suite, label: str, summary: dict[str, Any]) -> str:
+    """Tables shaped like the paper's Table II (throughput) and IV (mean travel time):
+    rows are demands, columns CAV rates."""
+    rates = suite.cav_rates
+    lines = [f"{suite.id}  controller={label}"]
+    for title, key, fmt in (
+        ("Average travel time over all vehicles [s]", "travel_time_mean", "{:.1f}"),
+        ("Std of travel time over all vehicles [s]", "travel_time_std", "{:.1f}"),
+        ("Throughput [%]", "throughput", "{:.1%}"),
+    ):
+        lines.append("")
+        lines.append(title)
+        lines.append(f"{'demand':>12}" + "".join(f"{f'CAV {r:.0%}':>10}" for r in rates))
+        for demand in suite.demands:
+            cells = []
+            for r in rates:
+                cell = summary.get(f"cav{round(100 * r):02d}-{demand}")
+                cells.append(fmt.format(cell[key]).rstrip("%") if cell else "-")
+            lines.append(f"{demand:>12}" + "".join(f"{c:>10}" for c in cells))
+    return "\n".join(lines)

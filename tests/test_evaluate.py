@@ -1,0 +1,103 @@
+"""Suites and evaluations: seeds, resume, failures, pooled figures, worker independence."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from conftest import run_cli
+
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.evaluate import Evaluation
+from cvtsc_bench.metrics import episode_evidence, passage_rows, pool, summarize, trip_rows
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import get_scenario
+from cvtsc_bench.suite import Suite, get_suite
+
+TINY = Suite(
+    name="tiny", version=0, scenario="t3-v0", cav_rates=(0.3, 0.7), demands=("1500-2500",),
+    episodes=2, duration=200.0, seed=77, description="test suite",
+)  # fmt: skip
+CONTROLLERS = Path(__file__).with_name("controllers.py")
+
+
+def test_seeds_are_shared_across_cav_rates() -> None:
+    suite = get_suite("paper-t3")
+    assert suite.id == "paper-t3-v0" and len(suite.tasks()) == 5 * 5 * 50
+    by_rate: dict[float, list[int]] = {}
+    for task in suite.tasks():
+        by_rate.setdefault(task.setting.cav_rate, []).append(task.seed)
+    assert len({tuple(seeds) for seeds in by_rate.values()}) == 1
+    with pytest.raises(CvtscError, match="valid: corridor-v0, paper-t3-v0"):
+        get_suite("nope")
+
+
+def test_pooled_evidence_matches_pooling_the_vehicles() -> None:
+    config = RunConfig(scenario=get_scenario("t3"), controller="rs", demand="1500-2500",
+                       episodes=3, duration=300, seed=5)  # fmt: skip
+    result = run(config, progress=False)
+    evidence = [episode_evidence(e.passages, e.trips, e.safety) for e in result.episodes]
+    pooled = pool(evidence)
+    direct = result.summary
+    for key in ("vehicles", "due", "released", "throughput", "collisions", "arrived"):
+        assert pooled[key] == direct[key]
+    for key in ("travel_time_mean", "travel_time_std", "released_travel_time_mean",
+                "trip_time_mean"):  # fmt: skip
+        assert pooled[key] == pytest.approx(direct[key])
+    for key in ("released_travel_time_median", "released_travel_time_q1"):
+        assert pooled[key] == pytest.approx(direct[key], abs=1.0)  # 1-s histogram bins
+    g = pooled["groups"]["side"]
+    assert g["travel_time_mean"] == pytest.approx(direct["groups"]["side"]["travel_time_mean"])
+    one = result.episodes[0]
+    alone = summarize(one.passages, one.trips, [one.safety])
+    assert pool(evidence[:1])["throughput"] == alone["throughput"]
+    assert passage_rows and trip_rows  # the same row builders feed both paths
+
+
+def test_evaluation_resumes_without_redoing_episodes(tmp_path: Path) -> None:
+    folder = tmp_path / "ev"
+    first = Evaluation(TINY, "rs", folder)
+    summary = first.run(progress=False)
+    assert set(summary) == {"cav30-1500-2500", "cav70-1500-2500"}
+    files = sorted((folder / "episodes").glob("*/*.json"))
+    assert len(files) == 4
+    stamps = {p: p.stat().st_mtime_ns for p in files}
+    files[0].unlink()  # as if the run had been killed before this episode ended
+    again = Evaluation(TINY, "rs", folder)
+    assert [t.index for t in again.pending()] == [0]
+    resumed = again.run(progress=False)
+    assert resumed == summary
+    for path in files[1:]:
+        assert path.stat().st_mtime_ns == stamps[path]  # untouched
+
+
+def test_workers_do_not_change_the_evidence(tmp_path: Path) -> None:
+    one = Evaluation(TINY, "rs", tmp_path / "one").run(workers=1, progress=False)
+    two = Evaluation(TINY, "rs", tmp_path / "two").run(workers=2, progress=False)
+    assert json.dumps(one, sort_keys=True) == json.dumps(two, sort_keys=True)
+
+
+def test_failing_controller_fails_only_its_episodes(tmp_path: Path) -> None:
+    folder = tmp_path / "bad"
+    evaluation = Evaluation(TINY, f"{CONTROLLERS}:Raises", folder)
+    assert evaluation.run(progress=False) == {}
+    assert len(evaluation.failures()) == 4
+    assert all("raised RuntimeError" in f for f in evaluation.failures())
+    assert not list((folder / "episodes").glob("*/[0-9][0-9][0-9].json"))
+
+
+def test_folder_of_another_controller_is_refused(tmp_path: Path) -> None:
+    Evaluation(TINY, "rs", tmp_path / "ev").run(progress=False)
+    with pytest.raises(CvtscError, match="another controller"):
+        Evaluation(TINY, "courteous", tmp_path / "ev").run(progress=False)
+
+
+def test_evaluate_cli_quick_suite(tmp_path: Path) -> None:
+    done = run_cli("evaluate", "--controller", "rs", "--suite", "quick", "--workers", "2",
+                   "--out", str(tmp_path / "q"), "--no-progress")  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "Throughput [%]" in done.stdout and "CAV 50%" in done.stdout
+    bad = run_cli("evaluate", "--controller", f"{CONTROLLERS}:OutOfRange", "--suite", "quick",
+                  "--out", str(tmp_path / "b"), "--no-progress")  # fmt: skip
+    assert bad.returncode == 1 and "4 episode(s) failed" in bad.stderr
