@@ -116,6 +116,28 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     ev.set_defaults(func=_cmd_evaluate)
 
+    sb = sub.add_parser("submit", help="evaluate a controller on a suite and add it to the board")
+    sb.add_argument("--controller", required=True, help="name, module:Class or file.py:Class")
+    sb.add_argument("--suite", required=True, help="paper-t3, tulla-real, corridor or quick")
+    sb.add_argument("--name", required=True, help="the name shown on the leaderboard")
+    sb.add_argument(
+        "--leaderboard", type=Path, help="CSV file (default leaderboard/leaderboard.csv)"
+    )
+    sb.add_argument("--workers", type=_positive_int, default=1, help="worker processes")
+    sb.add_argument("--replace", action="store_true", help="replace an existing entry")
+    sb.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    sb.set_defaults(func=_cmd_submit)
+
+    lb = sub.add_parser("leaderboard", help="print, rebuild or render the leaderboard")
+    lb.add_argument("--suite", help="only this suite")
+    lb.add_argument("--cav-rate", type=_cav_rate, help="only this CAV rate")
+    lb.add_argument(
+        "--leaderboard", type=Path, help="CSV file (default leaderboard/leaderboard.csv)"
+    )
+    lb.add_argument("--rebuild", action="store_true", help="regenerate the CSV from the evidence")
+    lb.add_argument("--html", type=Path, help="write a static page with plots into this folder")
+    lb.set_defaults(func=_cmd_leaderboard)
+
     scen = sub.add_parser("scenarios", help="list scenarios, or show one")
     scen.add_argument("action", nargs="?", choices=["list", "show"], default="list")
     scen.add_argument("name", nargs="?", help="scenario to show")
@@ -247,6 +269,51 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         )
         return 1
     print(f"evidence in {out}")
+    return 0
+
+
+def _board_paths(args: argparse.Namespace) -> tuple[Path, Path]:
+    from cvtsc_bench.leaderboard import default_root
+
+    if args.leaderboard is not None:
+        return args.leaderboard.parent, args.leaderboard
+    root = default_root()
+    return root, root / "leaderboard.csv"
+
+
+def _cmd_submit(args: argparse.Namespace) -> int:
+    from cvtsc_bench.evaluate import Evaluation, format_tables
+    from cvtsc_bench.leaderboard import format_ranking, submit, verify
+    from cvtsc_bench.suite import get_suite
+
+    root, csv_path = _board_paths(args)
+    verify(root, csv_path)  # refuse a damaged board before spending time on episodes
+    suite = get_suite(args.suite)
+    label = Evaluation(suite, args.controller, Path(".")).label
+    evaluation = Evaluation(suite, args.controller, Path("evaluations") / suite.id / label)
+    summary = evaluation.run(workers=args.workers, progress=not args.no_progress)
+    print(format_tables(suite, evaluation.label, summary))
+    rows = submit(evaluation, args.name, root, csv_path, replace=args.replace)
+    print(format_ranking(rows, suite.id, None))
+    print(f"added {args.name!r} to {csv_path}")
+    return 0
+
+
+def _cmd_leaderboard(args: argparse.Namespace) -> int:
+    from cvtsc_bench.leaderboard import build_rows, format_ranking, verify, write_csv
+
+    root, csv_path = _board_paths(args)
+    if args.rebuild:
+        rows = write_csv(root, csv_path)
+        print(f"rebuilt {csv_path} from {root / 'results'}: {len(rows)} rows")
+    else:
+        verify(root, csv_path)
+        rows = build_rows(root)
+    if args.html is not None:
+        from cvtsc_bench.report import write_html
+
+        print(f"wrote {write_html(rows, args.html)}")
+    print(format_ranking(rows, args.suite, args.cav_rate))
     return 0
 
 
