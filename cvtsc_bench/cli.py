@@ -112,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--controller", required=True, help="name, module:Class or file.py:Class")
     ev.add_argument("--suite", required=True, help="paper-t3, tulla-real, corridor or quick")
     ev.add_argument("--workers", type=_positive_int, default=1, help="worker processes")
+    ev.add_argument("--ray", metavar="ADDRESS", help="run on a Ray cluster ('local': start one)")
     ev.add_argument("--out", type=Path, help="evaluation folder (default evaluations/SUITE/NAME)")
     ev.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     ev.set_defaults(func=_cmd_evaluate)
@@ -124,6 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--leaderboard", type=Path, help="CSV file (default leaderboard/leaderboard.csv)"
     )
     sb.add_argument("--workers", type=_positive_int, default=1, help="worker processes")
+    sb.add_argument("--ray", metavar="ADDRESS", help="run on a Ray cluster ('local': start one)")
     sb.add_argument("--replace", action="store_true", help="replace an existing entry")
     sb.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     sb.set_defaults(func=_cmd_submit)
@@ -256,7 +258,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     probe = Evaluation(suite, args.controller, Path("."))
     out = args.out or Path("evaluations") / suite.id / probe.label
     evaluation = Evaluation(suite, args.controller, out)
-    summary = evaluation.run(workers=args.workers, progress=not args.no_progress)
+    summary = evaluation.run(
+        workers=args.workers, progress=not args.no_progress, ray_address=args.ray
+    )
     print(format_tables(suite, evaluation.label, summary))
     failures = evaluation.failures()
     if failures:
@@ -291,7 +295,9 @@ def _cmd_submit(args: argparse.Namespace) -> int:
     suite = get_suite(args.suite)
     label = Evaluation(suite, args.controller, Path(".")).label
     evaluation = Evaluation(suite, args.controller, Path("evaluations") / suite.id / label)
-    summary = evaluation.run(workers=args.workers, progress=not args.no_progress)
+    summary = evaluation.run(
+        workers=args.workers, progress=not args.no_progress, ray_address=args.ray
+    )
     print(format_tables(suite, evaluation.label, summary))
     rows = submit(evaluation, args.name, root, csv_path, replace=args.replace)
     print(format_ranking(rows, suite.id, None))

@@ -164,8 +164,14 @@ class Evaluation:
             task.seed,
         )
 
-    def run(self, workers: int = 1, progress: bool = True) -> dict[str, Any]:
-        """Run every pending episode; return the pooled summary per setting."""
+    def run(
+        self, workers: int = 1, progress: bool = True, ray_address: str | None = None
+    ) -> dict[str, Any]:
+        """Run every pending episode; return the pooled summary per setting.
+
+        ``ray_address``: run the episodes as tasks on a Ray cluster (``"local"`` starts one
+        on this machine with ``workers`` CPUs); results are identical to the local pool.
+        """
         self._check_manifest()
         todo = self.pending()
         bar = None
@@ -175,7 +181,9 @@ class Evaluation:
             bar = tqdm(total=len(self.suite.tasks()), initial=len(self.suite.tasks()) - len(todo),
                        desc=f"{self.suite.id} {self.label}", unit="episode")  # fmt: skip
         try:
-            if workers <= 1:
+            if ray_address is not None:
+                self._run_ray(todo, ray_address, workers, bar)
+            elif workers <= 1:
                 for task in todo:
                     self._record(task, _capture(run_job, self.job(task)))
                     if bar is not None:
@@ -217,6 +225,41 @@ class Evaluation:
         finally:
             executor.shutdown(wait=True, cancel_futures=True)
 
+    def _run_ray(self, todo: list[Task], address: str, workers: int, bar: Any) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise CvtscError("--ray needs Ray: pip install 'cvtsc-bench[ray]'") from None
+        started_here = not ray.is_initialized()
+        if started_here:
+            if address == "local":
+                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+            else:
+                try:
+                    ray.init(address=address, log_to_driver=False)
+                except Exception as exc:
+                    raise CvtscError(f"cannot reach the Ray cluster at {address}: {exc}") from None
+        try:
+            remote = ray.remote(num_cpus=1)(_ray_job)
+            pending = {remote.remote(self.job(task)): task for task in todo}
+            while pending:
+                done, _ = ray.wait(list(pending), num_returns=1)
+                for ref in done:
+                    task = pending.pop(ref)
+                    try:
+                        outcome = ray.get(ref)
+                    except Exception as exc:  # a worker died or the cluster lost it
+                        raise CvtscError(
+                            f"a Ray task failed ({type(exc).__name__}); finished episodes are "
+                            "kept: run the same command again to resume"
+                        ) from None
+                    self._record(task, outcome)
+                    if bar is not None:
+                        bar.update(1)
+        finally:
+            if started_here:
+                ray.shutdown()
+
     def _record(self, task: Task, outcome: dict[str, Any]) -> None:
         path = self.path_of(task)
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -254,6 +297,11 @@ def _capture(fn: Callable[..., dict[str, Any]], job: EpisodeJob) -> dict[str, An
         return fn(job)
     except CvtscError as exc:
         return {"error": f"episode {job.demand} cav {job.cav_rate:g} #{job.index}: {exc}"}
+
+
+def _ray_job(job: EpisodeJob) -> dict[str, Any]:
+    """The body of one Ray task (a top-level function, so workers can import it)."""
+    return _capture(run_job, job)
 
 
 def _write_json(path: Path, data: Any) -> None:

@@ -101,3 +101,13 @@ def test_evaluate_cli_quick_suite(tmp_path: Path) -> None:
     bad = run_cli("evaluate", "--controller", f"{CONTROLLERS}:OutOfRange", "--suite", "quick",
                   "--out", str(tmp_path / "b"), "--no-progress")  # fmt: skip
     assert bad.returncode == 1 and "4 episode(s) failed" in bad.stderr
+
+
+def test_quick_suite_under_local_ray_matches_the_local_pool(tmp_path: Path) -> None:
+    pytest.importorskip("ray")
+    suite = get_suite("quick")
+    pool_summary = Evaluation(suite, "rs", tmp_path / "pool").run(workers=2, progress=False)
+    ray_summary = Evaluation(suite, "rs", tmp_path / "ray").run(
+        workers=2, progress=False, ray_address="local"
+    )
+    assert json.dumps(ray_summary, sort_keys=True) == json.dumps(pool_summary, sort_keys=True)
