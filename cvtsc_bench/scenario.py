@@ -16,6 +16,7 @@ from pathlib import Path
 from cvtsc_bench.demand import VEHICLE_SPACING, CountTable, DemandSpec, load_counts, parse_demand
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Network, load_network
+from cvtsc_bench.versioning import pick
 
 PINNED_SUMO_OPTIONS: tuple[str, ...] = (
     "--time-to-teleport",
@@ -214,13 +215,7 @@ def shipped_scenarios() -> dict[str, Scenario]:
 
 def get_scenario(name: str) -> Scenario:
     """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version)."""
-    shipped = shipped_scenarios()
-    if name in shipped:
-        return shipped[name]
-    versions = [s for s in shipped.values() if s.name == name]
-    if versions:
-        return max(versions, key=lambda s: s.version)
-    raise CvtscError(f"unknown scenario {name!r}; valid: {', '.join(sorted(shipped))}")
+    return pick(name, shipped_scenarios(), "scenario")
 
 
 def custom_scenario(

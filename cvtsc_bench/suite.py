@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.versioning import pick
 
 PAPER_RATES = (0.1, 0.3, 0.5, 0.7, 0.9)
 PAPER_LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
@@ -118,9 +118,4 @@ SUITES: dict[str, Suite] = {s.id: s for s in _ALL}
 
 def get_suite(name: str) -> Suite:
     """A suite by id (``paper-t3-v0``) or name (``paper-t3``: its newest version)."""
-    if name in SUITES:
-        return SUITES[name]
-    versions = [s for s in SUITES.values() if s.name == name]
-    if versions:
-        return max(versions, key=lambda s: s.version)
-    raise CvtscError(f"unknown suite {name!r}; valid: {', '.join(sorted(SUITES))}")
+    return pick(name, SUITES, "suite")
