@@ -49,6 +49,10 @@ STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
 AMBER = 3
 """s of amber whenever a signalized junction changes phase."""
+ALL_RED = 2
+"""s of clearance after the amber: links that lost green stay red before the new ones go
+green, so a vehicle that entered on amber clears the junction (without it SUMO shows
+junction collisions between amber runners and the next phase)."""
 TIME_SCALE = 100.0
 """s: time in zone is observed in units of 100 s."""
 FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
@@ -171,6 +175,13 @@ class _Agent:
         """Amber from the current phase towards ``target``: links losing green go yellow."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
         return "".join("y" if c in "Gg" and n == "r" else c for c, n in zip(now, nxt, strict=True))
+
+    def clearance_state(self, target: int) -> str:
+        """All-red clearance: links losing green are red, new greens not yet given."""
+        now, nxt = self.green_states[self.phase], self.green_states[target]
+        return "".join(
+            c if c in "Gg" and n in "Gg" else "r" for c, n in zip(now, nxt, strict=True)
+        )
 
     def _space(self, duration: float) -> spaces.Box:
         n_mov = len(self.inter.movements)
@@ -671,16 +682,21 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             self._cancel_stop(vid)
 
     def _apply_signals(self, agent: _Agent) -> None:
-        """Signalized variant: the action is the wanted green phase; changes pass via amber."""
+        """Signalized variant: the action is the wanted green phase; a change passes through
+        AMBER s of amber and ALL_RED s of clearance, during which actions are ignored."""
         tls = self._api.trafficlight
         if agent.amber_left > 0:
             agent.amber_left -= 1
-            if agent.amber_left == 0:
+            if agent.amber_left == ALL_RED:
+                tls.setRedYellowGreenState(
+                    agent.inter.tls_id, agent.clearance_state(agent.target)
+                )
+            elif agent.amber_left == 0:
                 agent.phase = agent.target
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
         elif agent.action != agent.phase:
             agent.target = agent.action
-            agent.amber_left = AMBER
+            agent.amber_left = AMBER + ALL_RED
             tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
 
     def _cancel_stop(self, vid: str) -> None:

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import pytest
+from tests_support import strip_xml_comments
 
 from cvtsc_bench.scenario import build_net, get_scenario, shipped_scenarios
 
@@ -69,12 +69,8 @@ def test_corridor_has_three_agents_each_a_t() -> None:
     assert len(net.routes) == 20
 
 
-def _strip_header(text: str) -> str:
-    return re.sub(r"<!--.*?-->", "", text, flags=re.S).strip()
-
-
 @pytest.mark.parametrize("scenario_id", sorted(shipped_scenarios()))
 def test_net_rebuilds_from_its_sources(scenario_id: str, tmp_path: Path) -> None:
     scenario = get_scenario(scenario_id)
     out = build_net(scenario, tmp_path / "rebuilt.net.xml")
-    assert _strip_header(out.read_text()) == _strip_header(scenario.net_file.read_text())
+    assert strip_xml_comments(out.read_text()) == strip_xml_comments(scenario.net_file.read_text())

@@ -1,0 +1,51 @@
+"""The signalized variant: phases from the road's rules, amber then all-red clearance."""
+
+from __future__ import annotations
+
+import pytest
+from tests_support import strip_xml_comments
+
+from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
+from cvtsc_bench.scenario import build_signals_net, get_scenario, shipped_scenarios
+
+
+def test_t3_phases() -> None:
+    (inter,) = get_scenario("t3").signals_network().intersections
+    assert inter.phase_names() == ["(E-S, E-W, W-E, W-S)", "(E-S, E-W)", "(S-E, S-W)"]
+
+
+@pytest.mark.parametrize("scenario_id", sorted(shipped_scenarios()))
+def test_signalized_net_rebuilds_from_the_committed_net(scenario_id: str, tmp_path) -> None:
+    scenario = get_scenario(scenario_id)
+    built = build_signals_net(scenario, tmp_path / "signals.net.xml")
+    assert strip_xml_comments(built.read_text()) == strip_xml_comments(
+        scenario.signals_net_file.read_text()
+    )
+
+
+def test_phase_change_passes_amber_then_all_red(closing: list) -> None:
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=80, signals=True)
+    closing.append(env)
+    env.reset(seed=1)
+    states, needs = [], []
+    for t in range(40):
+        _, _, _, _, infos = env.step({"C": 2 if t >= 30 else 0})
+        states.append(env.sumo.trafficlight.getRedYellowGreenState("C"))
+        needs.append(infos["C"]["needs_action"])
+    main_green, side_green = states[29], states[-1]
+    assert "G" in main_green and side_green.count("G") == 2
+    transition = states[30 : 30 + AMBER + ALL_RED]
+    assert all("y" in s for s in transition[:AMBER])
+    assert all(set(s) <= {"r"} for s in transition[AMBER:])  # nothing green in t3's change
+    assert states[30 + AMBER + ALL_RED] == side_green
+    assert not any(needs[30 : 30 + AMBER + ALL_RED - 1])  # no decision while switching
+
+
+def test_no_cav_flag_under_lights(closing: list) -> None:
+    env = CvtscParallelEnv("t3", cav_rate=1.0, demand="1000-2000", duration=60, signals=True)
+    closing.append(env)
+    observations, _ = env.reset(seed=2)
+    for _ in range(50):
+        observations, *_ = env.step({"C": 0})
+    rows = observations["C"].reshape(-1, 11)
+    assert rows[:, 0].sum() > 0 and rows[:, 4].sum() == 0  # vehicles present, CAV flag hidden
