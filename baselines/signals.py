@@ -74,3 +74,14 @@ class MaxPressure(Controller):
                 self.current[agent], self.since[agent] = best, self.env.time
             actions[agent] = best
         return actions
+
+
+class SumoActuated(Controller):
+    """SUMO's own actuated traffic lights (netconvert's default actuated program with its
+    automatic detectors) on the ``actuated`` variant; the controller only watches."""
+
+    name = "actuated"
+    controls = "actuated"
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        return {agent: 0 for agent in observations}

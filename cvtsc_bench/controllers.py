@@ -30,6 +30,7 @@ BUILTIN: dict[str, str] = {
     "fixed-time": "cvtsc_bench.baselines.signals:FixedTime",
     "max-pressure": "cvtsc_bench.baselines.signals:MaxPressure",
     "courteous": "cvtsc_bench.baselines.courteous:RuleCourteous",
+    "actuated": "cvtsc_bench.baselines.signals:SumoActuated",
 }
 """Registered names of the shipped controllers -> ``module:Class``."""
 
@@ -41,7 +42,8 @@ class Controller:
     """Short name for results tables; empty means the class name."""
     controls = "cav"
     """``cav``: courtesy stops on the unsignalized junction (actions: halt sets);
-    ``signals``: the scenario's signalized variant (actions: green phases, 3 s amber)."""
+    ``signals``: the signalized variant (actions: green phases, 3 s amber, 2 s all-red);
+    ``actuated``: the variant with SUMO's actuated lights, which need no action (always 0)."""
 
     def reset(self, env: Any) -> None:
         """Called at the start of every episode with the env (spaces, intersections)."""

@@ -47,6 +47,9 @@ STOP_MARGIN = 0.5
 """m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
+CONTROLS = ("cav", "signals", "actuated")
+"""What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
+nothing (SUMO's actuated lights run by themselves; one no-op action)."""
 AMBER = 3
 """s of amber whenever a signalized junction changes phase."""
 ALL_RED = 2
@@ -129,12 +132,16 @@ class _Agent:
     """Per-intersection bookkeeping: lane lookup, observation layout, zone, stops."""
 
     def __init__(
-        self, inter: Intersection, zone_range: float, duration: float, signals: bool
+        self, inter: Intersection, zone_range: float, duration: float, control: str
     ) -> None:
         self.inter = inter
         self.zone_range = zone_range
-        self.signals = signals
-        self.phases = inter.signal_phases if signals else ()
+        self.control = control
+        self.signals = control == "signals"
+        """the env drives the lights phase by phase"""
+        self.lights = control != "cav"
+        """traffic lights rule (the env's or SUMO's own actuated program)"""
+        self.phases = inter.signal_phases if self.signals else ()
         self.green_states = [self._green(phase) for phase in self.phases]
         # lane -> (segment, base, limit, stop position): the distance to the stop line is
         # base - lane position; in the zone iff distance <= limit; a stop can be set at the
@@ -156,7 +163,8 @@ class _Agent:
         self.n_features = len(FEATURES) + len(inter.movements)
         self.blank = array("f", bytes(4 * self.n_slots * self.n_features))
         self.observation_space = self._space(duration)
-        self.action_space = spaces.Discrete(len(self.phases) if signals else len(inter.actions))
+        n_actions = {"cav": len(inter.actions), "signals": len(self.phases), "actuated": 1}
+        self.action_space = spaces.Discrete(n_actions[control])
         self.reset()
 
     def _green(self, phase: frozenset[int]) -> str:
@@ -179,9 +187,7 @@ class _Agent:
     def clearance_state(self, target: int) -> str:
         """All-red clearance: links losing green are red, new greens not yet given."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join(
-            c if c in "Gg" and n in "Gg" else "r" for c, n in zip(now, nxt, strict=True)
-        )
+        return "".join(c if c in "Gg" and n in "Gg" else "r" for c, n in zip(now, nxt, strict=True))
 
     def _space(self, duration: float) -> spaces.Box:
         n_mov = len(self.inter.movements)
@@ -241,7 +247,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         backend: str = "libsumo",
         gui: bool = False,
         sumo_options: tuple[str, ...] = (),
-        signals: bool = False,
+        control: str = "cav",
     ) -> None:
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
         if cav_rate is None and self.scenario.route_file is None:
@@ -258,9 +264,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.cav_rate = None if cav_rate is None else float(cav_rate)
         self.render_mode = render_mode
         self.reward_config = reward or RewardConfig()
-        self.signals = bool(signals)
+        if control not in CONTROLS:
+            raise CvtscError(f"unknown control {control!r}; valid: {', '.join(CONTROLS)}")
+        self.control = control
         self.network: Network = (
-            self.scenario.signals_network() if self.signals else self.scenario.network()
+            self.scenario.network() if control == "cav" else self.scenario.signals_network(control)
         )
         self.demand_spec: DemandSpec = self.scenario.parse_demand(demand)
         if self.scenario.route_file is not None:
@@ -274,7 +282,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
         self.extra_sumo_options = tuple(sumo_options)
         self._agents = {
-            inter.id: _Agent(inter, self.scenario.zone_range, self.duration, self.signals)
+            inter.id: _Agent(inter, self.scenario.zone_range, self.duration, control)
             for inter in self.network.intersections
         }
         self.possible_agents = list(self._agents)
@@ -344,7 +352,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             state.action = int(actions[agent_id])
             if state.signals:
                 self._apply_signals(state)
-            else:
+            elif not state.lights:
                 self._apply_courtesy(state)
         api = self._api
         try:
@@ -688,9 +696,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         if agent.amber_left > 0:
             agent.amber_left -= 1
             if agent.amber_left == ALL_RED:
-                tls.setRedYellowGreenState(
-                    agent.inter.tls_id, agent.clearance_state(agent.target)
-                )
+                tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
             elif agent.amber_left == 0:
                 agent.phase = agent.target
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
@@ -736,7 +742,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             speed_ratio = speed * inv_speed
             flat[i + 2] = speed_ratio if speed_ratio < 2.0 else 2.0
             flat[i + 3] = (now - entered) * inv_time
-            if is_cav and not agent.signals:  # lights apply to everyone: no CAV flag
+            if is_cav and not agent.lights:  # lights apply to everyone: no CAV flag
                 flat[i + 4] = 1.0
             if movement >= 0:
                 flat[i + first_movement + movement] = 1.0
@@ -744,9 +750,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     def _info(self, agent: _Agent, released: list[tuple[str, float]]) -> dict[str, Any]:
         return {
-            "needs_action": (bool(agent.zone) and agent.amber_left == 0)
-            if agent.signals
-            else agent.has_cav,
+            "needs_action": (
+                agent.has_cav
+                if not agent.lights
+                else agent.signals and bool(agent.zone) and agent.amber_left == 0
+            ),
             "released": released,
             "time": self._time,
             "halted": len(agent.commanded),

@@ -67,9 +67,9 @@ class RunResult:
     sumo_options: tuple[str, ...] = ()
 
 
-def uses_signals(controller: Any) -> bool:
-    """Controllers that drive traffic lights declare ``controls = "signals"``."""
-    return getattr(controller, "controls", "cav") == "signals"
+def control_of(controller: Any) -> str:
+    """What a controller acts on: its ``controls`` attribute (``cav`` when absent)."""
+    return str(getattr(controller, "controls", "cav"))
 
 
 def run_episode(config: RunConfig, index: int) -> EpisodeResult:
@@ -84,7 +84,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         duration=config.duration,
         seed=seed,
         gui=config.gui,
-        signals=uses_signals(controller),
+        control=control_of(controller),
     )
     try:
         observations, infos = env.reset(seed=seed)
@@ -164,7 +164,7 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
         cav_rate=config.cav_rate,
         demand=config.demand,
         duration=config.duration,
-        signals=uses_signals(probe),
+        control=control_of(probe),
     ).close()
     result = RunResult(
         config=config,

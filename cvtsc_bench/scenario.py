@@ -83,20 +83,25 @@ class Scenario:
             str(self.net_file), self.zone_range, self.vehicle_spacing, self.agents
         )
 
-    @property
-    def signals_net_file(self) -> Path:
-        """The signalized variant's net: the same net with a traffic light at every agent."""
+    def signals_net_file(self, kind: str = "signals") -> Path:
+        """A signalized variant's net: the same net with a traffic light at every agent.
+
+        ``signals``: a static program the env drives phase by phase; ``actuated``: SUMO's own
+        actuated program (netconvert's defaults), which runs by itself.
+        """
+        if kind not in TLS_KINDS:
+            raise CvtscError(f"unknown signal variant {kind!r}; valid: {', '.join(TLS_KINDS)}")
         if self.directory is not None:
-            return self.directory / self.net_file.name.replace(".net.xml", ".signals.net.xml")
-        return _built_signals_net(str(self.net_file), self.agent_ids())
+            return self.directory / self.net_file.name.replace(".net.xml", f".{kind}.net.xml")
+        return _built_signals_net(str(self.net_file), self.agent_ids(), kind)
 
     def agent_ids(self) -> tuple[str, ...]:
         return tuple(i.id for i in self.network().intersections)
 
-    def signals_network(self) -> Network:
+    def signals_network(self, kind: str = "signals") -> Network:
         """The parsed signalized variant (agents: the same junctions, now traffic lights)."""
         return _cached_network(
-            str(self.signals_net_file),
+            str(self.signals_net_file(kind)),
             self.zone_range,
             self.vehicle_spacing,
             self.agent_ids(),
@@ -128,7 +133,13 @@ def _cached_network(
     )
 
 
-def signals_netconvert_args(net_file: Path, agents: tuple[str, ...], out: Path) -> list[str]:
+TLS_KINDS = {"signals": "static", "actuated": "actuated"}
+"""Signalized variants: name -> netconvert's --tls.default-type."""
+
+
+def signals_netconvert_args(
+    net_file: Path, agents: tuple[str, ...], out: Path, kind: str = "signals"
+) -> list[str]:
     """netconvert arguments that turn a net into its signalized variant."""
     return [
         "--sumo-net-file",
@@ -136,14 +147,14 @@ def signals_netconvert_args(net_file: Path, agents: tuple[str, ...], out: Path) 
         "--tls.set",
         ",".join(agents),
         "--tls.default-type",
-        "static",
+        TLS_KINDS[kind],
         "-o",
         str(out),
     ]
 
 
 @cache
-def _built_signals_net(net_file: str, agents: tuple[str, ...]) -> Path:
+def _built_signals_net(net_file: str, agents: tuple[str, ...], kind: str) -> Path:
     """Build (once per process) the signalized variant of a user's net in a temp folder."""
     import subprocess
     import tempfile
@@ -151,9 +162,9 @@ def _built_signals_net(net_file: str, agents: tuple[str, ...]) -> Path:
     from cvtsc_bench.sumo_home import sumo_binary
 
     out = Path(tempfile.mkdtemp(prefix="cvtsc-signals-")) / (
-        Path(net_file).name.replace(".net.xml", "") + ".signals.net.xml"
+        Path(net_file).name.replace(".net.xml", "") + f".{kind}.net.xml"
     )
-    cmd = [sumo_binary("netconvert"), *signals_netconvert_args(Path(net_file), agents, out)]
+    cmd = [sumo_binary("netconvert"), *signals_netconvert_args(Path(net_file), agents, out, kind)]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise CvtscError(f"cannot build the signalized variant of {net_file}: {done.stderr[:300]}")
@@ -267,13 +278,15 @@ def build_net(scenario: Scenario, out: Path) -> Path:
     return Path(out)
 
 
-def build_signals_net(scenario: Scenario, out: Path) -> Path:
+def build_signals_net(scenario: Scenario, out: Path, kind: str = "signals") -> Path:
     """Build a scenario's signalized variant from its committed net into ``out``."""
     import subprocess
 
     from cvtsc_bench.sumo_home import sumo_binary
 
-    args = signals_netconvert_args(scenario.net_file, scenario.agent_ids(), Path(out).resolve())
+    args = signals_netconvert_args(
+        scenario.net_file, scenario.agent_ids(), Path(out).resolve(), kind
+    )
     done = subprocess.run([sumo_binary("netconvert"), *args], capture_output=True, text=True)
     if done.returncode != 0:
         raise CvtscError(f"netconvert failed for {scenario.id}: {done.stderr.strip()[:300]}")

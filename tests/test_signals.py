@@ -14,17 +14,36 @@ def test_t3_phases() -> None:
     assert inter.phase_names() == ["(E-S, E-W, W-E, W-S)", "(E-S, E-W)", "(S-E, S-W)"]
 
 
+@pytest.mark.parametrize("kind", ["signals", "actuated"])
 @pytest.mark.parametrize("scenario_id", sorted(shipped_scenarios()))
-def test_signalized_net_rebuilds_from_the_committed_net(scenario_id: str, tmp_path) -> None:
+def test_signalized_net_rebuilds_from_the_committed_net(
+    scenario_id: str, kind: str, tmp_path
+) -> None:
     scenario = get_scenario(scenario_id)
-    built = build_signals_net(scenario, tmp_path / "signals.net.xml")
+    built = build_signals_net(scenario, tmp_path / "variant.net.xml", kind)
     assert strip_xml_comments(built.read_text()) == strip_xml_comments(
-        scenario.signals_net_file.read_text()
+        scenario.signals_net_file(kind).read_text()
     )
 
 
+def test_actuated_lights_run_by_themselves(closing: list) -> None:
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=300, control="actuated")
+    closing.append(env)
+    env.reset(seed=3)
+    assert env.action_space("C").n == 1
+    seen = set()
+    released = 0
+    while env.agents:
+        _, _, _, _, infos = env.step({"C": 0})
+        if env.agents:
+            seen.add(env.sumo.trafficlight.getRedYellowGreenState("C"))
+            assert infos["C"]["needs_action"] is False
+            released += len(infos["C"]["released"])
+    assert len(seen) >= 3 and released > 50  # SUMO switched phases; traffic flowed
+
+
 def test_phase_change_passes_amber_then_all_red(closing: list) -> None:
-    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=80, signals=True)
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=80, control="signals")
     closing.append(env)
     env.reset(seed=1)
     states, needs = [], []
@@ -42,7 +61,7 @@ def test_phase_change_passes_amber_then_all_red(closing: list) -> None:
 
 
 def test_no_cav_flag_under_lights(closing: list) -> None:
-    env = CvtscParallelEnv("t3", cav_rate=1.0, demand="1000-2000", duration=60, signals=True)
+    env = CvtscParallelEnv("t3", cav_rate=1.0, demand="1000-2000", duration=60, control="signals")
     closing.append(env)
     observations, _ = env.reset(seed=2)
     for _ in range(50):

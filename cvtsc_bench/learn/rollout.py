@@ -35,7 +35,7 @@ def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> Cv
         duration=duration,
         seed=seed,
         reward=RewardConfig(eta_a=config.eta_a, eta_b=config.eta_b),
-        signals=config.controller == "tl",
+        control="signals" if config.controller == "tl" else "cav",
     )
 
 
