@@ -5,6 +5,12 @@ and stands near the stop line, CAVs on the movements it must yield to are halted
 made for exactly that movement). The halt holds while vehicles of that movement are still
 at the line or crossing, at most ``max_hold`` seconds, so a discharging side queue is not cut
 off after every vehicle. Several waiting: the one that waited longest is served.
+
+The threshold (30 s) was tuned with ``python benchmarks/tune_courteous.py`` on the training-time
+evaluation episodes (seeds 900000+, never a test suite), 50 % CAVs, 2 x 1200 s per density:
+mean travel time over the five levels 141.8 / 141.8 / 138.8 / 137.1 / 141.9 s for thresholds
+5 / 10 / 20 / 30 / 45 s. The spread is within the noise of so few episodes: the rule is not
+sensitive to it between 20 and 30 s.
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ class RuleCourteous(Controller):
     name = "courteous"
 
     def __init__(
-        self, threshold: float = 20.0, near_line: float = 10.0, max_hold: float = 30.0
+        self, threshold: float = 30.0, near_line: float = 10.0, max_hold: float = 30.0
     ) -> None:
         self.threshold = float(threshold)
         self.near_line = float(near_line)

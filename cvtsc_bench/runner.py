@@ -39,6 +39,8 @@ class RunConfig:
     seed: int = 0
     workers: int = 1
     gui: bool = False
+    controller_options: tuple[tuple[str, Any], ...] = ()
+    """Keyword arguments for the controller's constructor (e.g. a rule's threshold)."""
 
 
 @dataclass
@@ -75,7 +77,7 @@ def control_of(controller: Any) -> str:
 def run_episode(config: RunConfig, index: int) -> EpisodeResult:
     """Run episode ``index`` (seed ``config.seed + index``) with a fresh controller."""
     seed = config.seed + index
-    controller = load_controller(config.controller)
+    controller = load_controller(config.controller, **dict(config.controller_options))
     label = controller_label(config.controller, controller)
     env = CvtscParallelEnv(
         config.scenario,
@@ -158,7 +160,7 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
     if config.workers < 1:
         raise CvtscError(f"workers must be at least 1, got {config.workers}")
     # fail fast, in this process and before any worker starts, on a bad controller or setting
-    probe = load_controller(config.controller)
+    probe = load_controller(config.controller, **dict(config.controller_options))
     CvtscParallelEnv(
         config.scenario,
         cav_rate=config.cav_rate,

@@ -30,7 +30,8 @@ def _tiny_suite():
 
 
 def _evaluated(tmp_path: Path, controller: str) -> Evaluation:
-    evaluation = Evaluation(TINY, controller, tmp_path / "evaluations" / controller)
+    folder = tmp_path / "evaluations" / controller.replace("/", "_").replace(":", "_")
+    evaluation = Evaluation(TINY, controller, folder)
     evaluation.run(progress=False)
     return evaluation
 
