@@ -194,7 +194,7 @@ def test_unknown_controller_lists_valid_ones(capsys) -> None:
     _bad(
         capsys,
         ["run", "--scenario", "t3", "--controller", "magic"],
-        "valid names: courteous, cvtsc, fixed-time, max-pressure, rs, tl",
+        "valid names: actuated, courteous, cvtsc, fixed-time, max-pressure, rs, tl",
     )
 
 

@@ -334,11 +334,3 @@ class _Logger:
         if self.writer is not None:
             self.writer.close()
 
-
-def read_progress(out: Path) -> list[dict[str, str]]:
-    with open(Path(out) / "progress.csv", newline="") as fh:
-        return list(csv.DictReader(fh))
-
-
-def describe(out: Path) -> str:
-    return json.dumps(read_progress(out)[-1], indent=2)
