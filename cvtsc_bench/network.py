@@ -78,13 +78,19 @@ class Intersection:
     def signal_phases(self) -> tuple[frozenset[int], ...]:
         """Green phases for the signalized variant, derived from the road's own rules.
 
-        1. every main-road movement (those that yield go permissively, ``g``);
-        2. for each set of main-road movements that yield to other main-road movements
-           (left turns), a protected phase with the main-road movements compatible with them;
+        1. every main-road movement that yields to no other main-road movement;
+        2. for each main-road movement that does (a left turn), a protected phase with the
+           main-road movements compatible with it;
         3. one phase per side-road approach with all its movements.
+
+        No phase holds a permissive (yielding) main-road turn: in SUMO a permissive left-turner
+        waiting inside the junction collided with amber runners at the next phase change.
         """
         main = [m for m in self.movements if m.main_road]
-        phases: list[frozenset[int]] = [frozenset(m.index for m in main)]
+        main_ids = {m.index for m in main}
+        phases: list[frozenset[int]] = [
+            frozenset(m.index for m in main if not (m.yields_to & main_ids))
+        ]
         for turn in (m for m in main if m.yields_to):
             compatible = {
                 m.index

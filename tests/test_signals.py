@@ -11,7 +11,7 @@ from cvtsc_bench.scenario import build_signals_net, get_scenario, shipped_scenar
 
 def test_t3_phases() -> None:
     (inter,) = get_scenario("t3").signals_network().intersections
-    assert inter.phase_names() == ["(E-S, E-W, W-E, W-S)", "(E-S, E-W)", "(S-E, S-W)"]
+    assert inter.phase_names() == ["(E-W, W-E, W-S)", "(E-S, E-W)", "(S-E, S-W)"]
 
 
 @pytest.mark.parametrize("kind", ["signals", "actuated"])
