@@ -333,4 +333,3 @@ class _Logger:
     def close(self) -> None:
         if self.writer is not None:
             self.writer.close()
-
