@@ -250,13 +250,19 @@ def _cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _label(spec: str) -> str:
+    """The results-table name of a controller spec (its registered name or class name)."""
+    from cvtsc_bench.controllers import controller_label, load_controller
+
+    return controller_label(spec, load_controller(spec))
+
+
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from cvtsc_bench.evaluate import Evaluation, format_tables
     from cvtsc_bench.suite import get_suite
 
     suite = get_suite(args.suite)
-    probe = Evaluation(suite, args.controller, Path("."))
-    out = args.out or Path("evaluations") / suite.id / probe.label
+    out = args.out or Path("evaluations") / suite.id / _label(args.controller)
     evaluation = Evaluation(suite, args.controller, out)
     summary = evaluation.run(
         workers=args.workers, progress=not args.no_progress, ray_address=args.ray
@@ -293,8 +299,8 @@ def _cmd_submit(args: argparse.Namespace) -> int:
     root, csv_path = _board_paths(args)
     verify(root, csv_path)  # refuse a damaged board before spending time on episodes
     suite = get_suite(args.suite)
-    label = Evaluation(suite, args.controller, Path(".")).label
-    evaluation = Evaluation(suite, args.controller, Path("evaluations") / suite.id / label)
+    folder = Path("evaluations") / suite.id / _label(args.controller)
+    evaluation = Evaluation(suite, args.controller, folder)
     summary = evaluation.run(
         workers=args.workers, progress=not args.no_progress, ray_address=args.ray
     )
