@@ -593,10 +593,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             record.route = tuple(self._api.vehicle.getRoute(vid))
         route = record.route if record else tuple(self._api.vehicle.getRoute(vid))
         for a, b in itertools.pairwise(route):
-            if a in inter.incoming_edges and b in inter.outgoing_edges:
-                found = inter.movement_index(a, b)
-                if found is not None:
-                    return found
+            found = inter.movement_index(a, b)  # None unless a -> b passes this junction
+            if found is not None:
+                return found
         return -1
 
     def _observe_zone(self, agent: _Agent) -> list[tuple[str, float]]:
@@ -802,12 +801,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         t_ref = record.last_release if record.last_release is not None else record.scheduled
         for a, b in itertools.pairwise(record.route):
             for agent in self._agents.values():
-                inter = agent.inter
-                if a in inter.incoming_edges and b in inter.outgoing_edges:
-                    if inter.id in passed:
-                        break
-                    movement = inter.movement_index(a, b)
-                    return Passage(inter.id, -1 if movement is None else movement, t_ref)
+                movement = agent.inter.movement_index(a, b)
+                if movement is None:
+                    continue
+                if agent.inter.id in passed:
+                    break
+                return Passage(agent.inter.id, movement, t_ref)
         return None
 
 
