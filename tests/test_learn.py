@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 from conftest import run_cli
 
 from cvtsc_bench.env import CvtscParallelEnv
@@ -103,3 +105,40 @@ def test_bad_training_config(tmp_path: Path) -> None:
     bad.write_text("learning_rat = 1\n")
     with pytest.raises(CvtscError, match="unknown field"):
         TrainConfig.from_toml(bad)
+
+
+def test_warm_start_loads_the_policy_and_warmup_trains_only_the_critic(tmp_path: Path) -> None:
+    first = AgentFile.load(Trainer(TrainConfig(**TINY), tmp_path / "a").train(progress=False))
+    cfg = TrainConfig(**{**TINY, "total_steps": 600}, init_policy=str(tmp_path / "a" / "final.pt"),
+                      value_warmup=1)  # fmt: skip
+    trainer = Trainer(cfg, tmp_path / "b")
+    (policy,) = trainer.policies.values()
+    loaded = {k: v.clone() for k, v in policy.policy.state_dict().items()}
+    for k, v in first.policy.policy.state_dict().items():
+        assert torch.equal(loaded[k], v)
+    value_before = [p.clone() for p in policy.value.parameters()]
+    trainer.config = replace(cfg, total_steps=300)
+    trainer.train(progress=False)  # iteration 0 < value_warmup: critic only
+    for k, v in policy.policy.state_dict().items():
+        assert torch.equal(v, loaded[k])
+    value_after = list(policy.value.parameters())
+    assert any(not torch.equal(a, b) for a, b in zip(value_before, value_after, strict=True))
+    trainer.config = cfg
+    trainer.train(progress=False)  # now the policy learns too
+    assert any(not torch.equal(v, loaded[k]) for k, v in policy.policy.state_dict().items())
+
+
+def test_warm_start_from_another_layout_is_refused(tmp_path: Path) -> None:
+    Trainer(TrainConfig(**TINY), tmp_path / "a").train(progress=False)
+    cfg = TrainConfig(**TINY, scenario="tulla", init_policy=str(tmp_path / "a" / "final.pt"))
+    with pytest.raises(CvtscError, match="matches no layout of tulla"):
+        Trainer(cfg, tmp_path / "b")
+    with pytest.raises(CvtscError, match="not found"):
+        Trainer(TrainConfig(**TINY, init_policy="agents/t3/nope.pt"), tmp_path / "c")
+
+
+def test_shipped_agents_resolve_by_their_place_in_baselines() -> None:
+    from cvtsc_bench.learn.policy import resolve_agent_path
+
+    assert resolve_agent_path("baselines/agents/t3/a5.pt").is_file()
+    assert resolve_agent_path("agents/t3/a5.pt").is_file()

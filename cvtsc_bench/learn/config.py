@@ -72,6 +72,12 @@ class TrainConfig:
     """Seconds per evaluation episode."""
     workers: int = 2
     """Rollout worker processes (one SUMO each)."""
+    init_policy: str = ""
+    """Agent file (.pt) whose policy starts this run: a warm start, e.g. another CAV rate's
+    agent (``baselines/agents/t3/a5.pt``; resolved in the installed package too). Empty: random."""
+    value_warmup: int = 0
+    """First iterations that train only the value net, so a fresh critic cannot wreck a
+    warm-started policy with its early, meaningless advantages."""
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: Any) -> TrainConfig:

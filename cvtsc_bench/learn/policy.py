@@ -58,6 +58,20 @@ class ActorCritic(nn.Module):
         return action, logp, float(self.value(x)[0, 0])
 
 
+def resolve_agent_path(text: str) -> Path:
+    """An agent file named by a path, or by its place in the shipped ``baselines/`` folder."""
+    path = Path(text)
+    if path.is_file():
+        return path
+    from importlib import resources
+
+    shipped = Path(str(resources.files("cvtsc_bench.baselines")))
+    inside = shipped / Path(text.removeprefix("baselines/"))
+    if inside.is_file():
+        return inside
+    raise CvtscError(f"agent file {text} not found (nor under {shipped})")
+
+
 @dataclass
 class AgentFile:
     """A trained agent as shipped: policy weights plus how it was made."""

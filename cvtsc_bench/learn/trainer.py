@@ -23,7 +23,7 @@ import torch
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.policy import ActorCritic, AgentFile
+from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
 from cvtsc_bench.learn.rollout import (
     build_policies,
     collect_episode,
@@ -61,6 +61,8 @@ class Trainer:
         self.out = Path(out)
         torch.manual_seed(config.seed)
         self.policies = build_policies(config, None)
+        if config.init_policy:
+            self._warm_start(config.init_policy)
         self.optimizers = {
             k: torch.optim.Adam(
                 p.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay
@@ -76,6 +78,24 @@ class Trainer:
         self.reference_eval: dict[str, float] = {}
         """Road signs on the same evaluation episodes: the line the curves are read against."""
         self.rng = np.random.default_rng(config.seed)
+
+    def _warm_start(self, name: str) -> None:
+        """Load a shipped agent's policy weights into every policy of its layout."""
+        path = resolve_agent_path(name)
+        agent = AgentFile.load(path).policy
+        matched = [
+            p for p in self.policies.values()
+            if (p.obs_dim, p.n_actions, p.hidden) == (agent.obs_dim, agent.n_actions, agent.hidden)
+        ]  # fmt: skip
+        if not matched:
+            have = ", ".join(f"{p.obs_dim}x{p.n_actions} {list(p.hidden)}"
+                             for p in self.policies.values())  # fmt: skip
+            raise CvtscError(
+                f"init_policy {name}: {agent.obs_dim}x{agent.n_actions} {list(agent.hidden)} "
+                f"matches no layout of {self.config.scenario} ({have})"
+            )
+        for policy in matched:
+            policy.policy.load_state_dict(agent.policy.state_dict())
 
     # ------------------------------------------------------------------ persistence
 
@@ -250,6 +270,7 @@ class Trainer:
         n = len(actions)
         totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0}
         updates = 0
+        critic_only = self.iteration < cfg.value_warmup
         for _ in range(cfg.epochs):
             order = self.rng.permutation(n)
             for start in range(0, n, cfg.minibatch):
@@ -264,7 +285,9 @@ class Trainer:
                 value = policy.value(obs[idx]).squeeze(-1)
                 value_loss = ((value - returns[idx]) ** 2).mean()
                 entropy = dist.entropy().mean()
-                loss = policy_loss + cfg.value_coef * value_loss - cfg.entropy_coef * entropy
+                loss = cfg.value_coef * value_loss
+                if not critic_only:
+                    loss = loss + policy_loss - cfg.entropy_coef * entropy
                 optimizer.zero_grad()
                 loss.backward()
                 torch.nn.utils.clip_grad_norm_(policy.parameters(), cfg.max_grad_norm)
