@@ -25,3 +25,12 @@ def test_readme_controller_runs(tmp_path: Path) -> None:
     result = json.loads(done.stdout)
     assert result["controller"] == "HaltWhenSideWaits"
     assert result["vehicles"] > 100
+
+
+def test_readme_paper_comparison_matches_the_leaderboard() -> None:
+    import subprocess
+    import sys
+
+    script = README.parent / "docs" / "paper_comparison.py"
+    done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

@@ -1,0 +1,274 @@
+"""The README's side-by-side with the paper (Table II and IV, Fig. 4 and 6, the findings that
+must hold), computed from the committed paper-t3-v0 leaderboard rows.
+
+python docs/paper_comparison.py          # rewrite the README block
+python docs/paper_comparison.py --check  # exit 1 if the README block is stale
+
+Our figures come from ``leaderboard/leaderboard.csv`` (itself a pure function of the evidence in
+``leaderboard/results/``); the paper's are quoted from its tables and figure data. Leaderboard
+names used: ``rs``, ``tl``, ``cvtsc`` (at each CAV rate the shipped agent trained nearest it:
+a1 at 10 %, ..., a9 at 90 %) and ``cvtsc-a5-nors`` (a5 trained without return scaling).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import itertools
+import math
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+CSV = ROOT / "leaderboard" / "leaderboard.csv"
+BEGIN = "<!-- paper-comparison:begin (python docs/paper_comparison.py) -->"
+END = "<!-- paper-comparison:end -->"
+SUITE = "paper-t3-v0"
+LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
+HEAVY = LEVELS[2:]
+AGENTS = {"a1": 0.1, "a3": 0.3, "a5": 0.5, "a7": 0.7, "a9": 0.9}
+
+# The paper's numbers, per level (LEVELS order).
+PAPER_THROUGHPUT = {  # Table II, %
+    "RS": (99.4, 99.2, 91.1, 72.2, 59.8),
+    "a1": (99.4, 99.3, 97.7, 85.3, 74.6),
+    "a3": (99.4, 99.3, 98.6, 90.6, 82.1),
+    "a5": (99.4, 99.4, 99.0, 93.5, 85.8),
+    "a7": (99.4, 99.3, 99.1, 94.7, 88.5),
+    "a9": (99.4, 99.4, 99.2, 96.8, 91.9),
+    "TL": (99.4, 99.2, 98.5, 88.5, 77.9),
+}
+PAPER_TRAVEL = {  # Fig. 4: mean and std of travel time over all vehicles, s
+    "RS": ((21.24, 29.96, 181.72, 507.09, 726.52), (4.02, 36.52, 381.99, 759.44, 901.04)),
+    "a1": ((21.32, 25.76, 63.16, 287.76, 471.01), (3.99, 12.43, 82.38, 366.58, 501.44)),
+    "a3": ((21.19, 24.26, 40.01, 189.96, 334.18), (3.70, 8.92, 36.1, 257.84, 384.46)),
+    "a5": ((21.20, 23.60, 33.50, 138.83, 266.96), (3.58, 7.29, 26.88, 197.46, 321.35)),
+    "a7": ((21.15, 23.44, 29.90, 111.15, 218.99), (3.55, 7.03, 16.19, 189.97, 297.81)),
+    "a9": ((21.13, 22.90, 27.29, 77.88, 157.84), (3.27, 5.65, 11.57, 115.18, 216.89)),
+    "TL": ((23.97, 29.10, 46.42, 228.02, 409.32), (6.54, 11.57, 32.99, 278.49, 390.97)),
+}
+PAPER_GROUPS = {  # Fig. 6 at 1000-2000 v/h: median released travel time (s), throughput (%)
+    "main_hv": {"RS": (21.61, 98.87), "a1": (23.9, 98.65), "a3": (22.81, 99.15),
+                "a5": (22.12, 99.24), "a7": (21.63, 99.35), "a9": (21.58, 99.13)},
+    "main_cav": {"RS": (21.61, 98.87), "a1": (34.66, 98.27), "a3": (24.56, 99.01),
+                 "a5": (23.27, 99.18), "a7": (22.32, 99.23), "a9": (22.26, 99.25)},
+    "side": {"RS": (162.34, 74.27), "a1": (63.39, 95.61), "a3": (39.28, 97.64),
+             "a5": (33.73, 98.34), "a7": (33.18, 98.66), "a9": (27.14, 99.08)},
+}  # fmt: skip
+GROUP_NAMES = {"main_hv": "main-road HV", "main_cav": "main-road CAV", "side": "side road"}
+HV_MEDIAN_SLACK = 5.0
+"""'Main-road HVs lose little': their median released travel time rises by at most this (s)."""
+
+Rows = dict[tuple[str, float, str], dict[str, str]]
+
+
+def load_rows(path: Path = CSV) -> Rows:
+    with open(path) as fh:
+        return {
+            (r["name"], round(float(r["cav_rate"]), 2), r["demand"]): r
+            for r in csv.DictReader(fh)
+            if r["suite"] == SUITE
+        }
+
+
+def _value(rows: Rows, name: str, rate: float, level: str, key: str) -> float:
+    row = rows.get((name, rate, level))
+    return float(row[key]) if row else math.nan
+
+
+def _ours(rows: Rows, method: str, level: str, key: str) -> float:
+    """A paper method's figure from our rows: aN is cvtsc at its own rate; RS/TL at 50 %."""
+    if method in AGENTS:
+        return _value(rows, "cvtsc", AGENTS[method], level, key)
+    return _value(rows, method.lower(), 0.5, level, key)
+
+
+def _cell(x: float, fmt: str) -> str:
+    return "n/a" if math.isnan(x) else fmt.format(x)
+
+
+def throughput_table(rows: Rows) -> list[str]:
+    methods = list(PAPER_THROUGHPUT)
+    out = ["**Throughput, % (Table II)** — ours / paper", "",
+           "| v/h | " + " | ".join(methods) + " |", "|---" * (len(methods) + 1) + "|"]  # fmt: skip
+    for i, level in enumerate(LEVELS):
+        cells = [f"{_cell(100 * _ours(rows, m, level, 'throughput'), '{:.1f}')} / "
+                 f"{PAPER_THROUGHPUT[m][i]:.1f}" for m in methods]  # fmt: skip
+        out.append(f"| {level} | " + " | ".join(cells) + " |")
+    return out
+
+
+def travel_table(rows: Rows) -> list[str]:
+    methods = list(PAPER_TRAVEL)
+    out = ["**Mean ± std travel time over all vehicles, s (Fig. 4; the diagonal of Table IV)** — "
+           "ours / paper", "",
+           "| v/h | " + " | ".join(methods) + " |", "|---" * (len(methods) + 1) + "|"]  # fmt: skip
+    for i, level in enumerate(LEVELS):
+        cells = []
+        for m in methods:
+            mean = _ours(rows, m, level, "travel_time_mean")
+            std = _ours(rows, m, level, "travel_time_std")
+            pm, ps = PAPER_TRAVEL[m][0][i], PAPER_TRAVEL[m][1][i]
+            ours = "n/a" if math.isnan(mean) else f"{mean:.1f} ± {std:.0f}"
+            cells.append(f"{ours} / {pm:.1f} ± {ps:.0f}")
+        out.append(f"| {level} | " + " | ".join(cells) + " |")
+    return out
+
+
+def groups_table(rows: Rows) -> list[str]:
+    methods = ["RS", *AGENTS]
+    out = ["**Vehicle groups at 1000-2000 v/h (Fig. 6)** — median released travel time, s / "
+           "throughput, %; ours ‖ paper", "",
+           "| group | " + " | ".join(methods) + " |",
+           "|---" * (len(methods) + 1) + "|"]  # fmt: skip
+    for group, label in GROUP_NAMES.items():
+        cells = []
+        for m in methods:
+            median = _ours(rows, m, "1000-2000", f"{group}_travel_time_median")
+            tp = 100 * _ours(rows, m, "1000-2000", f"{group}_throughput")
+            pm, pt = PAPER_GROUPS[group][m]
+            ours = "n/a" if math.isnan(median) else f"{median:.1f} / {tp:.1f}"
+            cells.append(f"{ours} ‖ {pm:.1f} / {pt:.1f}")
+        out.append(f"| {label} | " + " | ".join(cells) + " |")
+    return out
+
+
+def findings(rows: Rows) -> list[tuple[str, bool | None, str]]:
+    """The paper's findings (issue 3 §4): (claim, holds? None = not computed yet, evidence)."""
+
+    def tt(m: str, level: str) -> float:
+        return _ours(rows, m, level, "travel_time_mean")
+
+    def tp(m: str, level: str) -> float:
+        return _ours(rows, m, level, "throughput")
+
+    def verdict(pairs: list[tuple[float, float]]) -> bool | None:
+        """All ``a < b``; None when a figure is missing."""
+        if any(math.isnan(a) or math.isnan(b) for a, b in pairs):
+            return None
+        return all(a < b for a, b in pairs)
+
+    out: list[tuple[str, bool | None, str]] = []
+    pairs = [(tt(a, lv), tt("RS", lv)) for a in AGENTS for lv in HEAVY]
+    pairs += [(-tp(a, lv), -tp("RS", lv)) for a in AGENTS for lv in HEAVY]
+    worst = max((tt(a, lv) / tt("RS", lv) for a in AGENTS for lv in HEAVY), default=math.nan)
+    out.append(
+        (
+            "every CVTSC agent beats RS in mean travel time and throughput from 1000-2000 v/h",
+            verdict(pairs),
+            f"largest travel-time ratio agent/RS {_cell(worst, '{:.2f}')}",
+        )
+    )
+    a5, rs = tt("a5", "1000-2000"), tt("RS", "1000-2000")
+    out.append(
+        (
+            "a5 at 1000-2000 v/h: mean travel time at most half of RS's (paper: 33.5 vs 181.7 s)",
+            verdict([(a5, 0.5 * rs + 1e-9)]),
+            f"{_cell(a5, '{:.1f}')} vs {_cell(rs, '{:.1f}')} s",
+        )
+    )
+    names = list(AGENTS)
+    pairs = [(tt(b, lv), tt(a, lv)) for lv in HEAVY for a, b in itertools.pairwise(names)]
+    seq = " > ".join(_cell(tt(a, "1500-2500"), "{:.0f}") for a in names)
+    out.append(
+        (
+            "performance improves with the CAV rate (a1 ... a9 at their own rates, from "
+            "1000-2000 v/h)",
+            verdict(pairs),
+            f"mean travel time at 1500-2500: {seq} s",
+        )
+    )
+    pairs = [(tt("TL", lv), tt("RS", lv)) for lv in HEAVY]
+    out.append(
+        (
+            "TL beats RS from 1000-2000 v/h",
+            verdict(pairs),
+            " / ".join(
+                f"{_cell(tt('TL', lv), '{:.0f}')} vs {_cell(tt('RS', lv), '{:.0f}')}"
+                for lv in HEAVY
+            )
+            + " s",
+        )
+    )
+    pairs = [(tt(a, lv), tt("TL", lv)) for a in ("a3", "a5", "a7", "a9") for lv in HEAVY[1:]]
+    out.append(
+        (
+            "CVTSC at 30 % CAVs or more beats TL from 1500-2500 v/h",
+            verdict(pairs),
+            f"a3 {_cell(tt('a3', '1500-2500'), '{:.0f}')} vs TL "
+            f"{_cell(tt('TL', '1500-2500'), '{:.0f}')} s at 1500-2500",
+        )
+    )
+    nors = _value(rows, "cvtsc-a5-nors", 0.5, "0-1000", "travel_time_mean")
+    out.append(
+        (
+            "a5 without return scaling is worse than a5 at 0-1000 v/h",
+            verdict([(tt("a5", "0-1000"), nors)]),
+            f"{_cell(nors, '{:.1f}')} vs {_cell(tt('a5', '0-1000'), '{:.1f}')} s",
+        )
+    )
+    rises = [
+        _ours(rows, a, "1000-2000", "main_hv_travel_time_median")
+        - _ours(rows, "RS", "1000-2000", "main_hv_travel_time_median")
+        for a in AGENTS
+    ]
+    top = max(rises, default=math.nan)
+    out.append(
+        (
+            f"the gain is shared: main-road HVs lose little (median rise <= "
+            f"{HV_MEDIAN_SLACK:g} s at 1000-2000 v/h)",
+            verdict([(top, HV_MEDIAN_SLACK + 1e-9)]),
+            f"largest rise {_cell(top, '{:+.1f}')} s",
+        )
+    )
+    ours = [r for r in rows.values() if r["name"] in ("rs", "tl", "cvtsc", "cvtsc-a5-nors")]
+    collisions = sum(int(r["collisions"]) for r in ours)
+    complete = all((n, r, lv) in rows for n in ("rs", "tl", "cvtsc")
+                   for r in AGENTS.values() for lv in LEVELS)  # fmt: skip
+    out.append(
+        (
+            "no collisions",
+            (collisions == 0) if complete else None,
+            f"{collisions} in {sum(int(r['episodes']) for r in ours)} episodes",
+        )
+    )
+    return out
+
+
+def block(rows: Rows) -> str:
+    mark = {True: "holds", False: "**does not hold**", None: "not computed yet"}
+    lines = [BEGIN, "", *throughput_table(rows), "", *travel_table(rows), "",
+             *groups_table(rows), "", "**The paper's findings on our numbers**", "",
+             "| finding | verdict | ours |", "|---|---|---|"]  # fmt: skip
+    for claim, holds, evidence in findings(rows):
+        lines.append(f"| {claim} | {mark[holds]} | {evidence} |")
+    lines += ["", END]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--check", action="store_true", help="fail if the README is stale")
+    args = parser.parse_args(argv)
+    text = README.read_text()
+    if BEGIN not in text or END not in text:
+        print(f"paper_comparison: README has no {BEGIN} ... {END} block", file=sys.stderr)
+        return 2
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    new = head + block(load_rows()) + tail
+    if args.check:
+        if new != text:
+            print(
+                "paper_comparison: README block is stale; run python docs/paper_comparison.py",
+                file=sys.stderr,
+            )
+            return 1
+        return 0
+    README.write_text(new)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
