@@ -1,13 +1,16 @@
 """The README's side-by-side with the paper (Table II and IV, Fig. 4 and 6, the findings that
 must hold), computed from the committed paper-t3-v0 leaderboard rows.
 
-python docs/paper_comparison.py          # rewrite the README block
-python docs/paper_comparison.py --check  # exit 1 if the README block is stale
+python docs/paper_comparison.py            # rewrite the README block
+python docs/paper_comparison.py --check    # exit 1 if the README block is stale
+python docs/paper_comparison.py --measure  # rerun the ablation -> docs/paper-t3-extra.json
 
 Our figures come from ``leaderboard/leaderboard.csv`` (itself a pure function of the evidence in
 ``leaderboard/results/``); the paper's are quoted from its tables and figure data. Leaderboard
-names used: ``rs``, ``tl``, ``cvtsc`` (at each CAV rate the shipped agent trained nearest it:
-a1 at 10 %, ..., a9 at 90 %) and ``cvtsc-a5-nors`` (a5 trained without return scaling).
+names used: ``rs``, ``tl`` and ``cvtsc`` (at each CAV rate the shipped agent trained nearest it:
+a1 at 10 %, ..., a9 at 90 %). The return-scaling ablation (``cvtsc-a5-nors``) is only needed at
+50 % CAVs and 0-1000 v/h: ``--measure`` runs exactly those 50 paper-t3-v0 episodes (same seeds)
+and stores the pooled figures in ``docs/paper-t3-extra.json``.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 import argparse
 import csv
 import itertools
+import json
 import math
 import sys
 from pathlib import Path
@@ -22,6 +26,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
+EXTRA = ROOT / "docs" / "paper-t3-extra.json"
+MEASURED = (("cvtsc-a5-nors", 0.5, "0-1000"),)
+"""Settings measured outside the leaderboard: (controller, CAV rate, demand)."""
 BEGIN = "<!-- paper-comparison:begin (python docs/paper_comparison.py) -->"
 END = "<!-- paper-comparison:end -->"
 SUITE = "paper-t3-v0"
@@ -63,13 +70,49 @@ HV_MEDIAN_SLACK = 5.0
 Rows = dict[tuple[str, float, str], dict[str, str]]
 
 
-def load_rows(path: Path = CSV) -> Rows:
+def load_rows(path: Path = CSV, extra: Path = EXTRA) -> Rows:
+    """Leaderboard rows of the suite, plus the measured extras (named by their controller)."""
     with open(path) as fh:
-        return {
+        rows: Rows = {
             (r["name"], round(float(r["cav_rate"]), 2), r["demand"]): r
             for r in csv.DictReader(fh)
             if r["suite"] == SUITE
         }
+    if extra.exists():
+        for item in json.loads(extra.read_text()):
+            rows[(item["controller"], item["cav_rate"], item["demand"])] = {
+                k: str(v) for k, v in item.items()
+            }
+    return rows
+
+
+def measure(workers: int = 2) -> None:
+    """Run the MEASURED settings on the suite's own episodes and store their pooled figures."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    from cvtsc_bench.evaluate import EpisodeJob, run_job
+    from cvtsc_bench.metrics import pool
+    from cvtsc_bench.suite import get_suite
+
+    suite = get_suite(SUITE)
+    out = []
+    for controller, rate, demand in MEASURED:
+        jobs = [EpisodeJob(suite.id, suite.scenario, controller, rate, demand, suite.duration,
+                           t.index, t.seed)
+                for t in suite.tasks()
+                if t.setting.cav_rate == rate and t.setting.demand == demand]  # fmt: skip
+        with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as ex:
+            evidence = [r["evidence"] for r in ex.map(run_job, jobs)]
+        s = pool(evidence)
+        item = {"controller": controller, "cav_rate": rate, "demand": demand,
+                "episodes": s["episodes"], "throughput": s["throughput"],
+                "travel_time_mean": s["travel_time_mean"], "travel_time_std": s["travel_time_std"],
+                "collisions": s["collisions"],
+                "seeds": f"{jobs[0].seed}-{jobs[-1].seed}"}  # fmt: skip
+        print(item)
+        out.append(item)
+    EXTRA.write_text(json.dumps(out, indent=1) + "\n")
 
 
 def _value(rows: Rows, name: str, rate: float, level: str, key: str) -> float:
@@ -250,7 +293,10 @@ def block(rows: Rows) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--check", action="store_true", help="fail if the README is stale")
+    parser.add_argument("--measure", action="store_true", help="rerun the ablation episodes")
     args = parser.parse_args(argv)
+    if args.measure:
+        measure()
     text = README.read_text()
     if BEGIN not in text or END not in text:
         print(f"paper_comparison: README has no {BEGIN} ... {END} block", file=sys.stderr)
