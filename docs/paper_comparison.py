@@ -1,16 +1,18 @@
 """The README's side-by-side with the paper (Table II and IV, Fig. 4 and 6, the findings that
 must hold), computed from the committed paper-t3-v0 leaderboard rows.
 
-python docs/paper_comparison.py            # rewrite the README block
-python docs/paper_comparison.py --check    # exit 1 if the README block is stale
-python docs/paper_comparison.py --measure  # rerun the ablation -> docs/paper-t3-extra.json
+python docs/paper_comparison.py                    # rewrite the README block
+python docs/paper_comparison.py --check            # exit 1 if the README block is stale
+python docs/paper_comparison.py --measure ablation # rerun a group -> docs/paper-t3-extra.json
 
 Our figures come from ``leaderboard/leaderboard.csv`` (itself a pure function of the evidence in
 ``leaderboard/results/``); the paper's are quoted from its tables and figure data. Leaderboard
 names used: ``rs``, ``tl`` and ``cvtsc`` (at each CAV rate the shipped agent trained nearest it:
-a1 at 10 %, ..., a9 at 90 %). The return-scaling ablation (``cvtsc-a5-nors``) is only needed at
-50 % CAVs and 0-1000 v/h: ``--measure`` runs exactly those 50 paper-t3-v0 episodes (same seeds)
-and stores the pooled figures in ``docs/paper-t3-extra.json``.
+a1 at 10 %, ..., a9 at 90 %). Two groups of settings are measured outside the leaderboard on
+the suite's own episodes (same seeds), and their pooled figures stored in
+``docs/paper-t3-extra.json``: ``ablation`` (a5 trained without return scaling, 50 % CAVs,
+0-1000 v/h, all 50 episodes) and ``table4`` (every agent at every other CAV rate, the first
+10 episodes of each setting: Table IV's off-diagonal cells).
 """
 
 from __future__ import annotations
@@ -27,14 +29,40 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
 EXTRA = ROOT / "docs" / "paper-t3-extra.json"
-MEASURED = (("cvtsc-a5-nors", 0.5, "0-1000"),)
-"""Settings measured outside the leaderboard: (controller, CAV rate, demand)."""
 BEGIN = "<!-- paper-comparison:begin (python docs/paper_comparison.py) -->"
 END = "<!-- paper-comparison:end -->"
 SUITE = "paper-t3-v0"
 LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
 HEAVY = LEVELS[2:]
 AGENTS = {"a1": 0.1, "a3": 0.3, "a5": 0.5, "a7": 0.7, "a9": 0.9}
+MEASURED = {  # group -> [(controller, CAV rate, demand, episodes)]
+    "ablation": [("cvtsc-a5-nors", 0.5, "0-1000", 50)],
+    "table4": [(f"cvtsc-{a}", rate, level, 10) for a, own in AGENTS.items()
+               for rate in AGENTS.values() if rate != own for level in LEVELS[1:]],
+}  # fmt: skip
+"""Settings measured outside the leaderboard, on the first episodes of the suite's own."""
+PAPER_TABLE4 = {  # Table IV, mean travel time (s) of a1 a3 a5 a7 a9, per (CAV rate, level)
+    (0.1, "500-1500"): (25.8, 25.7, 25.8, 26.3, 27.5),
+    (0.1, "1000-2000"): (63.2, 69.9, 80.8, 102.1, 131.4),
+    (0.1, "1500-2500"): (287.8, 299.3, 339.0, 364.2, 432.3),
+    (0.1, "2000-3000"): (471.0, 482.5, 517.8, 554.4, 610.1),
+    (0.3, "500-1500"): (24.7, 24.3, 24.4, 24.9, 24.8),
+    (0.3, "1000-2000"): (42.1, 40.0, 43.4, 49.4, 58.7),
+    (0.3, "1500-2500"): (213.4, 190.0, 204.2, 237.9, 274.1),
+    (0.3, "2000-3000"): (367.3, 334.2, 347.0, 411.7, 430.6),
+    (0.5, "500-1500"): (24.1, 23.6, 23.6, 23.9, 23.9),
+    (0.5, "1000-2000"): (36.0, 33.7, 33.5, 35.6, 38.9),
+    (0.5, "1500-2500"): (191.0, 145.5, 138.8, 159.7, 174.7),
+    (0.5, "2000-3000"): (346.9, 269.0, 267.0, 308.6, 313.4),
+    (0.7, "500-1500"): (23.6, 23.2, 23.1, 23.4, 23.3),
+    (0.7, "1000-2000"): (32.6, 29.8, 28.6, 29.9, 30.0),
+    (0.7, "1500-2500"): (176.3, 120.7, 101.1, 111.2, 112.1),
+    (0.7, "2000-3000"): (323.2, 234.2, 203.5, 219.0, 217.0),
+    (0.9, "500-1500"): (23.1, 22.8, 22.6, 23.1, 22.9),
+    (0.9, "1000-2000"): (30.3, 27.9, 26.7, 27.4, 27.3),
+    (0.9, "1500-2500"): (164.8, 105.5, 77.0, 76.5, 77.9),
+    (0.9, "2000-3000"): (311.5, 192.0, 161.6, 154.5, 157.8),
+}
 
 # The paper's numbers, per level (LEVELS order).
 PAPER_THROUGHPUT = {  # Table II, %
@@ -86,33 +114,40 @@ def load_rows(path: Path = CSV, extra: Path = EXTRA) -> Rows:
     return rows
 
 
-def measure(workers: int = 2) -> None:
-    """Run the MEASURED settings on the suite's own episodes and store their pooled figures."""
+def measure(groups: list[str], workers: int = 2) -> None:
+    """Run MEASURED groups on the suite's own episodes and store their pooled figures
+    (replacing those groups' earlier figures, keeping the others')."""
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
+
+    from tqdm import tqdm
 
     from cvtsc_bench.evaluate import EpisodeJob, run_job
     from cvtsc_bench.metrics import pool
     from cvtsc_bench.suite import get_suite
 
     suite = get_suite(SUITE)
-    out = []
-    for controller, rate, demand in MEASURED:
+    out = json.loads(EXTRA.read_text()) if EXTRA.exists() else []
+    out = [item for item in out if item.get("group") not in groups]
+    settings = [(g, *m) for g in groups for m in MEASURED[g]]
+    for group, controller, rate, demand, episodes in tqdm(settings, desc="measure"):
         jobs = [EpisodeJob(suite.id, suite.scenario, controller, rate, demand, suite.duration,
                            t.index, t.seed)
                 for t in suite.tasks()
-                if t.setting.cav_rate == rate and t.setting.demand == demand]  # fmt: skip
+                if t.setting.cav_rate == rate and t.setting.demand == demand
+                and t.index < episodes]  # fmt: skip
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as ex:
             evidence = [r["evidence"] for r in ex.map(run_job, jobs)]
         s = pool(evidence)
-        item = {"controller": controller, "cav_rate": rate, "demand": demand,
+        item = {"group": group, "controller": controller, "cav_rate": rate, "demand": demand,
                 "episodes": s["episodes"], "throughput": s["throughput"],
                 "travel_time_mean": s["travel_time_mean"], "travel_time_std": s["travel_time_std"],
                 "collisions": s["collisions"],
                 "seeds": f"{jobs[0].seed}-{jobs[-1].seed}"}  # fmt: skip
-        print(item)
         out.append(item)
-    EXTRA.write_text(json.dumps(out, indent=1) + "\n")
+        tmp = EXTRA.with_suffix(".json.part")  # after every setting: an interruption keeps them
+        tmp.write_text(json.dumps(out, indent=1) + "\n")
+        tmp.replace(EXTRA)
 
 
 def _value(rows: Rows, name: str, rate: float, level: str, key: str) -> float:
@@ -174,6 +209,27 @@ def groups_table(rows: Rows) -> list[str]:
             ours = "n/a" if math.isnan(median) else f"{median:.1f} / {tp:.1f}"
             cells.append(f"{ours} ‖ {pm:.1f} / {pt:.1f}")
         out.append(f"| {label} | " + " | ".join(cells) + " |")
+    return out
+
+
+def table4(rows: Rows) -> list[str]:
+    names = list(AGENTS)
+    out = ["**Every agent at every CAV rate: mean travel time, s (Table IV)** — ours / paper; "
+           "the diagonal (bold) is the leaderboard's 50 episodes, the rest the first 10 of each "
+           "setting", "",
+           "| CAV rate | v/h | " + " | ".join(names) + " |",
+           "|---" * (len(names) + 2) + "|"]  # fmt: skip
+    for (rate, level), paper in PAPER_TABLE4.items():
+        cells = []
+        for name, p in zip(names, paper, strict=True):
+            if AGENTS[name] == rate:
+                ours = _cell(_value(rows, "cvtsc", rate, level, "travel_time_mean"), "{:.1f}")
+                cells.append(f"**{ours}** / {p:.1f}")
+            else:
+                ours = _cell(_value(rows, f"cvtsc-{name}", rate, level, "travel_time_mean"),
+                             "{:.1f}")  # fmt: skip
+                cells.append(f"{ours} / {p:.1f}")
+        out.append(f"| {rate:.0%} | {level} | " + " | ".join(cells) + " |")
     return out
 
 
@@ -282,7 +338,8 @@ def findings(rows: Rows) -> list[tuple[str, bool | None, str]]:
 def block(rows: Rows) -> str:
     mark = {True: "holds", False: "**does not hold**", None: "not computed yet"}
     lines = [BEGIN, "", *throughput_table(rows), "", *travel_table(rows), "",
-             *groups_table(rows), "", "**The paper's findings on our numbers**", "",
+             *groups_table(rows), "", *table4(rows), "",
+             "**The paper's findings on our numbers**", "",
              "| finding | verdict | ours |", "|---|---|---|"]  # fmt: skip
     for claim, holds, evidence in findings(rows):
         lines.append(f"| {claim} | {mark[holds]} | {evidence} |")
@@ -293,10 +350,11 @@ def block(rows: Rows) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--check", action="store_true", help="fail if the README is stale")
-    parser.add_argument("--measure", action="store_true", help="rerun the ablation episodes")
+    parser.add_argument("--measure", nargs="+", choices=sorted(MEASURED), default=[],
+                        help="rerun these groups of episodes first")  # fmt: skip
     args = parser.parse_args(argv)
     if args.measure:
-        measure()
+        measure(args.measure)
     text = README.read_text()
     if BEGIN not in text or END not in text:
         print(f"paper_comparison: README has no {BEGIN} ... {END} block", file=sys.stderr)
