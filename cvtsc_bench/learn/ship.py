@@ -3,8 +3,8 @@
     python -m cvtsc_bench.learn.ship RUN_DIR NAME [--which best|final] [--no-nearest]
 
 Writes NAME.pt (policy weights, float16), NAME.json (config, seed, steps, wall time, SUMO
-version, evaluations), NAME.toml (the config that reproduces it), NAME.png (training curves)
-and registers it in index.toml.
+version, evaluations), NAME.toml (the config that reproduces it), NAME.png (training curves),
+NAME.progress.csv (the run's log, one row per iteration) and registers it in index.toml.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Pat
     (folder / f"{name}.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
     shutil.copy(run / "config.toml", folder / f"{name}.toml")
     plot_curves(run, folder / f"{name}.png", f"{config['scenario']} {name}")
+    shutil.copy(run / "progress.csv", folder / f"{name}.progress.csv")
     index_path = folder / "index.toml"
     entries = {}
     if index_path.exists():
