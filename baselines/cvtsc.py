@@ -94,6 +94,7 @@ class LearnedTrafficLights(CvtscAgent):
 
     name = "tl"
     controls = "signals"
+    cav_blind = True  # lights apply to everyone; its observation has no CAV flag
 
     def __init__(self, variant: str | None = None) -> None:
         super().__init__(variant or "tl")

@@ -11,6 +11,7 @@ class RoadSigns(Controller):
     """The unsignalized baseline: static priorities from the signs, no courtesy."""
 
     name = "rs"
+    cav_blind = True
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         return {agent: 0 for agent in observations}

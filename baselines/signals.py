@@ -16,6 +16,7 @@ class FixedTime(Controller):
 
     name = "fixed-time"
     controls = "signals"
+    cav_blind = True
 
     def __init__(self, main: float = 30.0, other: float = 15.0) -> None:
         self.main, self.other = main, other
@@ -48,6 +49,7 @@ class MaxPressure(Controller):
 
     name = "max-pressure"
     controls = "signals"
+    cav_blind = True
 
     def __init__(self, min_green: float = 5.0, halting_speed: float = 2.0) -> None:
         self.min_green, self.halting_speed = min_green, halting_speed
@@ -82,6 +84,7 @@ class SumoActuated(Controller):
 
     name = "actuated"
     controls = "actuated"
+    cav_blind = True
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         return {agent: 0 for agent in observations}

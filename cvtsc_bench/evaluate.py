@@ -21,7 +21,7 @@ import os
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +78,16 @@ class EpisodeJob:
 
 def run_job(job: EpisodeJob) -> dict[str, Any]:
     """One suite episode -> its evidence (runs in a worker process)."""
+    return run_unit(job, (job.cav_rate,))[0]
+
+
+def run_unit(job: EpisodeJob, rates: tuple[float, ...]) -> list[dict[str, Any]]:
+    """Simulate ``job`` once; the outcome for each CAV rate in ``rates`` (in that order).
+
+    Rates other than ``job.cav_rate`` are only valid for a ``cav_blind`` controller: the
+    vehicles are relabelled (a CAV at rate p iff its draw < p), which changes their groups and
+    nothing else, because CAVs and HVs share one driver model.
+    """
     config = RunConfig(
         scenario=get_scenario(job.scenario),
         controller=job.controller,
@@ -88,10 +98,38 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
         seed=job.seed,
     )
     result = run_episode(config, 0)
-    return {
-        "job": asdict(job),
-        "evidence": episode_evidence(result.passages, result.trips, result.safety),
-    }
+    outcomes = []
+    for rate in rates:
+        passages, trips = result.passages, result.trips
+        if rate != job.cav_rate:
+            passages, trips = _relabel(result.passages, result.trips, result.cav_draws, rate)
+        outcomes.append({
+            "job": asdict(replace(job, cav_rate=rate)),
+            "evidence": episode_evidence(passages, trips, result.safety),
+        })  # fmt: skip
+    return outcomes
+
+
+def _relabel(
+    passages: list[dict[str, Any]],
+    trips: list[dict[str, Any]],
+    draws: dict[str, float],
+    rate: float,
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """The rows as they would read at CAV rate ``rate``."""
+    if not draws:
+        raise CvtscError("CAV rates can only be relabelled for generated demand")
+
+    def cav(vid: str) -> bool:
+        return draws[vid] < rate
+
+    new_passages = []
+    for row in passages:
+        row = dict(row, is_cav=int(cav(row["vehicle"])))
+        if row["group"] != "side":
+            row["group"] = "main_cav" if row["is_cav"] else "main_hv"
+        new_passages.append(row)
+    return new_passages, [dict(t, is_cav=int(cav(t["vehicle"]))) for t in trips]
 
 
 class Evaluation:
@@ -102,6 +140,7 @@ class Evaluation:
         self.scenario = get_scenario(suite.scenario)
         probe = load_controller(controller)
         self.label = controller_label(controller, probe)
+        self.cav_blind = bool(getattr(probe, "cav_blind", False))
         self.fingerprint = controller_fingerprint(controller, self.scenario.name)
 
     def manifest(self) -> dict[str, Any]:
@@ -146,6 +185,16 @@ class Evaluation:
     def pending(self) -> list[Task]:
         return [t for t in self.suite.tasks() if not self.finished(t)]
 
+    def units(self, todo: list[Task]) -> list[list[Task]]:
+        """Pending tasks grouped into simulations: one each, or for a ``cav_blind``
+        controller one per (demand, episode) covering every pending CAV rate."""
+        if not self.cav_blind:
+            return [[t] for t in todo]
+        groups: dict[tuple[str, int], list[Task]] = {}
+        for task in todo:
+            groups.setdefault((task.setting.demand, task.index), []).append(task)
+        return list(groups.values())
+
     def failures(self) -> list[str]:
         return sorted(
             json.loads(p.read_text())["error"]
@@ -184,10 +233,10 @@ class Evaluation:
             if ray_address is not None:
                 self._run_ray(todo, ray_address, workers, bar)
             elif workers <= 1:
-                for task in todo:
-                    self._record(task, _capture(run_job, self.job(task)))
+                for unit in self.units(todo):
+                    self._record_unit(unit, _capture(*self._unit_args(unit)))
                     if bar is not None:
-                        bar.update(1)
+                        bar.update(len(unit))
             else:
                 self._run_parallel(todo, workers, bar)
         finally:
@@ -198,16 +247,16 @@ class Evaluation:
     def _run_parallel(self, todo: list[Task], workers: int, bar: Any) -> None:
         context = multiprocessing.get_context("spawn")
         executor = ProcessPoolExecutor(max_workers=workers, mp_context=context)
-        futures: dict[Future, Task] = {}
-        queue = list(todo)
+        futures: dict[Future, list[Task]] = {}
+        queue = self.units(todo)
         try:
             while queue or futures:
                 while queue and len(futures) < 2 * max(workers, 1):
-                    task = queue.pop(0)
-                    futures[executor.submit(_capture, run_job, self.job(task))] = task
+                    unit = queue.pop(0)
+                    futures[executor.submit(_capture, *self._unit_args(unit))] = unit
                 done, _ = wait(futures, return_when=FIRST_COMPLETED)
                 for future in done:
-                    task = futures.pop(future)
+                    unit = futures.pop(future)
                     try:
                         outcome = future.result()
                     except BrokenProcessPool:
@@ -215,9 +264,9 @@ class Evaluation:
                             "a worker process died (killed, or SUMO crashed); finished episodes "
                             "are kept: run the same command again to resume"
                         ) from None
-                    self._record(task, outcome)
+                    self._record_unit(unit, outcome)
                     if bar is not None:
-                        bar.update(1)
+                        bar.update(len(unit))
         except BaseException:
             for f in futures:
                 f.cancel()
@@ -241,11 +290,11 @@ class Evaluation:
                     raise CvtscError(f"cannot reach the Ray cluster at {address}: {exc}") from None
         try:
             remote = ray.remote(num_cpus=1)(_ray_job)
-            pending = {remote.remote(self.job(task)): task for task in todo}
+            pending = {remote.remote(*self._unit_args(u)[1:]): u for u in self.units(todo)}
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
-                    task = pending.pop(ref)
+                    unit = pending.pop(ref)
                     try:
                         outcome = ray.get(ref)
                     except Exception as exc:  # a worker died or the cluster lost it
@@ -253,12 +302,24 @@ class Evaluation:
                             f"a Ray task failed ({type(exc).__name__}); finished episodes are "
                             "kept: run the same command again to resume"
                         ) from None
-                    self._record(task, outcome)
+                    self._record_unit(unit, outcome)
                     if bar is not None:
-                        bar.update(1)
+                        bar.update(len(unit))
         finally:
             if started_here:
                 ray.shutdown()
+
+    def _unit_args(self, unit: list[Task]) -> tuple[Any, EpisodeJob, tuple[float, ...]]:
+        """(worker function, job, rates) for a unit: simulated at its first task's rate."""
+        return run_unit, self.job(unit[0]), tuple(t.setting.cav_rate for t in unit)
+
+    def _record_unit(
+        self, unit: list[Task], outcome: list[dict[str, Any]] | dict[str, Any]
+    ) -> None:
+        """Record a unit's outcomes (one per task), or the one failure of all of them."""
+        outcomes = [outcome] * len(unit) if isinstance(outcome, dict) else outcome
+        for task, result in zip(unit, outcomes, strict=True):
+            self._record(task, result)
 
     def _record(self, task: Task, outcome: dict[str, Any]) -> None:
         path = self.path_of(task)
@@ -291,17 +352,19 @@ class Evaluation:
         }
 
 
-def _capture(fn: Callable[..., dict[str, Any]], job: EpisodeJob) -> dict[str, Any]:
-    """Run a job; a failure becomes a report instead of an exception."""
+def _capture(
+    fn: Callable[..., list[dict[str, Any]]], job: EpisodeJob, rates: tuple[float, ...]
+) -> list[dict[str, Any]] | dict[str, Any]:
+    """Run a unit; a failure becomes one report instead of an exception."""
     try:
-        return fn(job)
+        return fn(job, rates)
     except CvtscError as exc:
         return {"error": f"episode {job.demand} cav {job.cav_rate:g} #{job.index}: {exc}"}
 
 
-def _ray_job(job: EpisodeJob) -> dict[str, Any]:
+def _ray_job(job: EpisodeJob, rates: tuple[float, ...]) -> list[dict[str, Any]] | dict[str, Any]:
     """The body of one Ray task (a top-level function, so workers can import it)."""
-    return _capture(run_job, job)
+    return _capture(run_unit, job, rates)
 
 
 def _write_json(path: Path, data: Any) -> None:

@@ -55,6 +55,8 @@ class EpisodeResult:
     safety: dict[str, int]
     route_xml: str
     demand: str
+    cav_draws: dict[str, float] = field(default_factory=dict)
+    """Vehicle id -> its CAV draw (a CAV at rate p iff draw < p); empty for user route files."""
 
 
 @dataclass
@@ -99,6 +101,8 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
             observations, _rewards, _terms, _truncs, infos = env.step(actions)
         record = env.episode_record()
         route_xml = Path(env.route_file).read_text() if env.route_file else ""
+        drawn = env.demand_episode.vehicles if env.demand_episode is not None else ()
+        cav_draws = {v.id: v.cav_draw for v in drawn}
     finally:
         env.close()
     passages = passage_rows(record, index)
@@ -112,6 +116,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         safety=record.safety,
         route_xml=route_xml,
         demand=record.demand,
+        cav_draws=cav_draws,
     )
 
 

@@ -9,7 +9,7 @@ import pytest
 from conftest import run_cli
 
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.evaluate import Evaluation
+from cvtsc_bench.evaluate import Evaluation, run_unit
 from cvtsc_bench.metrics import episode_evidence, passage_rows, pool, summarize, trip_rows
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import get_scenario
@@ -111,3 +111,27 @@ def test_quick_suite_under_local_ray_matches_the_local_pool(tmp_path: Path) -> N
         workers=2, progress=False, ray_address="local"
     )
     assert json.dumps(ray_summary, sort_keys=True) == json.dumps(pool_summary, sort_keys=True)
+
+
+@pytest.mark.parametrize("controller", ["rs", "fixed-time"])
+def test_cav_blind_controllers_relabel_exactly_what_a_simulation_gives(
+    tmp_path: Path, controller: str
+) -> None:
+    evaluation = Evaluation(TINY, controller, tmp_path / "ev")
+    assert evaluation.cav_blind
+    assert [len(u) for u in evaluation.units(evaluation.pending())] == [2, 2]  # one sim per seed
+    evaluation.run(progress=False)
+    for task in TINY.tasks():
+        direct = run_unit(evaluation.job(task), (task.setting.cav_rate,))[0]
+        assert json.loads(evaluation.path_of(task).read_text()) == direct
+    key = "cav70-1500-2500"
+    groups = evaluation.summary()[key]["groups"]
+    assert groups["main_cav"]["due"] > evaluation.summary()["cav30-1500-2500"]["groups"][
+        "main_cav"]["due"]  # fmt: skip
+    assert groups["main_cav"]["due"] + groups["main_hv"]["due"] > 0
+
+
+def test_controllers_that_see_cavs_simulate_every_rate(tmp_path: Path) -> None:
+    evaluation = Evaluation(TINY, "courteous", tmp_path / "ev")
+    assert not evaluation.cav_blind
+    assert [len(u) for u in evaluation.units(evaluation.pending())] == [1, 1, 1, 1]
