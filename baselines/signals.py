@@ -51,7 +51,9 @@ class MaxPressure(Controller):
     controls = "signals"
     cav_blind = True
 
-    def __init__(self, min_green: float = 5.0, halting_speed: float = 2.0) -> None:
+    def __init__(self, min_green: float = 30.0, halting_speed: float = 2.0) -> None:
+        """``min_green``: seconds a phase is held before the next decision; 30 s is the best of
+        ``benchmarks/tune_max_pressure.py`` (5 s loses half the time to amber and all-red)."""
         self.min_green, self.halting_speed = min_green, halting_speed
 
     def reset(self, env: Any) -> None:
