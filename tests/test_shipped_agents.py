@@ -59,3 +59,10 @@ def test_shipped_a5_beats_road_signs_on_a_fixed_heavy_episode() -> None:
         return run(config, progress=False).summary["travel_time_mean"]
 
     assert mean_travel_time("cvtsc-a5") < mean_travel_time("rs")
+
+
+def test_shipped_weights_stay_small() -> None:
+    from cvtsc_bench.baselines.cvtsc import agents_folder
+
+    weights = [p for s in shipped_scenarios().values() for p in agents_folder(s.name).glob("*.pt")]
+    assert weights and sum(p.stat().st_size for p in weights) <= 30 * 2**20  # issue 3: 30 MB
