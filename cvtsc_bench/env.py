@@ -347,7 +347,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     ]:
         if not self.agents:
             raise ValueError("step() called before reset() or after the episode ended")
-        self._check_actions(actions)
+        self.check_actions(actions)
         for agent_id, state in self._agents.items():
             state.action = int(actions[agent_id])
             if state.signals:
@@ -465,9 +465,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 f"unknown agent {agent!r}; agents: {', '.join(self.possible_agents)}"
             ) from None
 
-    def _check_actions(self, actions: dict[str, int]) -> None:
+    def check_actions(self, actions: dict[str, int]) -> None:
+        """Raise ValueError, saying what is wrong, unless ``actions`` is a valid step input."""
         if not isinstance(actions, dict):
-            raise ValueError(f"actions must be a dict agent -> int, got {type(actions).__name__}")
+            raise ValueError(f"expected a dict agent -> int, got {type(actions).__name__}")
         unknown = [a for a in actions if a not in self._agents]
         if unknown:
             raise ValueError(

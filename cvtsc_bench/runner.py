@@ -135,27 +135,14 @@ def _call_controller(
 
 
 def _validate_actions(label: str, index: int, env: CvtscParallelEnv, actions: Any) -> None:
-    where = f"controller {label} returned an invalid action in episode {index} at t={env.time:g}s"
-    if not isinstance(actions, dict):
-        raise CvtscError(f"{where}: expected a dict agent -> int, got {type(actions).__name__}")
-    for agent in env.agents:
-        if agent not in actions:
-            raise CvtscError(f"{where}: no action for agent {agent}")
-    for agent, action in actions.items():
-        if agent not in env.possible_agents:
-            raise CvtscError(f"{where}: unknown agent {agent!r}")
-        space = env.action_space(agent)
-        try:
-            ok = (
-                not isinstance(action, bool)
-                and int(action) == action
-                and space.contains(int(action))
-            )
-        except (TypeError, ValueError):
-            ok = False
-        if not ok:
-            raise CvtscError(f"{where}: {agent} -> {action!r} (valid: 0..{space.n - 1})")
-        actions[agent] = int(action)
+    """The env's own check, reported with the controller, episode and time."""
+    try:
+        env.check_actions(actions)
+    except ValueError as exc:
+        raise CvtscError(
+            f"controller {label} returned an invalid action in episode {index} "
+            f"at t={env.time:g}s: {exc}"
+        ) from None
 
 
 def run(config: RunConfig, progress: bool = True) -> RunResult:
