@@ -109,7 +109,7 @@ def load_rows(path: Path = CSV, extra: Path = EXTRA) -> Rows:
     if extra.exists():
         for item in json.loads(extra.read_text()):
             rows[(item["controller"], item["cav_rate"], item["demand"])] = {
-                k: str(v) for k, v in item.items()
+                "name": item["controller"], **{k: str(v) for k, v in item.items()}
             }
     return rows
 
