@@ -234,7 +234,7 @@ class Evaluation:
                 self._run_ray(todo, ray_address, workers, bar)
             elif workers <= 1:
                 for unit in self.units(todo):
-                    self._record_unit(unit, _capture(*self._unit_args(unit)))
+                    self._record_unit(unit, _capture(run_unit, *self._unit_job(unit)))
                     if bar is not None:
                         bar.update(len(unit))
             else:
@@ -253,7 +253,7 @@ class Evaluation:
             while queue or futures:
                 while queue and len(futures) < 2 * max(workers, 1):
                     unit = queue.pop(0)
-                    futures[executor.submit(_capture, *self._unit_args(unit))] = unit
+                    futures[executor.submit(_capture, run_unit, *self._unit_job(unit))] = unit
                 done, _ = wait(futures, return_when=FIRST_COMPLETED)
                 for future in done:
                     unit = futures.pop(future)
@@ -290,7 +290,7 @@ class Evaluation:
                     raise CvtscError(f"cannot reach the Ray cluster at {address}: {exc}") from None
         try:
             remote = ray.remote(num_cpus=1)(_ray_job)
-            pending = {remote.remote(*self._unit_args(u)[1:]): u for u in self.units(todo)}
+            pending = {remote.remote(*self._unit_job(u)): u for u in self.units(todo)}
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
@@ -309,9 +309,9 @@ class Evaluation:
             if started_here:
                 ray.shutdown()
 
-    def _unit_args(self, unit: list[Task]) -> tuple[Any, EpisodeJob, tuple[float, ...]]:
-        """(worker function, job, rates) for a unit: simulated at its first task's rate."""
-        return run_unit, self.job(unit[0]), tuple(t.setting.cav_rate for t in unit)
+    def _unit_job(self, unit: list[Task]) -> tuple[EpisodeJob, tuple[float, ...]]:
+        """(job, rates) of a unit for :func:`run_unit`: simulated at its first task's rate."""
+        return self.job(unit[0]), tuple(t.setting.cav_rate for t in unit)
 
     def _record_unit(
         self, unit: list[Task], outcome: list[dict[str, Any]] | dict[str, Any]
