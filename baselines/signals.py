@@ -52,8 +52,10 @@ class MaxPressure(Controller):
     cav_blind = True
 
     def __init__(self, min_green: float = 30.0, halting_speed: float = 2.0) -> None:
-        """``min_green``: seconds a phase is held before the next decision; 30 s is the best of
-        ``benchmarks/tune_max_pressure.py`` (5 s loses half the time to amber and all-red)."""
+        """``min_green``: seconds a phase is held before the next decision. By
+        ``benchmarks/tune_max_pressure.py`` 30 s and 45 s tie (mean 129.1 / 128.9 s over its
+        settings; 5 s: 340.7 s, half the time lost to amber and all-red); 30 s does better in
+        light traffic."""
         self.min_green, self.halting_speed = min_green, halting_speed
 
     def reset(self, env: Any) -> None:
