@@ -25,6 +25,8 @@ import math
 import sys
 from pathlib import Path
 
+from cvtsc_bench.suite import PAPER_LEVELS, PAPER_RATES, get_suite
+
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
@@ -32,9 +34,10 @@ EXTRA = ROOT / "docs" / "paper-t3-extra.json"
 BEGIN = "<!-- paper-comparison:begin (python docs/paper_comparison.py) -->"
 END = "<!-- paper-comparison:end -->"
 SUITE = "paper-t3-v0"
-LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
+LEVELS = PAPER_LEVELS
 HEAVY = LEVELS[2:]
-AGENTS = {"a1": 0.1, "a3": 0.3, "a5": 0.5, "a7": 0.7, "a9": 0.9}
+AGENTS = {f"a{round(10 * rate)}": rate for rate in PAPER_RATES}
+"""The paper's agents by name: a1 was trained at 10 % CAVs, ..., a9 at 90 %."""
 MEASURED = {  # group -> [(controller, CAV rate, demand, episodes)]
     "ablation": [("cvtsc-a5-nors", 0.5, "0-1000", 50)],
     "table4": [(f"cvtsc-{a}", rate, level, 10) for a, own in AGENTS.items()
@@ -109,7 +112,8 @@ def load_rows(path: Path = CSV, extra: Path = EXTRA) -> Rows:
     if extra.exists():
         for item in json.loads(extra.read_text()):
             rows[(item["controller"], item["cav_rate"], item["demand"])] = {
-                "name": item["controller"], **{k: str(v) for k, v in item.items()}
+                "name": item["controller"],
+                **{k: str(v) for k, v in item.items()},
             }
     return rows
 
@@ -124,7 +128,6 @@ def measure(groups: list[str], workers: int = 2) -> None:
 
     from cvtsc_bench.evaluate import EpisodeJob, run_job
     from cvtsc_bench.metrics import pool
-    from cvtsc_bench.suite import get_suite
 
     suite = get_suite(SUITE)
     out = json.loads(EXTRA.read_text()) if EXTRA.exists() else []
