@@ -4,7 +4,12 @@ One 3600 s t3 episode at 2000-3000 v/h with 50 % CAVs: RS through the env with f
 observations, against the plain ``sumo`` binary on the same route file and options,
 interleaved in one run; prints the best and the median of the repeats.
 
-    python benchmarks/env_overhead.py [--seed 0] [--repeats 5]
+``--breakdown`` also times, on the same route file, libsumo by itself and with each way of
+reading the zones' vehicles that was tried: the junction context subscription the env uses,
+a subscription of every vehicle, and the zone lanes' vehicle lists plus one getter call per
+vehicle and variable. It shows where the env's time goes and why it reads zones the way it does.
+
+    python benchmarks/env_overhead.py [--seed 0] [--repeats 5] [--breakdown]
 """
 
 from __future__ import annotations
@@ -49,10 +54,78 @@ def plain_sumo(arguments: list[str], folder: Path) -> float:
     return time.perf_counter() - start
 
 
+# traci constants (plain ints, identical for libsumo)
+_VEHICLE_VARIABLE = 0xA4
+_LANE_ID, _LANE_POSITION, _SPEED, _LAST_STEP_IDS = 0x51, 0x56, 0x40, 0x12
+_VARIABLES = [_LANE_ID, _LANE_POSITION, _SPEED]
+"""What the env reads of each zone vehicle."""
+
+
+def libsumo_episode(
+    arguments: list[str], junction: str, zone_range: float, lanes: list[str], way: str
+) -> float:
+    """Seconds for libsumo to run the episode, reading the zone's vehicles ``way``."""
+    import libsumo
+
+    libsumo.start([sumo_binary("sumo"), *arguments])
+    start = time.perf_counter()
+    if way == "junction context":
+        libsumo.junction.subscribeContext(junction, _VEHICLE_VARIABLE, zone_range + 1.0, _VARIABLES)
+    elif way == "lane lists + getters":
+        for lane in lanes:
+            libsumo.lane.subscribe(lane, [_LAST_STEP_IDS])
+    end = float(arguments[arguments.index("--end") + 1])
+    while libsumo.simulation.getTime() < end:
+        libsumo.simulationStep()
+        if way == "junction context":
+            libsumo.junction.getContextSubscriptionResults(junction)
+        elif way == "every vehicle subscribed":
+            for vid in libsumo.simulation.getDepartedIDList():
+                libsumo.vehicle.subscribe(vid, _VARIABLES)
+            libsumo.vehicle.getAllSubscriptionResults()
+        elif way == "lane lists + getters":
+            for found in libsumo.lane.getAllSubscriptionResults().values():
+                for vid in found[_LAST_STEP_IDS]:
+                    libsumo.vehicle.getLanePosition(vid)
+                    libsumo.vehicle.getSpeed(vid)
+    elapsed = time.perf_counter() - start
+    libsumo.close()
+    return elapsed
+
+
+WAYS = ("nothing", "junction context", "every vehicle subscribed", "lane lists + getters")
+
+
+def breakdown(seed: int, repeats: int, folder: Path) -> None:
+    """Time libsumo with each way of reading the zone, interleaved; print the best of each."""
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="2000-3000", seed=seed)
+    try:
+        env.reset(seed=seed)
+        (inter,) = [env.intersection(a) for a in env.possible_agents]
+        lanes = [seg.lane for seg in inter.segments]
+        zone_range = env.scenario.zone_range
+    finally:
+        env.close()
+    routes = folder / "episode.rou.xml"
+    _, arguments = env_episode(seed, routes)
+    i = arguments.index("--statistic-output")
+    arguments[i + 1] = str(folder / "statistics.xml")
+    times: dict[str, list[float]] = {way: [] for way in WAYS}
+    for _ in range(repeats):
+        for way in WAYS:
+            times[way].append(libsumo_episode(arguments, inter.id, zone_range, lanes, way))
+    base = min(times["nothing"])
+    print("libsumo, reading the zone's vehicles by (best of the repeats; Python loop included):")
+    for way in WAYS:
+        best = min(times[way])
+        print(f"  {way:26s} {best:.2f} s  (+{best - base:.2f} s)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--breakdown", action="store_true", help="also time the ways tried")
     args = parser.parse_args()
     env_times: list[float] = []
     sumo_times: list[float] = []
@@ -73,6 +146,9 @@ def main() -> None:
     print(f"plain sumo binary:          best {min(sumo_times):.2f} s, "
           f"median {statistics.median(sumo_times):.2f} s")  # fmt: skip
     print(f"ratio env / sumo: best {best:.2f}x, median {median:.2f}x (target <= 1.5x)")
+    if args.breakdown:
+        with tempfile.TemporaryDirectory() as tmp:
+            breakdown(args.seed, args.repeats, Path(tmp))
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ import shutil
 import tempfile
 import weakref
 from array import array
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -41,7 +42,7 @@ _CMD_GET_VEHICLE_VARIABLE = 0xA4
 _VAR_LANE_ID = 0x51
 _VAR_LANEPOSITION = 0x56
 _VAR_SPEED = 0x40
-_VAR_POSITION = 0x42
+_VAR_LAST_STEP_VEHICLE_ID_LIST = 0x12
 
 STOP_MARGIN = 0.5
 """m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
@@ -165,6 +166,7 @@ class _Agent:
         self.observation_space = self._space(duration)
         n_actions = {"cav": len(inter.actions), "signals": len(self.phases), "actuated": 1}
         self.action_space = spaces.Discrete(n_actions[control])
+        self.n_actions = n_actions[control]
         self.reset()
 
     def _green(self, phase: frozenset[int]) -> str:
@@ -211,6 +213,65 @@ class _Agent:
         """Signalized variant: the green phase shown (or left, during amber)."""
         self.amber_left = 0
         self.target = 0
+
+
+class _LaneListReader:
+    """Where the zones' vehicles are, for libsumo: each zone lane's vehicle list by
+    subscription, lane position and speed by getter, asked only of vehicles inside a zone.
+    In-process getters cost less than building a context subscription's results
+    (``python benchmarks/env_overhead.py --breakdown``)."""
+
+    def __init__(self, api: Any, lanes: set[str]) -> None:
+        self._api = api
+        for lane in sorted(lanes):
+            api.lane.subscribe(lane, [_VAR_LAST_STEP_VEHICLE_ID_LIST])
+        # the compiled functions behind libsumo's Python wrappers, when they are there
+        compiled = getattr(api, "_libsumo", None)
+        self.position = getattr(compiled, "vehicle_getLanePosition", api.vehicle.getLanePosition)
+        self.speed = getattr(compiled, "vehicle_getSpeed", api.vehicle.getSpeed)
+        self.on_lane: dict[str, Sequence[str]] = {}
+        """zone lane -> its vehicles, the one nearest the lane's end first"""
+
+    def refresh(self) -> None:
+        self.on_lane = {
+            lane: found[_VAR_LAST_STEP_VEHICLE_ID_LIST][::-1]
+            for lane, found in self._api.lane.getAllSubscriptionResults().items()
+        }
+
+
+class _ContextReader:
+    """Where the zones' vehicles are, for traci, where every getter is a socket round trip:
+    one context subscription per junction brings the vehicles near it with their lane, lane
+    position and speed."""
+
+    def __init__(self, api: Any, junctions: list[str], radius: float) -> None:
+        self._api = api
+        self._junctions = junctions
+        for junction in junctions:
+            api.junction.subscribeContext(
+                junction,
+                _CMD_GET_VEHICLE_VARIABLE,
+                radius,
+                [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED],
+            )
+        self._values: dict[str, dict[int, Any]] = {}
+        self.on_lane: dict[str, Sequence[str]] = {}
+
+    def position(self, vid: str) -> float:
+        return float(self._values[vid][_VAR_LANEPOSITION])
+
+    def speed(self, vid: str) -> float:
+        return float(self._values[vid][_VAR_SPEED])
+
+    def refresh(self) -> None:
+        values: dict[str, dict[int, Any]] = {}
+        for junction in self._junctions:
+            values.update(self._api.junction.getContextSubscriptionResults(junction))
+        by_lane: dict[str, list[tuple[float, str]]] = {}
+        for vid, v in values.items():
+            by_lane.setdefault(v[_VAR_LANE_ID], []).append((-v[_VAR_LANEPOSITION], vid))
+        self._values = values
+        self.on_lane = {lane: [vid for _, vid in sorted(found)] for lane, found in by_lane.items()}
 
 
 class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
@@ -297,6 +358,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._vehicles: dict[str, VehicleRecord] = {}
         self._decel: dict[str, float] = {}
         self._positions: dict[str, tuple[float, float]] = {}
+        self._zone_reader: _LaneListReader | _ContextReader
+        """reads the zones' vehicles after each step (made when a simulation starts)"""
         self._time = 0.0
         self._record: EpisodeRecord | None = None
         self._closed = False
@@ -363,6 +426,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise CvtscError(f"SUMO stopped at t={self._time:g}s: {exc}") from None
         self._time = float(api.simulation.getTime())
         self._track_departures_and_arrivals()
+        self._zone_reader.refresh()
         if self.render_mode is not None:
             self._positions.clear()
         eta_a, eta_b = self.reward_config.eta_a, self.reward_config.eta_b
@@ -467,6 +531,13 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     def check_actions(self, actions: dict[str, int]) -> None:
         """Raise ValueError, saying what is wrong, unless ``actions`` is a valid step input."""
+        if type(actions) is dict and len(actions) == len(self.agents):  # the common case, fast
+            for agent, action in actions.items():
+                state = self._agents.get(agent)
+                if state is None or type(action) is not int or not 0 <= action < state.n_actions:
+                    break
+            else:
+                return
         if not isinstance(actions, dict):
             raise ValueError(f"expected a dict agent -> int, got {type(actions).__name__}")
         unknown = [a for a in actions if a not in self._agents]
@@ -533,15 +604,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         stats = self._workdir / "statistics.xml"
         stats.unlink(missing_ok=True)
         self._session.start(self.sumo_arguments())
-        variables = [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED]
-        if self.render_mode is not None:
-            variables.append(_VAR_POSITION)
-        for agent in self._agents.values():
-            self._api.junction.subscribeContext(
-                agent.inter.id,
-                _CMD_GET_VEHICLE_VARIABLE,
-                self.scenario.zone_range + 1.0,
-                variables,
+        if self._session.backend == "libsumo":
+            lanes = {lane for agent in self._agents.values() for lane in agent.lanes}
+            self._zone_reader = _LaneListReader(self._api, lanes)
+        else:
+            self._zone_reader = _ContextReader(
+                self._api, list(self._agents), self.scenario.zone_range + 1.0
             )
 
     def _generate_demand(self, seed: int) -> DemandEpisode:
@@ -602,38 +670,47 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def _observe_zone(self, agent: _Agent) -> list[tuple[str, float]]:
         """Refresh the zone snapshot; return the vehicles released this step with τ.
 
-        This runs every second for every agent, so it works on plain tuples.
+        This runs every second for every agent, so it works on plain tuples. Each lane's
+        vehicles come nearest to the stop line first, so the snapshot comes out sorted by
+        (segment, distance) and reading a lane stops at the first vehicle beyond the zone.
         """
-        results = self._api.junction.getContextSubscriptionResults(agent.inter.id)
-        lanes = agent.lanes
+        reader = self._zone_reader
+        on_lane = reader.on_lane
+        position, speed = reader.position, reader.speed
         tracked = agent.tracked
         now = self._time
-        zone = []
+        zone: list[Any] = []
+        new: list[tuple[str, str]] = []
         has_cav = False
-        positions = self._positions if self.render_mode is not None else None
-        for vid, values in results.items():
-            lane = values[_VAR_LANE_ID]
-            entry = lanes.get(lane)
-            if entry is None:
-                continue
-            distance = entry[1] - values[_VAR_LANEPOSITION]
-            if distance > entry[2]:
-                continue  # on a zone lane, but farther than the zone range
-            static = tracked.get(vid)
-            if static is None:
+        for lane, (seg, base, limit, _stop_at) in agent.lanes.items():
+            for vid in on_lane.get(lane, ()):
+                distance = base - position(vid)
+                if distance > limit:
+                    break  # beyond the zone, and so is everyone behind it
+                static = tracked.get(vid)
+                if static is None:  # entered this step: filled in below
+                    new.append((vid, lane))
+                    zone.append([seg, distance, vid, speed(vid), now, False, -1, lane])
+                    continue
+                has_cav = has_cav or static[1]
+                zone.append((seg, distance, vid, speed(vid), static[0], static[1], static[2], lane))
+        if new:
+            new.sort()  # by id: the order earlier versions tracked them in (rewards sum alike)
+            for vid, lane in new:
                 record = self._vehicles.get(vid)
-                static = tracked[vid] = (
+                tracked[vid] = (
                     now,
                     bool(record and record.is_cav),
                     self._movement_for(agent, vid, lane),
                 )
-            has_cav = has_cav or static[1]
-            zone.append(
-                (entry[0], distance, vid, values[_VAR_SPEED], static[0], static[1], static[2], lane)
-            )
-            if positions is not None:
-                positions[vid] = values[_VAR_POSITION]
-        zone.sort()
+            for i, item in enumerate(zone):
+                if type(item) is list:
+                    static = tracked[item[2]]
+                    has_cav = has_cav or static[1]
+                    zone[i] = (*item[:4], *static, item[7])
+        if self.render_mode is not None:
+            for item in zone:
+                self._positions[item[2]] = self._api.vehicle.getPosition(item[2])
         agent.zone = zone
         agent.has_cav = has_cav
         released: list[tuple[str, float]] = []
