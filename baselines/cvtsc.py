@@ -2,7 +2,8 @@
 
 ``cvtsc`` picks, for the env's scenario, the agent trained nearest the env's CAV rate (as the
 paper did for tulla); ``cvtsc-a5`` (or any agent name in the scenario's ``index.toml``) picks
-one explicitly. Agents act greedily, and only where a CAV is in the zone.
+one explicitly; ``agent_file=PATH`` (a controller option) loads any agent file, e.g. a
+training run's ``best.pt``. Agents act greedily, and only where a CAV is in the zone.
 """
 
 from __future__ import annotations
@@ -55,8 +56,9 @@ class CvtscAgent(Controller):
     name = "cvtsc"
     controls = "cav"
 
-    def __init__(self, variant: str | None = None) -> None:
+    def __init__(self, variant: str | None = None, agent_file: str | Path | None = None) -> None:
         self.variant = variant
+        self.agent_file = Path(agent_file) if agent_file is not None else None
         self.policies: dict[str, Any] = {}
         self.agent_name = ""
 
@@ -68,9 +70,13 @@ class CvtscAgent(Controller):
 
     def reset(self, env: Any) -> None:
         scenario = env.scenario.name
-        self.agent_name = choose_agent(scenario, env.cav_rate, self.variant)
-        entry = agent_index(scenario)[self.agent_name]
-        agent = AgentFile.load(agents_folder(scenario) / entry["file"])
+        if self.agent_file is not None:
+            self.agent_name = str(self.agent_file)
+            agent = AgentFile.load(self.agent_file)
+        else:
+            self.agent_name = choose_agent(scenario, env.cav_rate, self.variant)
+            entry = agent_index(scenario)[self.agent_name]
+            agent = AgentFile.load(agents_folder(scenario) / entry["file"])
         self.policies = {}
         for a in env.possible_agents:
             obs_dim = int(np.prod(env.observation_space(a).shape))

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import pytest
 
-from cvtsc_bench.baselines.cvtsc import agent_index, choose_agent
+from cvtsc_bench.baselines.cvtsc import agent_index, agents_folder, choose_agent
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.runner import RunConfig, run
@@ -47,6 +50,22 @@ def test_unknown_agent_name_is_a_clear_error() -> None:
     config = RunConfig(scenario=get_scenario("t3"), controller="cvtsc-nope", duration=30)
     with pytest.raises(CvtscError, match=r"nope|no trained"):
         run(config, progress=False)
+
+
+def test_agent_file_option_loads_any_agent_file(tmp_path: Path) -> None:
+    copy = tmp_path / "best.pt"
+    shutil.copy(agents_folder("t3") / agent_index("t3")["a7"]["file"], copy)
+
+    def summary(controller: str, options: tuple = ()) -> dict:
+        config = RunConfig(
+            scenario=get_scenario("t3"), controller=controller, cav_rate=0.5,
+            demand="1500-2500", episodes=1, duration=300, seed=11, controller_options=options,
+        )  # fmt: skip
+        return run(config, progress=False).summary
+
+    assert summary("cvtsc", (("agent_file", str(copy)),)) == summary("cvtsc-a7")
+    with pytest.raises(CvtscError, match="cannot load agent file"):
+        summary("cvtsc", (("agent_file", str(tmp_path / "missing.pt")),))
 
 
 @pytest.mark.skipif("a5" not in agent_index("t3"), reason="a5 not shipped yet")
