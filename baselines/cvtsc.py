@@ -17,7 +17,7 @@ import numpy as np
 
 from cvtsc_bench.controllers import Controller
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.learn.policy import AgentFile
+from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path
 
 
 def agents_folder(scenario_name: str) -> Path:
@@ -72,7 +72,7 @@ class CvtscAgent(Controller):
         scenario = env.scenario.name
         if self.agent_file is not None:
             self.agent_name = str(self.agent_file)
-            agent = AgentFile.load(self.agent_file)
+            agent = AgentFile.load(resolve_agent_path(str(self.agent_file)))
         else:
             self.agent_name = choose_agent(scenario, env.cav_rate, self.variant)
             entry = agent_index(scenario)[self.agent_name]

@@ -37,6 +37,21 @@ def _cav_rate(text: str) -> float:
     return value
 
 
+def _controller_option(text: str) -> tuple[str, Any]:
+    """``KEY=VALUE`` -> (key, value); the value read as an int, a float, or else a string."""
+    key, sep, raw = text.partition("=")
+    if not sep or not key.isidentifier():
+        raise argparse.ArgumentTypeError(
+            f"controller option must look like KEY=VALUE, got {text!r}"
+        )
+    for kind in (int, float):
+        try:
+            return key, kind(raw)
+        except ValueError:
+            pass
+    return key, raw
+
+
 def _positive(kind: type) -> Any:
     """An argparse type: a positive ``int`` or ``float``."""
     noun = "integer" if kind is int else "number"
@@ -76,6 +91,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated vTypes that are CAVs in --routes (default: cav)",
     )
     run.add_argument("--controller", default="rs", help="name, module:Class or file.py:Class")
+    run.add_argument(
+        "--controller-option",
+        type=_controller_option,
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="keyword argument for the controller (repeatable), e.g. agent_file=runs/x/best.pt",
+    )
     run.add_argument(
         "--cav-rate", type=_cav_rate, default=None, help="share of CAVs in [0, 1] (default 0.5)"
     )
@@ -203,6 +226,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         seed=args.seed,
         workers=1 if args.gui else args.workers,
         gui=args.gui,
+        controller_options=tuple(args.controller_option),
     )
     result = run(config, progress=not (args.no_progress or args.json))
     if args.out is not None:

@@ -241,3 +241,19 @@ def test_controller_file_missing(capsys, tmp_path: Path) -> None:
 def test_debug_shows_the_traceback(capsys) -> None:
     with pytest.raises(Exception, match="unknown scenario"):
         main(["--debug", "run", "--scenario", "t4"])
+
+
+def test_controller_options_reach_the_controller(capsys) -> None:
+    args = ["--scenario", "t3", "--controller", "courteous", "--demand", "1500-2500",
+            "--episodes", "1", "--duration", "600"]  # fmt: skip
+    default = _json_run(capsys, *args)
+    assert _json_run(capsys, *args, "--controller-option", "threshold=30") == default
+    eager = _json_run(capsys, *args, "--controller-option", "threshold=1")
+    assert eager["travel_time_mean"] != default["travel_time_mean"]
+
+
+def test_bad_controller_option(capsys) -> None:
+    args = ["run", "--scenario", "t3", "--controller", "courteous", "--duration", "60"]
+    for malformed in ("threshold", "2x=1"):
+        _argparse_bad(capsys, [*args, "--controller-option", malformed], "KEY=VALUE")
+    _bad(capsys, [*args, "--controller-option", "nope=1"], "could not be created")

@@ -64,8 +64,11 @@ def test_agent_file_option_loads_any_agent_file(tmp_path: Path) -> None:
         return run(config, progress=False).summary
 
     assert summary("cvtsc", (("agent_file", str(copy)),)) == summary("cvtsc-a7")
-    with pytest.raises(CvtscError, match="cannot load agent file"):
+    with pytest.raises(CvtscError, match=r"missing\.pt not found"):
         summary("cvtsc", (("agent_file", str(tmp_path / "missing.pt")),))
+    (tmp_path / "junk.pt").write_text("not weights")
+    with pytest.raises(CvtscError, match="cannot load agent file"):
+        summary("cvtsc", (("agent_file", str(tmp_path / "junk.pt")),))
 
 
 @pytest.mark.skipif("a5" not in agent_index("t3"), reason="a5 not shipped yet")
