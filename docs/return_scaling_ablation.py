@@ -7,7 +7,7 @@ with only the seed, the budget and ``return_scaling`` changed, then evaluates ea
 ``best.pt`` (chosen by the trainer, as for the shipped agents) greedily on paper-t3-v0's own
 test episodes at 50 % CAVs.
 
-python docs/return_scaling_ablation.py train --arm on    # seeds 16-20; resumable
+python docs/return_scaling_ablation.py train --arm on    # seeds 16-19; resumable
 python docs/return_scaling_ablation.py train --arm off
 python docs/return_scaling_ablation.py measure        # -> docs/return-scaling-ablation.json
 python docs/return_scaling_ablation.py                # print the table
@@ -30,7 +30,7 @@ SUITE = "paper-t3-v0"
 CAV_RATE = 0.5
 BUDGET = 768_000
 """Simulated seconds per run (40 iterations of a5's 16 x 1200 s episodes)."""
-SEEDS = (16, 17, 18, 19, 20)
+SEEDS = (16, 17, 18, 19)
 LEVELS = ("0-1000", "1000-2000")
 ARMS = {"on": True, "off": False}
 """Arm name -> return_scaling."""
