@@ -12,7 +12,8 @@ a1 at 10 %, ..., a9 at 90 %). Two groups of settings are measured outside the le
 the suite's own episodes (same seeds), and their pooled figures stored in
 ``docs/paper-t3-extra.json``: ``ablation`` (a5 trained without return scaling, 50 % CAVs,
 0-1000 v/h, all 50 episodes) and ``table4`` (every agent at every other CAV rate, the first
-10 episodes of each setting: Table IV's off-diagonal cells).
+20 episodes of each setting: Table IV's off-diagonal cells). The return-scaling ablation over
+several seeds comes from ``docs/return_scaling_ablation.py`` (its own JSON file).
 """
 
 from __future__ import annotations
@@ -22,10 +23,14 @@ import csv
 import itertools
 import json
 import math
+import statistics
 import sys
 from pathlib import Path
 
 from cvtsc_bench.suite import PAPER_LEVELS, PAPER_RATES, get_suite
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import return_scaling_ablation as ablation  # the sibling script, for its table
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
@@ -40,7 +45,7 @@ AGENTS = {f"a{round(10 * rate)}": rate for rate in PAPER_RATES}
 """The paper's agents by name: a1 was trained at 10 % CAVs, ..., a9 at 90 %."""
 MEASURED = {  # group -> [(controller, CAV rate, demand, episodes)]
     "ablation": [("cvtsc-a5-nors", 0.5, "0-1000", 50)],
-    "table4": [(f"cvtsc-{a}", rate, level, 10) for a, own in AGENTS.items()
+    "table4": [(f"cvtsc-{a}", rate, level, 20) for a, own in AGENTS.items()
                for rate in AGENTS.values() if rate != own for level in LEVELS[1:]],
 }  # fmt: skip
 """Settings measured outside the leaderboard, on the first episodes of the suite's own."""
@@ -217,9 +222,10 @@ def groups_table(rows: Rows) -> list[str]:
 
 def table4(rows: Rows) -> list[str]:
     names = list(AGENTS)
+    measured = sorted({r["episodes"] for r in rows.values() if r.get("group") == "table4"}) or ["?"]
     out = ["**Every agent at every CAV rate: mean travel time, s (Table IV)** — ours / paper; "
-           "the diagonal (bold) is the leaderboard's 50 episodes, the rest the first 10 of each "
-           "setting", "",
+           "the diagonal (bold) is the leaderboard's 50 episodes, the rest the first "
+           f"{'/'.join(measured)} of each setting", "",
            "| CAV rate | v/h | " + " | ".join(names) + " |",
            "|---" * (len(names) + 2) + "|"]  # fmt: skip
     for (rate, level), paper in PAPER_TABLE4.items():
@@ -305,9 +311,23 @@ def findings(rows: Rows) -> list[tuple[str, bool | None, str]]:
     nors = _value(rows, "cvtsc-a5-nors", 0.5, "0-1000", "travel_time_mean")
     out.append(
         (
-            "a5 without return scaling is worse than a5 at 0-1000 v/h",
+            "a5 without return scaling is worse than a5 at 0-1000 v/h (shipped a5-nors and a5, "
+            "one seed each)",
             verdict([(tt("a5", "0-1000"), nors)]),
             f"{_cell(nors, '{:.1f}')} vs {_cell(tt('a5', '0-1000'), '{:.1f}')} s",
+        )
+    )
+    runs = ablation.load()
+    on, off = (ablation.by_seed(runs, arm, "0-1000") for arm in ("on", "off"))
+    seeded = (
+        None if not (on and off) else statistics.fmean(off.values()) > statistics.fmean(on.values())
+    )
+    out.append(
+        (
+            f"the same, {len(off)}/{len(on)} seeds per arm at an equal "
+            f"{ablation.BUDGET / 1e6:g} M simulated s (`docs/return_scaling_ablation.py`)",
+            seeded,
+            f"without {_seed_list(off)} vs with {_seed_list(on)} s (mean over seeds, then each)",
         )
     )
     rises = [
@@ -338,10 +358,30 @@ def findings(rows: Rows) -> list[tuple[str, bool | None, str]]:
     return out
 
 
+def _seed_list(values: dict[int, float]) -> str:
+    """'28.1 (27.0 / 28.4 / 29.0)': the mean over seeds, then each seed's figure."""
+    if not values:
+        return "n/a"
+    each = " / ".join(f"{values[k]:.1f}" for k in sorted(values))
+    return f"{statistics.fmean(values.values()):.1f} ({each})"
+
+
+def ablation_table() -> list[str]:
+    runs = ablation.load()
+    if not runs:
+        return ["**Return scaling on and off, several seeds**: not measured yet "
+                "(`python docs/return_scaling_ablation.py`)."]  # fmt: skip
+    seeds = ", ".join(map(str, sorted({r["seed"] for r in runs})))
+    return [f"**Return scaling on and off, a5's config with seeds {seeds}, {ablation.BUDGET:,} "
+            "simulated s each, best.pt as selected in training** — mean travel time over all "
+            "vehicles, s, on paper-t3-v0's 50 episodes per level at 50 % CAVs", "",
+            ablation.table(runs)]  # fmt: skip
+
+
 def block(rows: Rows) -> str:
     mark = {True: "holds", False: "**does not hold**", None: "not computed yet"}
     lines = [BEGIN, "", *throughput_table(rows), "", *travel_table(rows), "",
-             *groups_table(rows), "", *table4(rows), "",
+             *groups_table(rows), "", *table4(rows), "", *ablation_table(), "",
              "**The paper's findings on our numbers**", "",
              "| finding | verdict | ours |", "|---|---|---|"]  # fmt: skip
     for claim, holds, evidence in findings(rows):
