@@ -32,6 +32,15 @@ def agent_index(scenario_name: str) -> dict[str, dict[str, Any]]:
     return tomllib.loads(path.read_text())
 
 
+def nearest_candidates(scenario_name: str, controls: str = "cav") -> dict[str, dict[str, Any]]:
+    """Shipped agents ``cvtsc`` may pick by CAV rate: ``nearest`` ones for these controls."""
+    return {
+        name: entry
+        for name, entry in agent_index(scenario_name).items()
+        if entry.get("nearest", True) and entry.get("controls", "cav") == controls
+    }
+
+
 def choose_agent(scenario_name: str, cav_rate: float | None, variant: str | None) -> str:
     """The agent name to use: ``variant`` if given, else the nearest CAV rate."""
     index = agent_index(scenario_name)
@@ -44,7 +53,7 @@ def choose_agent(scenario_name: str, cav_rate: float | None, variant: str | None
             )
         return variant
     rate = 0.5 if cav_rate is None else cav_rate
-    candidates = {k: v for k, v in index.items() if v.get("nearest", True)}
+    candidates = nearest_candidates(scenario_name)
     if not candidates:
         raise CvtscError(f"no CVTSC agent ships for scenario {scenario_name!r}")
     return min(candidates, key=lambda k: (abs(candidates[k]["cav_rate"] - rate), k))
@@ -63,10 +72,18 @@ class CvtscAgent(Controller):
         self.agent_name = ""
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
-        """Weights this controller may load for a scenario (part of its leaderboard hash)."""
+        """The agent files this controller may load on a scenario (part of its leaderboard
+        hash): the named variant's, or every candidate for the nearest CAV rate. Agents it
+        never loads (another variant, the lights') leave the hash alone."""
+        if self.agent_file is not None:
+            return [self.agent_file]
         index = agent_index(scenario_name)
+        if self.variant is not None:
+            names = [self.variant] if self.variant in index else []
+        else:
+            names = sorted(nearest_candidates(scenario_name, self.controls))
         folder = agents_folder(scenario_name)
-        return [folder / "index.toml", *(folder / e["file"] for _, e in sorted(index.items()))]
+        return [folder / index[name]["file"] for name in names]
 
     def reset(self, env: Any) -> None:
         scenario = env.scenario.name

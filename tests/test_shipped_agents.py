@@ -45,6 +45,18 @@ def test_cvtsc_picks_the_agent_nearest_the_cav_rate() -> None:
         choose_agent("t3", 0.5, "a42")
 
 
+def test_fingerprint_covers_only_the_agents_a_controller_may_load() -> None:
+    def files(spec: str) -> set[str]:
+        return {path.name for path in load_controller(spec).fingerprint_files("t3")}
+
+    assert files("tl") == {"tl.pt"}
+    assert files("cvtsc-a5-nors") == {"a5-nors.pt"}
+    nearest = {
+        e["file"] for e in agent_index("t3").values() if e["nearest"] and e["controls"] == "cav"
+    }
+    assert files("cvtsc") == nearest and "tl.pt" not in nearest and "a5-nors.pt" not in nearest
+
+
 def test_unknown_agent_name_is_a_clear_error() -> None:
     assert load_controller("cvtsc-nope").variant == "nope"
     config = RunConfig(scenario=get_scenario("t3"), controller="cvtsc-nope", duration=30)
