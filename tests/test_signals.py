@@ -68,3 +68,20 @@ def test_no_cav_flag_under_lights(closing: list) -> None:
         observations, *_ = env.step({"C": 0})
     rows = observations["C"].reshape(-1, 11)
     assert rows[:, 0].sum() > 0 and rows[:, 4].sum() == 0  # vehicles present, CAV flag hidden
+
+
+def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "docs" / "phase_usage.py"
+    args = ["--scenario", "t3", "--controller", "fixed-time", "--duration", "200"]
+    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    (line,) = [row for row in done.stdout.splitlines() if row.strip().startswith("C:")]
+    changes = int(re.search(r"(\d+) phase changes", line).group(1))
+    green = sum(int(s) for s in re.findall(r"phase \d: (\d+) s", line))
+    # fixed-time: 30 s main green, 15 s for each other phase, 5 s of clearance per change
+    assert changes >= 3 and green + changes * (AMBER + ALL_RED) <= 200 + AMBER + ALL_RED

@@ -1,0 +1,61 @@
+"""How a light controller uses its phases: phase changes and seconds of green per phase, per
+junction, over one episode (a diagnostic for learned or rule-based signal controllers).
+
+python docs/phase_usage.py --scenario corridor --controller tl --demand 500-1500 --seed 300000
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
+from cvtsc_bench.runner import control_of
+
+
+def phase_usage(
+    scenario: str, controller: str, demand: str, seed: int, duration: float
+) -> dict[str, tuple[int, dict[int, int]]]:
+    """Junction -> (phase changes, {phase: seconds of green})."""
+    ctrl = load_controller(controller)
+    if control_of(ctrl) != "signals":
+        raise SystemExit(f"phase_usage: {controller} does not drive the signalized variant")
+    env = CvtscParallelEnv(scenario, demand=demand, seed=seed, duration=duration, control="signals")
+    try:
+        observations, infos = env.reset(seed=seed)
+        ctrl.reset(env)
+        changes = dict.fromkeys(env.agents, 0)
+        green: dict[str, dict[int, int]] = {a: {} for a in env.agents}
+        while env.agents:
+            actions = ctrl.act(observations, infos)
+            for agent in env.agents:
+                state = env._agents[agent]
+                if state.amber_left == 0:
+                    green[agent][state.phase] = green[agent].get(state.phase, 0) + 1
+                    changes[agent] += int(actions[agent] != state.phase)
+            observations, _, _, _, infos = env.step(actions)
+    finally:
+        env.close()
+    return {a: (changes[a], dict(sorted(green[a].items()))) for a in changes}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--scenario", default="corridor")
+    parser.add_argument("--controller", default="tl")
+    parser.add_argument("--demand", default="500-1500")
+    parser.add_argument("--seed", type=int, default=300_000)
+    parser.add_argument("--duration", type=float, default=1200.0)
+    args = parser.parse_args(argv)
+    usage = phase_usage(args.scenario, args.controller, args.demand, args.seed, args.duration)
+    print(f"{args.scenario} {args.controller} {args.demand} seed {args.seed}, {args.duration:g} s; "
+          f"each change costs {AMBER + ALL_RED} s of amber and all-red")  # fmt: skip
+    for agent, (changes, green) in usage.items():
+        seconds = ", ".join(f"phase {p}: {s} s" for p, s in green.items())
+        print(f"  {agent}: {changes} phase changes; green {seconds}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
