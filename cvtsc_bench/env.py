@@ -680,7 +680,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         tracked = agent.tracked
         now = self._time
         zone: list[Any] = []
-        new: list[tuple[str, str]] = []
+        new: list[tuple[str, str, int]] = []
+        """vehicles that entered this step: (id, lane, place in the zone)"""
         has_cav = False
         for lane, (seg, base, limit, _stop_at) in agent.lanes.items():
             for vid in on_lane.get(lane, ()):
@@ -688,26 +689,22 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 if distance > limit:
                     break  # beyond the zone, and so is everyone behind it
                 static = tracked.get(vid)
-                if static is None:  # entered this step: filled in below
-                    new.append((vid, lane))
-                    zone.append([seg, distance, vid, speed(vid), now, False, -1, lane])
+                if static is None:  # entered this step: completed below
+                    new.append((vid, lane, len(zone)))
+                    zone.append((seg, distance, vid, speed(vid)))
                     continue
                 has_cav = has_cav or static[1]
                 zone.append((seg, distance, vid, speed(vid), static[0], static[1], static[2], lane))
-        if new:
-            new.sort()  # by id: the order earlier versions tracked them in (rewards sum alike)
-            for vid, lane in new:
-                record = self._vehicles.get(vid)
-                tracked[vid] = (
-                    now,
-                    bool(record and record.is_cav),
-                    self._movement_for(agent, vid, lane),
-                )
-            for i, item in enumerate(zone):
-                if type(item) is list:
-                    static = tracked[item[2]]
-                    has_cav = has_cav or static[1]
-                    zone[i] = (*item[:4], *static, item[7])
+        # by id: the order earlier versions tracked them in (releases, and so rewards, sum alike)
+        for vid, lane, place in sorted(new):
+            record = self._vehicles.get(vid)
+            static = tracked[vid] = (
+                now,
+                bool(record and record.is_cav),
+                self._movement_for(agent, vid, lane),
+            )
+            has_cav = has_cav or static[1]
+            zone[place] = (*zone[place], *static, lane)
         if self.render_mode is not None:
             for item in zone:
                 self._positions[item[2]] = self._api.vehicle.getPosition(item[2])
