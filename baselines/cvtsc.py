@@ -32,14 +32,11 @@ def agent_index(scenario_name: str) -> dict[str, dict[str, Any]]:
     return tomllib.loads(path.read_text())
 
 
-def nearest_candidates(
-    index: dict[str, dict[str, Any]], controls: str = "cav"
-) -> dict[str, dict[str, Any]]:
-    """The entries of an agent index that ``cvtsc`` may pick by CAV rate: the ``nearest``
-    ones for these controls."""
+def nearest_candidates(scenario_name: str, controls: str = "cav") -> dict[str, dict[str, Any]]:
+    """Shipped agents ``cvtsc`` may pick by CAV rate: ``nearest`` ones for these controls."""
     return {
         name: entry
-        for name, entry in index.items()
+        for name, entry in agent_index(scenario_name).items()
         if entry.get("nearest", True) and entry.get("controls", "cav") == controls
     }
 
@@ -56,7 +53,7 @@ def choose_agent(scenario_name: str, cav_rate: float | None, variant: str | None
             )
         return variant
     rate = 0.5 if cav_rate is None else cav_rate
-    candidates = nearest_candidates(index)
+    candidates = nearest_candidates(scenario_name)
     if not candidates:
         raise CvtscError(f"no CVTSC agent ships for scenario {scenario_name!r}")
     return min(candidates, key=lambda k: (abs(candidates[k]["cav_rate"] - rate), k))
@@ -82,11 +79,11 @@ class CvtscAgent(Controller):
             return [self.agent_file]
         index = agent_index(scenario_name)
         if self.variant is not None:
-            chosen = {k: v for k, v in index.items() if k == self.variant}
+            names = [self.variant] if self.variant in index else []
         else:
-            chosen = nearest_candidates(index, self.controls)
+            names = sorted(nearest_candidates(scenario_name, self.controls))
         folder = agents_folder(scenario_name)
-        return [folder / entry["file"] for _, entry in sorted(chosen.items())]
+        return [folder / index[name]["file"] for name in names]
 
     def reset(self, env: Any) -> None:
         scenario = env.scenario.name
