@@ -9,19 +9,19 @@ training run's ``best.pt``. Agents act greedily, and only where a CAV is in the 
 from __future__ import annotations
 
 import tomllib
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from cvtsc_bench import shipped
 from cvtsc_bench.controllers import Controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path
 
 
 def agents_folder(scenario_name: str) -> Path:
-    return Path(str(resources.files("cvtsc_bench.baselines"))) / "agents" / scenario_name
+    return shipped.agents_folder() / scenario_name
 
 
 def agent_index(scenario_name: str) -> dict[str, dict[str, Any]]:

@@ -6,7 +6,26 @@ Each controllable intersection of a SUMO net is an agent of a PettingZoo ``Paral
     env = cvtsc_bench.parallel_env("t3", cav_rate=0.5, demand="1000-2000", seed=0)
 """
 
-from cvtsc_bench.sumo_home import ensure_sumo_home
+from pathlib import Path as _Path
+
+
+def _map_source_data_packages() -> None:
+    """In a clone, let ``cvtsc_bench.scenarios`` and ``cvtsc_bench.baselines`` resolve.
+
+    The wheel installs ``scenarios/`` and ``baselines/`` inside this package; in a source
+    checkout they sit beside this folder. Python started in the clone's root (``python``,
+    spawned and Ray workers) imports this folder, not the installed package, so the clone's
+    root joins the package's search path. Only then: an installed package has them inside.
+    """
+    here = _Path(__file__).resolve().parent
+    root = here.parent
+    if not (here / "scenarios").is_dir() and (root / "scenarios" / "__init__.py").is_file():
+        __path__.append(str(root))
+
+
+_map_source_data_packages()
+
+from cvtsc_bench.sumo_home import ensure_sumo_home  # noqa: E402
 
 ensure_sumo_home()
 

@@ -211,6 +211,10 @@ def _scenario_from_args(args: argparse.Namespace) -> Any:
 def _cmd_run(args: argparse.Namespace) -> int:
     from cvtsc_bench.runner import RunConfig, result_json, run, write_outputs
 
+    if args.gui:
+        from cvtsc_bench.sumo_home import check_gui_possible
+
+        check_gui_possible()
     scenario = _scenario_from_args(args)
     cav_rate = args.cav_rate
     if cav_rate is None and scenario.route_file is None:
@@ -307,11 +311,19 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def _board_paths(args: argparse.Namespace) -> tuple[Path, Path]:
-    from cvtsc_bench.leaderboard import default_root
+    """The board's folder and CSV: ``--leaderboard``, the working tree's, or ./leaderboard."""
+    from cvtsc_bench.leaderboard import working_tree_board
 
     if args.leaderboard is not None:
         return args.leaderboard.parent, args.leaderboard
-    root = default_root()
+    root = working_tree_board()
+    if root is None:
+        root = Path("leaderboard")
+        print(
+            f"cvtsc-bench: no cvtsc-bench working tree here: the board is {root.resolve()}/ "
+            "(choose another with --leaderboard FILE)",
+            file=sys.stderr,
+        )
     return root, root / "leaderboard.csv"
 
 
@@ -339,6 +351,11 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     from cvtsc_bench.leaderboard import build_rows, format_ranking, verify, write_csv
 
     root, csv_path = _board_paths(args)
+    if not args.rebuild and not csv_path.is_file():
+        raise CvtscError(
+            f"no leaderboard at {csv_path.resolve()}: run in a clone of cvtsc-bench, pass "
+            "--leaderboard FILE, or add rows with `cvtsc-bench submit`"
+        )
     if args.rebuild:
         rows = write_csv(root, csv_path)
         print(f"rebuilt {csv_path} from {root / 'results'}: {len(rows)} rows")

@@ -27,6 +27,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from cvtsc_bench import shipped
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.evaluate import Evaluation
 from cvtsc_bench.metrics import GROUPS, pool
@@ -44,12 +45,25 @@ COLUMNS = (
 NAME_OK = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.")
 
 
+def working_tree_board() -> Path | None:
+    """The ``leaderboard/`` of the cvtsc-bench working tree around the current directory.
+
+    That is the current directory's or a parent's (a clone), else the clone the package was
+    imported from; None for an installed package used outside any clone.
+    """
+    here = Path.cwd()
+    for folder in (here, *here.parents):
+        if (folder / "leaderboard" / "leaderboard.csv").is_file():
+            return folder / "leaderboard"
+    checkout = shipped.source_checkout()
+    if checkout is not None and (checkout / "leaderboard").is_dir():
+        return checkout / "leaderboard"
+    return None
+
+
 def default_root() -> Path:
-    """The repository's ``leaderboard/`` folder (the current directory's, if it has one)."""
-    here = Path("leaderboard")
-    if here.is_dir():
-        return here
-    return Path(__file__).resolve().parents[1] / "leaderboard"
+    """Where ``leaderboard`` and ``submit`` read and write without ``--leaderboard``."""
+    return working_tree_board() or Path("leaderboard")
 
 
 @contextmanager

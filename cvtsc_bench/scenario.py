@@ -10,9 +10,9 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass, field, replace
 from functools import cache
-from importlib import resources
 from pathlib import Path
 
+from cvtsc_bench import shipped
 from cvtsc_bench.demand import VEHICLE_SPACING, CountTable, DemandSpec, load_counts, parse_demand
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Network, load_network
@@ -173,7 +173,7 @@ def _built_signals_net(net_file: str, agents: tuple[str, ...], kind: str) -> Pat
 
 def scenarios_root() -> Path:
     """Folder holding the shipped scenarios (inside the installed package)."""
-    return Path(str(resources.files("cvtsc_bench.scenarios")))
+    return shipped.scenarios_folder()
 
 
 def _from_declaration(directory: Path) -> Scenario:

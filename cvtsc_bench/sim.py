@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary
+from cvtsc_bench.sumo_home import check_gui_possible, ensure_sumo_home, sumo_binary
 
 BACKENDS = ("libsumo", "traci")
 _libsumo_owner: object | None = None
@@ -25,6 +25,8 @@ class SumoSession:
     def __init__(self, backend: str = "libsumo", gui: bool = False) -> None:
         if backend not in BACKENDS:
             raise CvtscError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+        if gui:
+            check_gui_possible()  # fail now, not after traci's minute of connection retries
         if gui and backend == "libsumo":
             backend = "traci"  # sumo-gui is driven over a socket
         self.backend = backend

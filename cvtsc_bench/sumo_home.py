@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import sys
 from pathlib import Path
 
 from cvtsc_bench.errors import CvtscError
@@ -52,6 +53,19 @@ def sumo_binary(name: str = "sumo") -> str:
         f"cannot find the SUMO program {name!r}: install it with `pip install eclipse-sumo` "
         "or set SUMO_HOME"
     )
+
+
+def check_gui_possible() -> str:
+    """The ``sumo-gui`` binary, or one clear error when it cannot open a window here."""
+    binary = sumo_binary("sumo-gui")
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        raise CvtscError(
+            "--gui needs a display and none is set (DISPLAY is empty): run without --gui, "
+            "or under a desktop session or xvfb-run"
+        )
+    return binary
 
 
 def sumo_version() -> str:

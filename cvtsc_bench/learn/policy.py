@@ -11,6 +11,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from cvtsc_bench import shipped
 from cvtsc_bench.errors import CvtscError
 
 FORMAT = "cvtsc-bench-agent-v1"
@@ -63,13 +64,11 @@ def resolve_agent_path(text: str) -> Path:
     path = Path(text)
     if path.is_file():
         return path
-    from importlib import resources
-
-    shipped = Path(str(resources.files("cvtsc_bench.baselines")))
-    inside = shipped / Path(text.removeprefix("baselines/"))
+    baselines = shipped.package_folder("cvtsc_bench.baselines")
+    inside = baselines / Path(text.removeprefix("baselines/"))
     if inside.is_file():
         return inside
-    raise CvtscError(f"agent file {text} not found (nor under {shipped})")
+    raise CvtscError(f"agent file {text} not found (nor under {baselines})")
 
 
 @dataclass

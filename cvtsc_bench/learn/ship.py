@@ -14,10 +14,11 @@ import json
 import shutil
 from pathlib import Path
 
+from cvtsc_bench import shipped
 from cvtsc_bench.learn.curves import plot_curves
 from cvtsc_bench.learn.policy import AgentFile
 
-AGENTS = Path(__file__).resolve().parents[2] / "baselines" / "agents"
+AGENTS = shipped.agents_folder()
 
 
 def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Path:
