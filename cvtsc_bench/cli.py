@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 import threading
@@ -167,6 +168,9 @@ def build_parser() -> argparse.ArgumentParser:
     scen.add_argument("action", nargs="?", choices=["list", "show"], default="list")
     scen.add_argument("name", nargs="?", help="scenario to show")
     scen.add_argument("--net", type=Path, help="show a SUMO .net.xml instead")
+    scen.add_argument(
+        "--all", action="store_true", help="list every route and agent of a large net"
+    )
     scen.set_defaults(func=_cmd_scenarios)
     return parser
 
@@ -187,6 +191,9 @@ def main(argv: list[str] | None = None) -> int:
             raise
         print(f"cvtsc-bench: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115
+        return 0
     except KeyboardInterrupt:
         what = (
             "the run folder keeps its last checkpoint"
@@ -220,6 +227,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if cav_rate is None and scenario.route_file is None:
         cav_rate = 0.5
     spec = scenario.parse_demand(args.demand)  # validate before starting any worker
+    if spec.kind != "counts" and spec.high <= 0 and scenario.route_file is None:
+        raise CvtscError(f"demand {spec.label} v/h generates no vehicle: give a flow above 0")
     config = RunConfig(
         scenario=scenario,
         controller=args.controller,
@@ -236,7 +245,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.out is not None:
         write_outputs(result, args.out)
     if args.json:
-        print(json.dumps(result_json(result), default=_json_default))
+        print(json.dumps(result_json(result), default=_json_default, allow_nan=False))
     else:
         print(format_table(result))
         if args.out is not None:
@@ -434,12 +443,19 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
         scenario = get_scenario(args.name)
     else:
         raise CvtscError("scenarios show needs a NAME or --net FILE")
-    print(describe_scenario(scenario))
+    print(describe_scenario(scenario, everything=args.all))
     return 0
 
 
-def describe_scenario(scenario: Any) -> str:
-    """Agents, movements with priorities, action sets and observation size of a scenario."""
+SHOWN_ROUTES = 12
+SHOWN_AGENTS = 3
+
+
+def describe_scenario(scenario: Any, everything: bool = False) -> str:
+    """Agents, movements with priorities, action sets and observation size of a scenario.
+
+    A large net is summarised (counts, the first routes and agents) unless ``everything``.
+    """
     from cvtsc_bench.env import FEATURES
 
     net = scenario.network()
@@ -448,8 +464,17 @@ def describe_scenario(scenario: Any) -> str:
         f"zone {scenario.zone_range:g} m; demand default {scenario.default_demand}; "
         f"episodes train {scenario.train_duration:g} s, test {scenario.test_duration:g} s"
     )
-    lines.append(f"routes ({len(net.routes)}): {', '.join(r.name for r in net.routes)}")
-    for inter in net.intersections:
+    names = [r.name for r in net.routes]
+    shown = names if everything else names[:SHOWN_ROUTES]
+    more = f", ... {len(names) - len(shown)} more (--all lists them)" if shown != names else ""
+    lines.append(f"routes ({len(names)}): {', '.join(shown)}{more}")
+    agents = net.intersections if everything else net.intersections[:SHOWN_AGENTS]
+    if len(agents) < len(net.intersections):
+        lines.append(
+            f"agents ({len(net.intersections)}): the first {len(agents)} below "
+            "(--all shows every one)"
+        )
+    for inter in agents:
         slots = sum(s.capacity for s in inter.segments)
         n_feat = len(FEATURES) + len(inter.movements)
         lines.append(f"agent {inter.id}:")

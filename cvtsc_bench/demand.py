@@ -18,7 +18,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.network import Route
+from cvtsc_bench.network import Route, parse_xml
 
 DENSITY_LEVELS: tuple[tuple[float, float], ...] = (
     (0, 1000),
@@ -257,14 +257,9 @@ def read_route_file(path: Path, network) -> dict[str, tuple[float, str, tuple[st
     Checks that every referenced edge exists in ``network``. ``<flow>`` elements are accepted
     (their vehicles are registered when SUMO inserts them); trips get their route from SUMO.
     """
-    import xml.etree.ElementTree as ET
-
     if not Path(path).is_file():
         raise CvtscError(f"route file not found: {path}")
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        raise CvtscError(f"route file {path} is not valid XML: {exc}") from None
+    root = parse_xml(Path(path), "route file").getroot()
     edges_ok = network.edge_ids
 
     def check(edges: tuple[str, ...], who: str) -> tuple[str, ...]:

@@ -173,7 +173,7 @@ class _Agent:
         """Signal state of a green phase: G for priority, g where it must yield, r otherwise."""
         chars = []
         for movement in self.inter.tls_links:
-            if movement not in phase:
+            if movement < 0 or movement not in phase:
                 chars.append("r")
             elif self.inter.movements[movement].yields_to & phase:
                 chars.append("g")
@@ -338,6 +338,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         else:
             self._fixed_routes = None
             default_duration = self.scenario.episode_duration(self.demand_spec)
+            if not self.network.routes:
+                raise CvtscError(
+                    f"no vehicle can be generated on {self.scenario.net_file.name}: no fringe "
+                    "edge leads to another one on roads passenger cars may use; pass your own "
+                    "--routes FILE"
+                )
         self.duration = float(duration if duration is not None else default_duration)
         if not self.duration > 0:
             raise CvtscError(f"episode duration must be positive, got {duration!r}")

@@ -14,13 +14,37 @@ so any SUMO net works the same way as the shipped scenarios:
 
 from __future__ import annotations
 
+import gzip
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import IO, Literal
 
 from cvtsc_bench.errors import CvtscError
+
+ROUTE_VCLASS = "passenger"
+"""Generated demand is passenger cars (the vTypes of ``demand`` have SUMO's default class)."""
+MAX_ROUTES = 200
+"""At most this many origin-destination routes per net; larger nets keep a fixed sample."""
+ROUTE_SAMPLE_SEED = 20261214
+"""Seed of that sample: part of what a generated demand means on a large net."""
+
+
+def open_xml(path: Path) -> IO[bytes]:
+    """A SUMO XML file opened for reading, gzipped (``.gz``, or by its magic bytes) or plain."""
+    with open(path, "rb") as fh:
+        magic = fh.read(2)
+    return gzip.open(path, "rb") if magic == b"\x1f\x8b" else open(path, "rb")
+
+
+def parse_xml(path: Path, what: str) -> ET.ElementTree:
+    """Parse a (possibly gzipped) XML file; one clear line for a damaged one."""
+    try:
+        with open_xml(path) as fh:
+            return ET.parse(fh)
+    except (ET.ParseError, OSError, EOFError) as exc:
+        raise CvtscError(f"{what} {path} is not valid XML: {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -70,7 +94,8 @@ class Intersection:
     internal_movement: dict[str, int] = field(hash=False, compare=False)
     """Internal lane id -> the movement it belongs to."""
     tls_links: tuple[int, ...] = ()
-    """Signalized variant only: the movement index of each traffic-light link index."""
+    """Signalized variant only: the movement index of each traffic-light link index (-1 for a
+    link that is no movement of this table, such as a pedestrian crossing: kept red)."""
     tls_id: str = ""
     """Signalized variant only: the traffic light controlling this junction."""
 
@@ -173,11 +198,9 @@ def load_network(
     path = Path(net_path)
     if not path.is_file():
         raise CvtscError(f"net file not found: {path}")
+    parse_xml(path, "net file")  # a quick well-formedness check gives a readable error
     try:
-        ET.parse(path)  # a quick well-formedness check gives a readable error
         net = sumolib.net.readNet(str(path), withInternal=True)
-    except ET.ParseError as exc:
-        raise CvtscError(f"net file {path} is not valid XML: {exc}") from None
     except Exception as exc:
         raise CvtscError(f"cannot read net file {path}: {exc}") from None
     if not net.getEdges(withInternal=False):
@@ -185,7 +208,7 @@ def load_network(
 
     def eligible_node(node) -> bool:
         if signalized:
-            return node.getType().startswith("traffic_light")
+            return _is_single_light(net, node)
         return _is_controllable(node)
 
     eligible = [node for node in net.getNodes() if eligible_node(node)]
@@ -196,16 +219,16 @@ def load_network(
             raise CvtscError(f"junction(s) {', '.join(missing)} not in net {path.name}")
         not_ok = [a for a in agents if not eligible_node(known[a])]
         if not_ok:
-            raise CvtscError(
-                f"junction(s) {', '.join(not_ok)} in {path.name} are not priority junctions "
-                "with yielding connections"
-            )
+            kind = (
+                "traffic lights of their own" if signalized
+                else "priority junctions with yielding connections"
+            )  # fmt: skip
+            raise CvtscError(f"junction(s) {', '.join(not_ok)} in {path.name} are not {kind}")
         eligible = [known[a] for a in agents]
     if not eligible:
-        raise CvtscError(
-            f"net {path.name} has no controllable intersection (a junction of type 'priority' "
-            "with at least one yielding connection)"
-        )
+        lights = sum(_is_single_light(net, node) for node in net.getNodes())
+        courtesy = sum(_is_controllable(node) for node in net.getNodes())
+        raise CvtscError(_nothing_to_control(path.name, signalized, courtesy, lights))
     agent_ids = {node.getID() for node in eligible}
     intersections = tuple(
         _build_intersection(net, node, zone_range, vehicle_spacing, agent_ids)
@@ -222,6 +245,50 @@ def load_network(
         lane_widths={lane.getID(): lane.getWidth() for lane in lanes},
         bounds=(xmin, ymin, xmax, ymax),
     )
+
+
+def _nothing_to_control(name: str, signalized: bool, courtesy: int, lights: int) -> str:
+    """The one line for a net without junctions of the kind a controller needs."""
+    if not courtesy and not lights:
+        return (
+            f"net {name} has no controllable intersection: neither a priority junction with a "
+            "yielding connection (courtesy controllers) nor a traffic light of one junction "
+            "(light controllers)"
+        )
+    if signalized:
+        return f"net {name} has no traffic light to drive here"
+    return (
+        f"net {name} has no controllable intersection for courtesy control (a junction of type "
+        f"'priority' with a yielding connection); it has {lights} traffic light(s): run a light "
+        "controller (fixed-time, actuated, max-pressure)"
+    )
+
+
+def junction_kinds(net_path: Path) -> tuple[int, int]:
+    """How many junctions of a net suit courtesy control, and how many traffic lights of
+    one junction each suit light control (the net's own lights)."""
+    import sumolib
+
+    net = sumolib.net.readNet(str(net_path), withInternal=True)
+    nodes = net.getNodes()
+    return sum(map(_is_controllable, nodes)), sum(_is_single_light(net, n) for n in nodes)
+
+
+def _is_single_light(net, node) -> bool:
+    """A traffic-light junction whose light controls this junction alone (a light shared by
+    several junctions keeps its own program: its state covers all of them)."""
+    if not node.getType().startswith("traffic_light"):
+        return False
+    tls_ids = {c.getTLSID() for c in _normal_connections(node) if c.getTLSID()}
+    if len(tls_ids) != 1:
+        return False
+    (tls_id,) = tls_ids
+    ends = {
+        lane.getEdge().getToNode().getID()
+        for lane, _out, _link in net.getTLS(tls_id).getConnections()
+        if lane.getEdge().getFunction() != "internal"
+    }
+    return ends == {node.getID()}
 
 
 def _is_controllable(node) -> bool:
@@ -316,6 +383,10 @@ def _build_intersection(
         if c.getTLSID():
             tls_id = c.getTLSID()
             tls_links[c.getTLLinkIndex()] = link_movement[c.getJunctionIndex()]
+    n_links = 0
+    if tls_id:  # the light's state string covers all its links, crossings included
+        links = [link for *_, link in net.getTLS(tls_id).getConnections()]
+        n_links = max([*links, *tls_links]) + 1
     # approach lanes, walking upstream until the zone ends
     walked: set[str] = set()
     for edge in sorted(incoming, key=lambda e: e.getID()):
@@ -361,7 +432,7 @@ def _build_intersection(
             e.getID() for e in node.getOutgoing() if e.getFunction() != "internal"
         ),
         internal_movement=internal_movement,
-        tls_links=tuple(tls_links[i] for i in sorted(tls_links)),
+        tls_links=tuple(tls_links.get(i, -1) for i in range(n_links)),
         tls_id=tls_id,
     )
 
@@ -428,23 +499,107 @@ def _walk_upstream(
         )
 
 
-def _od_routes(net) -> tuple[Route, ...]:
-    """Shortest routes between every origin (no incoming connections) and destination edge."""
-    edges = [e for e in net.getEdges(withInternal=False)]
-    origins = [e for e in edges if not e.getIncoming()]
-    destinations = [e for e in edges if not e.getOutgoing()]
+def _allows(edge, vclass: str) -> bool:
+    return any(lane.allows(vclass) for lane in edge.getLanes())
+
+
+def _through_connections(connections: dict, vclass: str) -> list:
+    """The connections of an edge's ``getIncoming()``/``getOutgoing()`` that ``vclass`` may
+    use, turnarounds left out (netconvert adds one at every dead end by default)."""
+    turns = {"t", "T"}  # LINKDIR_TURN, LINKDIR_TURN_LEFTHAND
+    return [
+        c
+        for cs in connections.values()
+        for c in cs
+        if c.getDirection() not in turns
+        and c.getFromLane().allows(vclass)
+        and c.getToLane().allows(vclass)
+    ]
+
+
+def _od_routes(net, vclass: str = ROUTE_VCLASS, max_routes: int = MAX_ROUTES) -> tuple[Route, ...]:
+    """Shortest ``vclass`` routes between the net's fringe edges, as SUMO's own tools pick them.
+
+    An origin is an edge ``vclass`` may drive with no way in but a turnaround; a destination,
+    one with no way out but a turnaround. A closed net (a grid, a spider web) has none: its
+    origins are then the edges that enter it from its outer boundary, its destinations those
+    that leave towards it (:func:`_boundary_edges`). Every origin-destination pair whose path
+    (lane permissions and connections respected) exists is a route, except a U-turn back to
+    where the vehicle came from. Where there are more than ``max_routes`` pairs, a fixed
+    sample of them (always the same for the same net) is kept. Routes are sorted by origin and
+    destination edge, which fixes how generated demand is split over them.
+    """
+    edges = [e for e in net.getEdges(withInternal=False) if _allows(e, vclass)]
+    by_id = lambda e: e.getID()  # noqa: E731
+    origins = sorted(
+        (e for e in edges if not _through_connections(e.getIncoming(), vclass)), key=by_id
+    )
+    destinations = sorted(
+        (e for e in edges if not _through_connections(e.getOutgoing(), vclass)), key=by_id
+    )
+    if not origins or not destinations:
+        origins, destinations = _boundary_edges(edges)
+    pairs = [(o, d) for o in origins for d in destinations if d.getToNode() is not o.getFromNode()]
+    order = range(len(pairs))
+    if len(pairs) > max_routes:
+        import numpy as np
+
+        order = np.random.default_rng(ROUTE_SAMPLE_SEED).permutation(len(pairs)).tolist()
+    found: list[tuple[int, tuple[str, ...]]] = []
+    for k in order:
+        o, d = pairs[k]
+        path, _cost = net.getShortestPath(o, d, vClass=vclass)
+        if path:
+            found.append((k, tuple(e.getID() for e in path)))
+            if len(found) == max_routes:
+                break
     routes = []
     used: set[str] = set()
-    for o in sorted(origins, key=lambda e: e.getID()):
-        for d in sorted(destinations, key=lambda e: e.getID()):
-            if d.getToNode() is o.getFromNode():
-                continue  # a U-turn back to where the vehicle came from
-            path, _cost = net.getShortestPath(o, d)
-            if not path:
-                continue
-            name = f"{o.getFromNode().getID()}-{d.getToNode().getID()}"
-            if name in used:
-                name = f"{o.getID()}->{d.getID()}"
-            used.add(name)
-            routes.append(Route(name=name, edges=tuple(e.getID() for e in path)))
+    for k, path in sorted(found):
+        o, d = pairs[k]
+        name = f"{o.getFromNode().getID()}-{d.getToNode().getID()}"
+        if name in used:
+            name = f"{o.getID()}->{d.getID()}"
+        used.add(name)
+        routes.append(Route(name=name, edges=path))
     return tuple(routes)
+
+
+def _boundary_edges(edges: list) -> tuple[list, list]:
+    """Edges entering a closed net from its outer boundary, and edges leaving towards it.
+
+    The boundary is the convex hull of the edges' end nodes, collinear nodes included (every
+    border node of a grid). Entering edges go from a boundary node to an inner one; where
+    there are none (a net that is all boundary), every edge at the boundary counts.
+    """
+    nodes = {n.getID(): n for e in edges for n in (e.getFromNode(), e.getToNode())}
+    on_hull = _hull_ids({i: n.getCoord()[:2] for i, n in nodes.items()})
+    by_id = lambda e: e.getID()  # noqa: E731
+    entering = [e for e in edges if e.getFromNode().getID() in on_hull
+                and e.getToNode().getID() not in on_hull]  # fmt: skip
+    leaving = [e for e in edges if e.getToNode().getID() in on_hull
+               and e.getFromNode().getID() not in on_hull]  # fmt: skip
+    if not entering or not leaving:
+        entering = [e for e in edges if e.getFromNode().getID() in on_hull]
+        leaving = [e for e in edges if e.getToNode().getID() in on_hull]
+    return sorted(entering, key=by_id), sorted(leaving, key=by_id)
+
+
+def _hull_ids(points: dict[str, tuple[float, float]], tolerance: float = 1e-6) -> set[str]:
+    """Ids of the points on the convex hull, points on its sides included (monotone chain)."""
+    ordered = sorted(points.items(), key=lambda item: (item[1], item[0]))
+    if len(ordered) <= 2:
+        return {i for i, _ in ordered}
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    def chain(items: list) -> list:
+        out: list = []
+        for item in items:
+            while len(out) >= 2 and cross(out[-2][1], out[-1][1], item[1]) < -tolerance:
+                out.pop()
+            out.append(item)
+        return out
+
+    return {i for i, _ in chain(ordered)} | {i for i, _ in chain(ordered[::-1])}

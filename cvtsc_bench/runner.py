@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import multiprocessing
 import os
 import shutil
@@ -226,8 +227,24 @@ def _advance(bar: Any, episode: EpisodeResult) -> None:
     bar.update(1)
 
 
+def strict_json(value: Any) -> Any:
+    """``value`` with every NaN or infinity replaced by None: JSON has no NaN (``null`` means
+    the figure is undefined, such as the travel time of a group with no vehicle)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    return value
+
+
 def result_json(result: RunResult) -> dict[str, Any]:
-    """The one JSON object ``cvtsc-bench run --json`` prints."""
+    """The one JSON object ``cvtsc-bench run --json`` prints (strict JSON: no NaN)."""
+    return strict_json(_result_fields(result))
+
+
+def _result_fields(result: RunResult) -> dict[str, Any]:
     c = result.config
     s = result.summary
     return {

@@ -120,6 +120,14 @@ class Scenario:
         return self.test_duration
 
 
+def net_stem(path: Path) -> str:
+    """A net file's name without ``.net.xml`` (or ``.net.xml.gz``, ``.xml``)."""
+    name = path.name
+    for suffix in (".gz", ".xml", ".net"):
+        name = name.removesuffix(suffix)
+    return name
+
+
 @cache
 def _cached_network(
     net_file: str,
@@ -162,7 +170,7 @@ def _built_signals_net(net_file: str, agents: tuple[str, ...], kind: str) -> Pat
     from cvtsc_bench.sumo_home import sumo_binary
 
     out = Path(tempfile.mkdtemp(prefix="cvtsc-signals-")) / (
-        Path(net_file).name.replace(".net.xml", "") + f".{kind}.net.xml"
+        net_stem(Path(net_file)) + f".{kind}.net.xml"
     )
     cmd = [sumo_binary("netconvert"), *signals_netconvert_args(Path(net_file), agents, out, kind)]
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -238,7 +246,7 @@ def custom_scenario(
     """A scenario for any SUMO net (and optionally its route file)."""
     net_path = Path(net_file)
     scenario = Scenario(
-        name=f"custom:{net_path.stem.removesuffix('.net')}",
+        name=f"custom:{net_stem(net_path)}",
         version=0,
         title=f"custom net {net_path.name}",
         net_file=net_path,
