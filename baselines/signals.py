@@ -12,11 +12,17 @@ from cvtsc_bench.controllers import Controller
 
 
 class FixedTime(Controller):
-    """Cycles through the green phases with fixed durations (the main-road phase longest)."""
+    """Cycles through the green phases with fixed durations (the main-road phase longest).
+
+    On a net with traffic lights of its own, fixed time is the net's own programs: they run
+    untouched (``static``) and the controller only watches."""
 
     name = "fixed-time"
     controls = "signals"
     cav_blind = True
+
+    def controls_on(self, scenario: Any) -> str:
+        return "static" if scenario.own_lights else self.controls
 
     def __init__(self, main: float = 30.0, other: float = 15.0) -> None:
         self.main, self.other = main, other
@@ -30,6 +36,8 @@ class FixedTime(Controller):
             self.plans[agent] = durations
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        if self.env.control == "static":
+            return dict.fromkeys(observations, 0)
         actions = {}
         for agent in observations:
             durations = self.plans[agent]

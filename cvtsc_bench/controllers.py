@@ -43,12 +43,17 @@ class Controller:
     controls = "cav"
     """``cav``: courtesy stops on the unsignalized junction (actions: halt sets);
     ``signals``: the signalized variant (actions: green phases, 3 s amber, 2 s all-red);
-    ``actuated``: the variant with SUMO's actuated lights, which need no action (always 0)."""
+    ``actuated``: the variant with SUMO's actuated lights, which need no action (always 0);
+    ``static``: the lights' own fixed programs run untouched (a net's own lights; always 0)."""
     cav_blind = False
     """True only if nothing the controller does depends on which vehicles are CAVs (it halts
     no CAV and reads no CAV flag). A suite evaluation then simulates each episode once and
     derives the other CAV rates' evidence by relabelling the vehicles (CAVs and HVs share
     one driver model, so the simulation is the same; a test checks it)."""
+
+    def controls_on(self, scenario: Any) -> str:
+        """What this controller acts on in ``scenario`` (default: ``controls``)."""
+        return self.controls
 
     def reset(self, env: Any) -> None:
         """Called at the start of every episode with the env (spaces, intersections)."""

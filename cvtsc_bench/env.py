@@ -48,9 +48,10 @@ STOP_MARGIN = 0.5
 """m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
-CONTROLS = ("cav", "signals", "actuated")
+CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
-nothing (SUMO's actuated lights run by themselves; one no-op action)."""
+nothing (SUMO's actuated lights, or the lights' own fixed programs, run by themselves; one
+no-op action)."""
 AMBER = 3
 """s of amber whenever a signalized junction changes phase."""
 ALL_RED = 2
@@ -58,6 +59,8 @@ ALL_RED = 2
 green, so a vehicle that entered on amber clears the junction (without it SUMO shows
 junction collisions between amber runners and the next phase)."""
 TIME_SCALE = 100.0
+LANE_READER_MAX_LANES = 200
+"""Zones of more lanes than this (large nets) are read vehicle by vehicle (libsumo)."""
 """s: time in zone is observed in units of 100 s."""
 FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
 """Per-vehicle features of one observation slot, followed by a one-hot of its movement."""
@@ -143,7 +146,9 @@ class _Agent:
         self.lights = control != "cav"
         """traffic lights rule (the env's or SUMO's own actuated program)"""
         self.phases = inter.signal_phases if self.signals else ()
-        self.green_states = [self._green(phase) for phase in self.phases]
+        self.green_states = list(inter.program_states) if self.signals else []
+        if not self.green_states:
+            self.green_states = [self._green(phase) for phase in self.phases]
         # lane -> (segment, base, limit, stop position): the distance to the stop line is
         # base - lane position; in the zone iff distance <= limit; a stop can be set at the
         # stop position (the lane's end) only on lanes that end at this junction's stop line.
@@ -164,7 +169,9 @@ class _Agent:
         self.n_features = len(FEATURES) + len(inter.movements)
         self.blank = array("f", bytes(4 * self.n_slots * self.n_features))
         self.observation_space = self._space(duration)
-        n_actions = {"cav": len(inter.actions), "signals": len(self.phases), "actuated": 1}
+        n_actions = {
+            "cav": len(inter.actions), "signals": len(self.phases), "actuated": 1, "static": 1
+        }  # fmt: skip
         self.action_space = spaces.Discrete(n_actions[control])
         self.n_actions = n_actions[control]
         self.reset()
@@ -234,9 +241,43 @@ class _LaneListReader:
 
     def refresh(self) -> None:
         self.on_lane = {
-            lane: found[_VAR_LAST_STEP_VEHICLE_ID_LIST][::-1]
+            lane: ids[::-1]
             for lane, found in self._api.lane.getAllSubscriptionResults().items()
+            if (ids := found[_VAR_LAST_STEP_VEHICLE_ID_LIST])
         }
+
+
+class _VehicleReader:
+    """Where the zones' vehicles are, for libsumo on a large net: every vehicle subscribed
+    once at departure to its lane, lane position and speed. Its cost grows with the vehicles
+    in the net, not with the zone lanes, of which a large net has thousands that are mostly
+    empty (``python benchmarks/real_nets.py --scale``)."""
+
+    def __init__(self, api: Any, lanes: set[str]) -> None:
+        self._api = api
+        self._lanes = lanes
+        self._values: dict[str, dict[int, Any]] = {}
+        self.on_lane: dict[str, Sequence[str]] = {}
+
+    def position(self, vid: str) -> float:
+        return float(self._values[vid][_VAR_LANEPOSITION])
+
+    def speed(self, vid: str) -> float:
+        return float(self._values[vid][_VAR_SPEED])
+
+    def refresh(self) -> None:
+        api = self._api
+        for vid in api.simulation.getDepartedIDList():
+            api.vehicle.subscribe(vid, [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED])
+        values = api.vehicle.getAllSubscriptionResults()
+        lanes = self._lanes
+        by_lane: dict[str, list[tuple[float, str]]] = {}
+        for vid, v in values.items():
+            lane = v[_VAR_LANE_ID]
+            if lane in lanes:
+                by_lane.setdefault(lane, []).append((-v[_VAR_LANEPOSITION], vid))
+        self._values = values
+        self.on_lane = {lane: [vid for _, vid in sorted(found)] for lane, found in by_lane.items()}
 
 
 class _ContextReader:
@@ -354,6 +395,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         }
         self.possible_agents = list(self._agents)
         self.agents: list[str] = []
+        lane_agents: dict[str, list[str]] = {}
+        for agent_id, state in self._agents.items():
+            for lane in state.lanes:
+                lane_agents.setdefault(lane, []).append(agent_id)
+        self._lane_agents = {lane: tuple(ids) for lane, ids in lane_agents.items()}
+        """zone lane -> the agents whose zone holds it (zones may overlap)"""
         self._session = SumoSession(backend=backend, gui=gui)
         self._workdir = Path(tempfile.mkdtemp(prefix="cvtsc-"))
         self._cleanup = weakref.finalize(self, shutil.rmtree, self._workdir, ignore_errors=True)
@@ -439,9 +486,18 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         observations: dict[str, np.ndarray] = {}
         rewards: dict[str, float] = {}
         infos: dict[str, dict] = {}
+        on_lane = self._zone_reader.on_lane
+        lane_agents = self._lane_agents
+        busy = {agent for lane in on_lane for agent in lane_agents.get(lane, ())}
         for agent_id, state in self._agents.items():
-            released = self._observe_zone(state)
-            observations[agent_id] = self._observation(state)
+            # nothing in its zone now nor a step ago: its zone stays empty, nothing to read
+            idle = agent_id not in busy and not state.tracked
+            released = [] if idle else self._observe_zone(state)
+            observations[agent_id] = (
+                np.frombuffer(state.blank[:], dtype=np.float32)  # new data every step
+                if idle
+                else self._observation(state)
+            )
             rewards[agent_id] = (
                 float(eta_a * sum(tau for _, tau in released) + eta_b * len(released))
                 if released
@@ -612,7 +668,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._session.start(self.sumo_arguments())
         if self._session.backend == "libsumo":
             lanes = {lane for agent in self._agents.values() for lane in agent.lanes}
-            self._zone_reader = _LaneListReader(self._api, lanes)
+            reader = _VehicleReader if len(lanes) > LANE_READER_MAX_LANES else _LaneListReader
+            self._zone_reader = reader(self._api, lanes)
         else:
             self._zone_reader = _ContextReader(
                 self._api, list(self._agents), self.scenario.zone_range + 1.0

@@ -98,6 +98,10 @@ class Intersection:
     link that is no movement of this table, such as a pedestrian crossing: kept red)."""
     tls_id: str = ""
     """Signalized variant only: the traffic light controlling this junction."""
+    program_states: tuple[str, ...] = ()
+    """A net's own light only: the distinct green states of its program, in program order;
+    they are the phases light controllers choose among (the derived rule below does not fit
+    a junction whose approaches share one priority)."""
 
     @property
     def signal_phases(self) -> tuple[frozenset[int], ...]:
@@ -110,7 +114,17 @@ class Intersection:
 
         No phase holds a permissive (yielding) main-road turn: in SUMO a permissive left-turner
         waiting inside the junction collided with amber runners at the next phase change.
+        A net's own light has its program's green states instead (``program_states``).
         """
+        if self.program_states:
+            return tuple(
+                frozenset(
+                    self.tls_links[k]
+                    for k, c in enumerate(state)
+                    if c in "Gg" and k < len(self.tls_links) and self.tls_links[k] >= 0
+                )
+                for state in self.program_states
+            )
         main = [m for m in self.movements if m.main_road]
         main_ids = {m.index for m in main}
         phases: list[frozenset[int]] = [
@@ -170,6 +184,20 @@ class Network:
     lane_shapes: dict[str, list[tuple[float, float]]]
     lane_widths: dict[str, float]
     bounds: tuple[float, float, float, float]
+    courtesy_junctions: int = 0
+    """Junctions of the net fit for courtesy control (priority, with a yielding connection)."""
+    light_junctions: int = 0
+    """Junctions with a traffic light of their own (one light, this junction alone)."""
+
+    def require_agents(self, signalized: bool = False) -> Network:
+        """This network, or one clear error when it has no agent."""
+        if not self.intersections:
+            raise CvtscError(
+                _nothing_to_control(
+                    self.path.name, signalized, self.courtesy_junctions, self.light_junctions
+                )
+            )
+        return self
 
     def intersection(self, junction_id: str) -> Intersection:
         for inter in self.intersections:
@@ -184,13 +212,17 @@ def load_network(
     vehicle_spacing: float = 7.5,
     agents: list[str] | None = None,
     signalized: bool = False,
+    require_agents: bool = True,
+    own_programs: bool = False,
 ) -> Network:
     """Parse ``net_path`` into a :class:`Network`.
 
     ``vehicle_spacing`` (vehicle length plus minimum gap) sets each segment's capacity;
     ``agents`` restricts the controllable junctions to these ids (default: all eligible).
     ``signalized``: the net is a scenario's signalized variant, whose agents are its
-    traffic-light junctions (``agents`` then names them).
+    traffic-light junctions (``agents`` then names them; None: the net's own lights).
+    ``require_agents``: a net without any agent is an error (else ``intersections`` is empty).
+    ``own_programs``: the agents are the net's own lights, their phases its programs' greens.
     Raises :class:`CvtscError` with one clear line for a missing, corrupt or uncontrollable net.
     """
     import sumolib
@@ -200,7 +232,7 @@ def load_network(
         raise CvtscError(f"net file not found: {path}")
     parse_xml(path, "net file")  # a quick well-formedness check gives a readable error
     try:
-        net = sumolib.net.readNet(str(path), withInternal=True)
+        net = sumolib.net.readNet(str(path), withInternal=True, withPrograms=own_programs)
     except Exception as exc:
         raise CvtscError(f"cannot read net file {path}: {exc}") from None
     if not net.getEdges(withInternal=False):
@@ -225,13 +257,14 @@ def load_network(
             )  # fmt: skip
             raise CvtscError(f"junction(s) {', '.join(not_ok)} in {path.name} are not {kind}")
         eligible = [known[a] for a in agents]
-    if not eligible:
-        lights = sum(_is_single_light(net, node) for node in net.getNodes())
-        courtesy = sum(_is_controllable(node) for node in net.getNodes())
+    nodes = net.getNodes()
+    courtesy = sum(map(_is_controllable, nodes))
+    lights = sum(_is_single_light(net, node) for node in nodes)
+    if not eligible and require_agents:
         raise CvtscError(_nothing_to_control(path.name, signalized, courtesy, lights))
     agent_ids = {node.getID() for node in eligible}
     intersections = tuple(
-        _build_intersection(net, node, zone_range, vehicle_spacing, agent_ids)
+        _build_intersection(net, node, zone_range, vehicle_spacing, agent_ids, own_programs)
         for node in sorted(eligible, key=lambda n: n.getID())
     )
     lanes = [lane for edge in net.getEdges(withInternal=True) for lane in edge.getLanes()]
@@ -244,6 +277,8 @@ def load_network(
         lane_shapes={lane.getID(): list(lane.getShape()) for lane in lanes},
         lane_widths={lane.getID(): lane.getWidth() for lane in lanes},
         bounds=(xmin, ymin, xmax, ymax),
+        courtesy_junctions=courtesy,
+        light_junctions=lights,
     )
 
 
@@ -262,16 +297,6 @@ def _nothing_to_control(name: str, signalized: bool, courtesy: int, lights: int)
         f"'priority' with a yielding connection); it has {lights} traffic light(s): run a light "
         "controller (fixed-time, actuated, max-pressure)"
     )
-
-
-def junction_kinds(net_path: Path) -> tuple[int, int]:
-    """How many junctions of a net suit courtesy control, and how many traffic lights of
-    one junction each suit light control (the net's own lights)."""
-    import sumolib
-
-    net = sumolib.net.readNet(str(net_path), withInternal=True)
-    nodes = net.getNodes()
-    return sum(map(_is_controllable, nodes)), sum(_is_single_light(net, n) for n in nodes)
 
 
 def _is_single_light(net, node) -> bool:
@@ -333,8 +358,23 @@ def _movement_name(from_edge, to_edge, used: set[str], agent_ids: set[str]) -> s
     return name
 
 
+def _green_states(tls) -> tuple[str, ...]:
+    """The distinct green states of a light's first program (no amber, some green)."""
+    programs = tls.getPrograms()
+    if not programs:
+        return ()
+    program = programs[sorted(programs)[0]]
+    states: list[str] = []
+    for phase in program.getPhases():
+        state = phase.state
+        green = any(c in "Gg" for c in state) and not any(c in "yYuoO" for c in state)
+        if green and state not in states:
+            states.append(state)
+    return tuple(states)
+
+
 def _build_intersection(
-    net, node, zone_range: float, spacing: float, agent_ids: set[str]
+    net, node, zone_range: float, spacing: float, agent_ids: set[str], own_programs: bool = False
 ) -> Intersection:
     conns = _normal_connections(node)
     incoming = [e for e in node.getIncoming() if e.getFunction() != "internal"]
@@ -434,6 +474,7 @@ def _build_intersection(
         internal_movement=internal_movement,
         tls_links=tuple(tls_links.get(i, -1) for i in range(n_links)),
         tls_id=tls_id,
+        program_states=_green_states(net.getTLS(tls_id)) if own_programs and tls_id else (),
     )
 
 

@@ -72,8 +72,12 @@ class RunResult:
     sumo_options: tuple[str, ...] = ()
 
 
-def control_of(controller: Any) -> str:
-    """What a controller acts on: its ``controls`` attribute (``cav`` when absent)."""
+def control_of(controller: Any, scenario: Scenario | None = None) -> str:
+    """What a controller acts on in ``scenario``: its ``controls_on(scenario)`` where it has
+    one, else its ``controls`` attribute (``cav`` when absent)."""
+    choose = getattr(controller, "controls_on", None)
+    if scenario is not None and callable(choose):
+        return str(choose(scenario))
     return str(getattr(controller, "controls", "cav"))
 
 
@@ -89,7 +93,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         duration=config.duration,
         seed=seed,
         gui=config.gui,
-        control=control_of(controller),
+        control=control_of(controller, config.scenario),
     )
     try:
         observations, infos = env.reset(seed=seed)
@@ -159,7 +163,7 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
         cav_rate=config.cav_rate,
         demand=config.demand,
         duration=config.duration,
-        control=control_of(probe),
+        control=control_of(probe, config.scenario),
     ).close()
     result = RunResult(
         config=config,

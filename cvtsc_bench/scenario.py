@@ -62,6 +62,9 @@ class Scenario:
     route_file: Path | None = None
     cav_types: tuple[str, ...] = ("cav",)
     agents: tuple[str, ...] | None = None
+    own_lights: bool = False
+    """The net has traffic lights of its own: light controllers drive those (each light of a
+    single junction), not lights added at the priority junctions."""
     notes: dict[str, str] = field(default_factory=dict)
 
     @property
@@ -78,19 +81,27 @@ class Scenario:
         return tuple(table.periods) if table else ()
 
     def network(self) -> Network:
-        """The parsed net (cached per scenario file and zone settings)."""
+        """The parsed net for courtesy control (cached per scenario file and zone settings)."""
         return _cached_network(
             str(self.net_file), self.zone_range, self.vehicle_spacing, self.agents
-        )
+        ).require_agents()
 
     def signals_net_file(self, kind: str = "signals") -> Path:
         """A signalized variant's net: the same net with a traffic light at every agent.
 
-        ``signals``: a static program the env drives phase by phase; ``actuated``: SUMO's own
-        actuated program (netconvert's defaults), which runs by itself.
+        ``signals``: a static program the env drives phase by phase; ``static``: the same net,
+        its programs running by themselves; ``actuated``: SUMO's own actuated program
+        (netconvert's defaults), which runs by itself. A net with lights of its own keeps them
+        (``actuated`` rebuilds their programs as actuated ones).
         """
         if kind not in TLS_KINDS:
             raise CvtscError(f"unknown signal variant {kind!r}; valid: {', '.join(TLS_KINDS)}")
+        if self.own_lights:
+            if kind == "actuated":
+                return _built_signals_net(str(self.net_file), None, kind)
+            return self.net_file
+        if kind == "static":
+            kind = "signals"
         if self.directory is not None:
             return self.directory / self.net_file.name.replace(".net.xml", f".{kind}.net.xml")
         return _built_signals_net(str(self.net_file), self.agent_ids(), kind)
@@ -99,14 +110,15 @@ class Scenario:
         return tuple(i.id for i in self.network().intersections)
 
     def signals_network(self, kind: str = "signals") -> Network:
-        """The parsed signalized variant (agents: the same junctions, now traffic lights)."""
+        """The parsed signalized variant (agents: the same junctions, now traffic lights; or
+        the net's own lights)."""
         return _cached_network(
             str(self.signals_net_file(kind)),
             self.zone_range,
             self.vehicle_spacing,
-            self.agent_ids(),
+            None if self.own_lights else self.agent_ids(),
             signalized=True,
-        )
+        ).require_agents(signalized=True)
 
     def parse_demand(self, text: str | None) -> DemandSpec:
         return parse_demand(text or self.default_demand, self.demand_periods)
@@ -137,23 +149,30 @@ def _cached_network(
     signalized: bool = False,
 ) -> Network:
     return load_network(
-        net_file, zone_range, spacing, list(agents) if agents else None, signalized=signalized
+        net_file,
+        zone_range,
+        spacing,
+        list(agents) if agents else None,
+        signalized=signalized,
+        require_agents=False,
+        own_programs=signalized and agents is None,
     )
 
 
-TLS_KINDS = {"signals": "static", "actuated": "actuated"}
+TLS_KINDS = {"signals": "static", "static": "static", "actuated": "actuated"}
 """Signalized variants: name -> netconvert's --tls.default-type."""
 
 
 def signals_netconvert_args(
-    net_file: Path, agents: tuple[str, ...], out: Path, kind: str = "signals"
+    net_file: Path, agents: tuple[str, ...] | None, out: Path, kind: str = "signals"
 ) -> list[str]:
-    """netconvert arguments that turn a net into its signalized variant."""
+    """netconvert arguments that turn a net into its signalized variant (``agents`` None:
+    the net's own lights, their programs rebuilt)."""
+    where = ["--tls.rebuild"] if agents is None else ["--tls.set", ",".join(agents)]
     return [
         "--sumo-net-file",
         str(net_file),
-        "--tls.set",
-        ",".join(agents),
+        *where,
         "--tls.default-type",
         TLS_KINDS[kind],
         "-o",
@@ -162,7 +181,7 @@ def signals_netconvert_args(
 
 
 @cache
-def _built_signals_net(net_file: str, agents: tuple[str, ...], kind: str) -> Path:
+def _built_signals_net(net_file: str, agents: tuple[str, ...] | None, kind: str) -> Path:
     """Build (once per process) the signalized variant of a user's net in a temp folder."""
     import subprocess
     import tempfile
@@ -243,8 +262,15 @@ def custom_scenario(
     cav_types: tuple[str, ...] = ("cav",),
     zone_range: float = 150.0,
 ) -> Scenario:
-    """A scenario for any SUMO net (and optionally its route file)."""
+    """A scenario for any SUMO net (and optionally its route file).
+
+    Courtesy controllers act on its priority junctions; light controllers on its own traffic
+    lights where it has some, else on lights added at the priority junctions.
+    """
     net_path = Path(net_file)
+    network = _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)
+    if not network.intersections and not network.light_junctions:
+        network.require_agents()  # one line: nothing to control
     scenario = Scenario(
         name=f"custom:{net_stem(net_path)}",
         version=0,
@@ -253,8 +279,8 @@ def custom_scenario(
         zone_range=zone_range,
         route_file=Path(route_file) if route_file else None,
         cav_types=tuple(cav_types),
+        own_lights=network.light_junctions > 0,
     )
-    network = scenario.network()  # fail early with one clear line on a bad net
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file
 

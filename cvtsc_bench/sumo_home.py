@@ -68,6 +68,42 @@ def check_gui_possible() -> str:
     return binary
 
 
+def sumo_example_nets() -> list[Path]:
+    """The road nets that ship inside the installed SUMO package (its ``tools/`` folder:
+    the game's real-world nets, sumolib's RiLSA examples), found through SUMO's install
+    location; rail-only nets left out. Nets nobody here wrote: the test bed for ``--net``."""
+    home = ensure_sumo_home()
+    if not home:
+        return []
+    found = []
+    for path in sorted(Path(home).glob("tools/**/*.net.xml*")):
+        if path.name.endswith((".net.xml", ".net.xml.gz")) and _has_road(path):
+            found.append(path)
+    return found
+
+
+def _has_road(path: Path) -> bool:
+    """True if some lane of the net admits passenger cars (read from the raw XML)."""
+    import gzip
+    import re
+
+    opener = gzip.open if path.name.endswith(".gz") else open
+    with opener(path, "rt") as fh:
+        text = fh.read()
+    for lane in re.finditer(r"<lane [^>]*>", text):
+        tag = lane.group(0)
+        if ' function="internal"' in tag:
+            continue
+        allow = re.search(r'(?<!dis)allow="([^"]*)"', tag)
+        disallow = re.search(r'disallow="([^"]*)"', tag)
+        if allow and "passenger" not in allow.group(1).split():
+            continue
+        if disallow and "passenger" in disallow.group(1).split():
+            continue
+        return True
+    return False
+
+
 def sumo_version() -> str:
     """The SUMO version, e.g. ``1.28.0``, taken from the installed ``eclipse-sumo`` wheel."""
     from importlib.metadata import PackageNotFoundError, version
