@@ -424,6 +424,12 @@ def format_table(result: Any) -> str:
         f"{_sec(s['trip_time_mean'])} ± {_sec(s['trip_time_std'])} s  collisions {s['collisions']}"
         f"  teleports {s['teleports']}  emergency brakes {s['emergency_brakes']}"
     )
+    from cvtsc_bench.runner import collisions_by_junction
+
+    for junction, found in collisions_by_junction(result).items():
+        when = ", ".join(f"ep {c['episode']} t={c['time']:g}s" for c in found[:5])
+        more = f", ... {len(found) - 5} more" if len(found) > 5 else ""
+        lines.append(f"collisions at junction {junction}: {len(found)} ({when}{more})")
     lines.append(f"SUMO {result.sumo_version}; options: {' '.join(result.sumo_options)}")
     return "\n".join(lines)
 

@@ -35,7 +35,7 @@ from cvtsc_bench.demand import (
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
 from cvtsc_bench.scenario import Scenario, get_scenario
-from cvtsc_bench.sim import SumoSession, read_statistics
+from cvtsc_bench.sim import SumoSession, read_collisions, read_statistics
 
 # traci constants (plain ints, identical for libsumo)
 _CMD_GET_VEHICLE_VARIABLE = 0xA4
@@ -117,6 +117,20 @@ class ZoneVehicle:
 
 
 @dataclass(frozen=True)
+class Collision:
+    """One collision SUMO reported: when, where (junction and lane), between whom."""
+
+    time: float
+    junction: str
+    """The junction whose inside or approach holds the lane ("" if unknown)."""
+    lane: str
+    kind: str
+    """SUMO's collision type (``junction``, ``collision`` on a lane, ``frontal``, ...)."""
+    collider: str
+    victim: str
+
+
+@dataclass(frozen=True)
 class EpisodeRecord:
     """Everything an episode produced, for :mod:`cvtsc_bench.metrics`."""
 
@@ -130,6 +144,8 @@ class EpisodeRecord:
     """junction -> (movement name, main road) per movement index."""
     safety: dict[str, int]
     sumo_options: tuple[str, ...]
+    collisions: tuple[Collision, ...] = ()
+    """Each collision with its time and junction (``safety`` has their count)."""
 
 
 class _Agent:
@@ -636,6 +652,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             str(self.duration),
             "--statistic-output",
             str(self._workdir / "statistics.xml"),
+            "--collision-output",
+            str(self._workdir / "collisions.xml"),
             "--no-step-log",
             "true",
             "--no-warnings",
@@ -663,8 +681,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             write_route_file(self.route_file, self.demand_episode, self.network.routes, rate)
             for v in self.demand_episode.vehicles:
                 self._add_vehicle(v.id, v.depart, v.is_cav(rate), routes[v.route])
-        stats = self._workdir / "statistics.xml"
-        stats.unlink(missing_ok=True)
+        for output in ("statistics.xml", "collisions.xml"):
+            (self._workdir / output).unlink(missing_ok=True)
         self._session.start(self.sumo_arguments())
         if self._session.backend == "libsumo":
             lanes = {lane for agent in self._agents.values() for lane in agent.lanes}
@@ -912,6 +930,17 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 )
         self._session.close()
         safety = read_statistics(self._workdir / "statistics.xml")
+        collisions = tuple(
+            Collision(
+                time=float(row.get("time", "nan")),
+                junction=self.network.junction_of_lane(row.get("lane", "")),
+                lane=row.get("lane", ""),
+                kind=row.get("type", ""),
+                collider=row.get("collider", ""),
+                victim=row.get("victim", ""),
+            )
+            for row in read_collisions(self._workdir / "collisions.xml")
+        )
         for record in self._vehicles.values():
             pending = self._next_passage(record)
             if pending is not None:
@@ -929,6 +958,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             },
             safety=safety,
             sumo_options=self.sumo_options,
+            collisions=collisions,
         )
 
     def _next_passage(self, record: VehicleRecord) -> Passage | None:

@@ -188,13 +188,27 @@ class Network:
     """Junctions of the net fit for courtesy control (priority, with a yielding connection)."""
     light_junctions: int = 0
     """Junctions with a traffic light of their own (one light, this junction alone)."""
+    shared_lights: int = 0
+    """Traffic lights that span several junctions: they keep their own programs."""
+    edge_junctions: dict[str, str] = field(default_factory=dict)
+    """Edge id -> the junction it leads into."""
+
+    def junction_of_lane(self, lane: str) -> str:
+        """The junction a lane belongs to: the one it is inside (``:J_0_0``) or leads into."""
+        if lane.startswith(":"):
+            return lane[1:].rsplit("_", 2)[0]
+        return self.edge_junctions.get(lane.rsplit("_", 1)[0], "")
 
     def require_agents(self, signalized: bool = False) -> Network:
         """This network, or one clear error when it has no agent."""
         if not self.intersections:
             raise CvtscError(
                 _nothing_to_control(
-                    self.path.name, signalized, self.courtesy_junctions, self.light_junctions
+                    self.path.name,
+                    signalized,
+                    self.courtesy_junctions,
+                    self.light_junctions,
+                    self.shared_lights,
                 )
             )
         return self
@@ -260,8 +274,9 @@ def load_network(
     nodes = net.getNodes()
     courtesy = sum(map(_is_controllable, nodes))
     lights = sum(_is_single_light(net, node) for node in nodes)
+    shared = sum(len(_light_junctions(tls)) > 1 for tls in net.getTrafficLights())
     if not eligible and require_agents:
-        raise CvtscError(_nothing_to_control(path.name, signalized, courtesy, lights))
+        raise CvtscError(_nothing_to_control(path.name, signalized, courtesy, lights, shared))
     agent_ids = {node.getID() for node in eligible}
     intersections = tuple(
         _build_intersection(net, node, zone_range, vehicle_spacing, agent_ids, own_programs)
@@ -279,19 +294,29 @@ def load_network(
         bounds=(xmin, ymin, xmax, ymax),
         courtesy_junctions=courtesy,
         light_junctions=lights,
+        shared_lights=shared,
+        edge_junctions={e.getID(): e.getToNode().getID() for e in net.getEdges(withInternal=False)},
     )
 
 
-def _nothing_to_control(name: str, signalized: bool, courtesy: int, lights: int) -> str:
+def _nothing_to_control(
+    name: str, signalized: bool, courtesy: int, lights: int, shared: int = 0
+) -> str:
     """The one line for a net without junctions of the kind a controller needs."""
+    spanning = (
+        f"; its {shared} traffic light(s) each span several junctions, which the light "
+        "controllers cannot drive yet (they keep their own programs)"
+        if shared
+        else ""
+    )
     if not courtesy and not lights:
         return (
             f"net {name} has no controllable intersection: neither a priority junction with a "
             "yielding connection (courtesy controllers) nor a traffic light of one junction "
-            "(light controllers)"
+            f"(light controllers){spanning}"
         )
     if signalized:
-        return f"net {name} has no traffic light to drive here"
+        return f"net {name} has no traffic light to drive here{spanning}"
     return (
         f"net {name} has no controllable intersection for courtesy control (a junction of type "
         f"'priority' with a yielding connection); it has {lights} traffic light(s): run a light "
@@ -308,12 +333,16 @@ def _is_single_light(net, node) -> bool:
     if len(tls_ids) != 1:
         return False
     (tls_id,) = tls_ids
-    ends = {
+    return _light_junctions(net.getTLS(tls_id)) == {node.getID()}
+
+
+def _light_junctions(tls) -> set[str]:
+    """The junctions a traffic light's links lead into."""
+    return {
         lane.getEdge().getToNode().getID()
-        for lane, _out, _link in net.getTLS(tls_id).getConnections()
+        for lane, _out, _link in tls.getConnections()
         if lane.getEdge().getFunction() != "internal"
     }
-    return ends == {node.getID()}
 
 
 def _is_controllable(node) -> bool:
@@ -564,7 +593,8 @@ def _od_routes(net, vclass: str = ROUTE_VCLASS, max_routes: int = MAX_ROUTES) ->
     An origin is an edge ``vclass`` may drive with no way in but a turnaround; a destination,
     one with no way out but a turnaround. A closed net (a grid, a spider web) has none: its
     origins are then the edges that enter it from its outer boundary, its destinations those
-    that leave towards it (:func:`_boundary_edges`). Every origin-destination pair whose path
+    that leave towards it (:func:`_boundary_edges`); so are they where the fringe edges lead
+    nowhere. Every origin-destination pair whose path
     (lane permissions and connections respected) exists is a route, except a U-turn back to
     where the vehicle came from. Where there are more than ``max_routes`` pairs, a fixed
     sample of them (always the same for the same net) is kept. Routes are sorted by origin and
@@ -578,8 +608,17 @@ def _od_routes(net, vclass: str = ROUTE_VCLASS, max_routes: int = MAX_ROUTES) ->
     destinations = sorted(
         (e for e in edges if not _through_connections(e.getOutgoing(), vclass)), key=by_id
     )
-    if not origins or not destinations:
-        origins, destinations = _boundary_edges(edges)
+    routes = _shortest_routes(net, origins, destinations, vclass, max_routes)
+    if not routes:  # a closed net, or fringe edges that lead nowhere (a race track's pits)
+        routes = _shortest_routes(net, *_boundary_edges(edges), vclass, max_routes)
+    return routes
+
+
+def _shortest_routes(
+    net, origins: list, destinations: list, vclass: str, max_routes: int
+) -> tuple[Route, ...]:
+    """The shortest path of every origin-destination pair that has one (a fixed sample of
+    ``max_routes`` where there are more), in the order of the pairs."""
     pairs = [(o, d) for o in origins for d in destinations if d.getToNode() is not o.getFromNode()]
     order = range(len(pairs))
     if len(pairs) > max_routes:

@@ -58,6 +58,8 @@ class EpisodeResult:
     demand: str
     cav_draws: dict[str, float] = field(default_factory=dict)
     """Vehicle id -> its CAV draw (a CAV at rate p iff draw < p); empty for user route files."""
+    collisions: list[dict[str, Any]] = field(default_factory=list)
+    """Each collision SUMO reported: episode, time, junction, lane, type, collider, victim."""
 
 
 @dataclass
@@ -122,6 +124,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         route_xml=route_xml,
         demand=record.demand,
         cav_draws=cav_draws,
+        collisions=[{"episode": index, **asdict(c)} for c in record.collisions],
     )
 
 
@@ -272,9 +275,24 @@ def _result_fields(result: RunResult) -> dict[str, Any]:
         "collisions": s["collisions"],
         "teleports": s["teleports"],
         "emergency_brakes": s["emergency_brakes"],
+        "collisions_by_junction": collisions_by_junction(result),
         "sumo_version": result.sumo_version,
         "sumo_options": list(result.sumo_options),
     }
+
+
+COLLISION_FIELDS = ("episode", "time", "junction", "lane", "kind", "collider", "victim")
+
+
+def collisions_by_junction(result: RunResult) -> dict[str, list[dict[str, Any]]]:
+    """Junction -> its collisions (episode, time, lane, type), junctions in id order."""
+    found: dict[str, list[dict[str, Any]]] = {}
+    for e in result.episodes:
+        for c in e.collisions:
+            found.setdefault(c["junction"] or "?", []).append(
+                {k: c[k] for k in ("episode", "time", "lane", "kind")}
+            )
+    return dict(sorted(found.items()))
 
 
 def result_duration(result: RunResult) -> float:
@@ -327,6 +345,11 @@ def write_outputs(result: RunResult, out: Path) -> None:
             staging / "trips.csv",
             list(TRIP_FIELDS),
             [row for e in result.episodes for row in e.trips],
+        )
+        _write_csv(
+            staging / "collisions.csv",
+            list(COLLISION_FIELDS),
+            [row for e in result.episodes for row in e.collisions],
         )
         config = asdict(result.config)
         config["scenario"] = result.config.scenario.id

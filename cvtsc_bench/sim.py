@@ -93,6 +93,16 @@ def _first_line(exc: BaseException) -> str:
     return text.splitlines()[0]
 
 
+def read_collisions(path: Path) -> list[dict[str, str]]:
+    """The rows of SUMO's ``--collision-output`` file (time, type, lane, collider, victim...);
+    empty if the file is missing."""
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError):
+        return []
+    return [dict(c.attrib) for c in root.iter("collision")]
+
+
 def read_statistics(path: Path) -> dict[str, int]:
     """Safety counts from SUMO's ``--statistic-output`` file (zero if it is missing)."""
     counts = {"collisions": 0, "teleports": 0, "emergency_brakes": 0, "emergency_stops": 0}

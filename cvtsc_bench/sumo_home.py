@@ -92,8 +92,8 @@ def _has_road(path: Path) -> bool:
         text = fh.read()
     for lane in re.finditer(r"<lane [^>]*>", text):
         tag = lane.group(0)
-        if ' function="internal"' in tag:
-            continue
+        if ' id=":' in tag:
+            continue  # a lane inside a junction
         allow = re.search(r'(?<!dis)allow="([^"]*)"', tag)
         disallow = re.search(r'disallow="([^"]*)"', tag)
         if allow and "passenger" not in allow.group(1).split():

@@ -58,6 +58,7 @@ def test_run_table_and_out_folder(tmp_path: Path, capsys) -> None:
     text = capsys.readouterr().out
     assert "main-road CAV" in text and "side road" in text and "SUMO 1.28" in text
     assert sorted(p.name for p in out.iterdir()) == [
+        "collisions.csv",
         "episodes.csv",
         "routes",
         "summary.json",
