@@ -184,6 +184,8 @@ class _Agent:
         self.n_slots = slot
         self.n_features = len(FEATURES) + len(inter.movements)
         self.blank = array("f", bytes(4 * self.n_slots * self.n_features))
+        self.offset = self.size = 0
+        """where this agent's empty observation lies in a step's block of them (set by env)"""
         self.observation_space = self._space(duration)
         n_actions = {
             "cav": len(inter.actions), "signals": len(self.phases), "actuated": 1, "static": 1
@@ -264,35 +266,35 @@ class _LaneListReader:
 
 
 class _VehicleReader:
-    """Where the zones' vehicles are, for libsumo on a large net: every vehicle subscribed
-    once at departure to its lane, lane position and speed. Its cost grows with the vehicles
-    in the net, not with the zone lanes, of which a large net has thousands that are mostly
-    empty (``python benchmarks/real_nets.py --scale``)."""
+    """Where the zones' vehicles are, for libsumo on a large net: every vehicle's lane by
+    getter, then lane position (and speed, when asked) of those on a zone lane. Its cost
+    grows with the vehicles in the net, not with the zone lanes, of which a large net has
+    thousands, mostly empty (``python benchmarks/large_net.py``); getters cost less than
+    subscribing every vehicle."""
 
     def __init__(self, api: Any, lanes: set[str]) -> None:
-        self._api = api
         self._lanes = lanes
-        self._values: dict[str, dict[int, Any]] = {}
+        compiled = getattr(api, "_libsumo", None)
+        self._ids = getattr(compiled, "vehicle_getIDList", api.vehicle.getIDList)
+        self._lane = getattr(compiled, "vehicle_getLaneID", api.vehicle.getLaneID)
+        self._position = getattr(compiled, "vehicle_getLanePosition", api.vehicle.getLanePosition)
+        self.speed = getattr(compiled, "vehicle_getSpeed", api.vehicle.getSpeed)
+        self._positions: dict[str, float] = {}
         self.on_lane: dict[str, Sequence[str]] = {}
 
     def position(self, vid: str) -> float:
-        return float(self._values[vid][_VAR_LANEPOSITION])
-
-    def speed(self, vid: str) -> float:
-        return float(self._values[vid][_VAR_SPEED])
+        return self._positions[vid]
 
     def refresh(self) -> None:
-        api = self._api
-        for vid in api.simulation.getDepartedIDList():
-            api.vehicle.subscribe(vid, [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED])
-        values = api.vehicle.getAllSubscriptionResults()
-        lanes = self._lanes
+        lanes, lane_of, position_of = self._lanes, self._lane, self._position
+        positions: dict[str, float] = {}
         by_lane: dict[str, list[tuple[float, str]]] = {}
-        for vid, v in values.items():
-            lane = v[_VAR_LANE_ID]
+        for vid in self._ids():
+            lane = lane_of(vid)
             if lane in lanes:
-                by_lane.setdefault(lane, []).append((-v[_VAR_LANEPOSITION], vid))
-        self._values = values
+                at = positions[vid] = position_of(vid)
+                by_lane.setdefault(lane, []).append((-at, vid))
+        self._positions = positions
         self.on_lane = {lane: [vid for _, vid in sorted(found)] for lane, found in by_lane.items()}
 
 
@@ -417,6 +419,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 lane_agents.setdefault(lane, []).append(agent_id)
         self._lane_agents = {lane: tuple(ids) for lane, ids in lane_agents.items()}
         """zone lane -> the agents whose zone holds it (zones may overlap)"""
+        offset = 0
+        for state in self._agents.values():  # each agent's place in one step's empty block
+            state.offset, state.size = offset, len(state.blank)
+            offset += state.size
+        self._observation_total = offset
         self._session = SumoSession(backend=backend, gui=gui)
         self._workdir = Path(tempfile.mkdtemp(prefix="cvtsc-"))
         self._cleanup = weakref.finalize(self, shutil.rmtree, self._workdir, ignore_errors=True)
@@ -484,8 +491,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             state.action = int(actions[agent_id])
             if state.signals:
                 self._apply_signals(state)
-            elif not state.lights:
-                self._apply_courtesy(state)
+            elif not state.lights and (state.action or state.commanded):
+                self._apply_courtesy(state)  # else road signs rule and no stop to cancel
         api = self._api
         try:
             api.simulationStep()
@@ -502,18 +509,27 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         observations: dict[str, np.ndarray] = {}
         rewards: dict[str, float] = {}
         infos: dict[str, dict] = {}
-        on_lane = self._zone_reader.on_lane
         lane_agents = self._lane_agents
-        busy = {agent for lane in on_lane for agent in lane_agents.get(lane, ())}
+        busy: dict[str, list[str]] = {}
+        """agent -> its zone lanes that hold vehicles now"""
+        for lane in self._zone_reader.on_lane:
+            for agent_id in lane_agents.get(lane, ()):
+                busy.setdefault(agent_id, []).append(lane)
+        now = self._time
+        empty = np.zeros(self._observation_total, dtype=np.float32)  # new data every step
         for agent_id, state in self._agents.items():
-            # nothing in its zone now nor a step ago: its zone stays empty, nothing to read
-            idle = agent_id not in busy and not state.tracked
-            released = [] if idle else self._observe_zone(state)
-            observations[agent_id] = (
-                np.frombuffer(state.blank[:], dtype=np.float32)  # new data every step
-                if idle
-                else self._observation(state)
-            )
+            lanes = busy.get(agent_id)
+            if lanes is None and not state.tracked:
+                # nothing in its zone now nor a step ago: the zone stays empty, no CAV, no stop
+                observations[agent_id] = empty[state.offset : state.offset + state.size]
+                rewards[agent_id] = 0.0
+                infos[agent_id] = {
+                    "needs_action": False, "released": [], "time": now, "halted": 0,
+                    "vehicles": 0,
+                }  # fmt: skip
+                continue
+            released = self._observe_zone(state, lanes or [])
+            observations[agent_id] = self._observation(state)
             rewards[agent_id] = (
                 float(eta_a * sum(tau for _, tau in released) + eta_b * len(released))
                 if released
@@ -748,12 +764,14 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 return found
         return -1
 
-    def _observe_zone(self, agent: _Agent) -> list[tuple[str, float]]:
-        """Refresh the zone snapshot; return the vehicles released this step with τ.
+    def _observe_zone(self, agent: _Agent, busy_lanes: list[str]) -> list[tuple[str, float]]:
+        """Refresh the zone snapshot from the zone's ``busy_lanes`` (those holding vehicles);
+        return the vehicles released this step with τ.
 
-        This runs every second for every agent, so it works on plain tuples. Each lane's
-        vehicles come nearest to the stop line first, so the snapshot comes out sorted by
-        (segment, distance) and reading a lane stops at the first vehicle beyond the zone.
+        This runs every second for every agent with vehicles near, so it works on plain
+        tuples. Lanes are read in segment order and each lane's vehicles come nearest to the
+        stop line first, so the snapshot comes out sorted by (segment, distance), and reading
+        a lane stops at the first vehicle beyond the zone.
         """
         reader = self._zone_reader
         on_lane = reader.on_lane
@@ -764,8 +782,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         new: list[tuple[str, str, int]] = []
         """vehicles that entered this step: (id, lane, place in the zone)"""
         has_cav = False
-        for lane, (seg, base, limit, _stop_at) in agent.lanes.items():
-            for vid in on_lane.get(lane, ()):
+        lanes = agent.lanes
+        if len(busy_lanes) > 1:
+            busy_lanes.sort(key=lambda lane: lanes[lane][0])
+        for lane in busy_lanes:
+            seg, base, limit, _stop_at = lanes[lane]
+            for vid in on_lane[lane]:
                 distance = base - position(vid)
                 if distance > limit:
                     break  # beyond the zone, and so is everyone behind it

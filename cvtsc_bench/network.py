@@ -38,6 +38,12 @@ def open_xml(path: Path) -> IO[bytes]:
     return gzip.open(path, "rb") if magic == b"\x1f\x8b" else open(path, "rb")
 
 
+def read_text(path: Path) -> str:
+    """The text of a (possibly gzipped) file."""
+    with open_xml(path) as fh:
+        return fh.read().decode()
+
+
 def parse_xml(path: Path, what: str) -> ET.ElementTree:
     """Parse a (possibly gzipped) XML file; one clear line for a damaged one."""
     try:
@@ -98,6 +104,10 @@ class Intersection:
     link that is no movement of this table, such as a pedestrian crossing: kept red)."""
     tls_id: str = ""
     """Signalized variant only: the traffic light controlling this junction."""
+    movement_by_edges: dict[tuple[str, str], int] = field(
+        default_factory=dict, hash=False, compare=False
+    )
+    """(incoming edge, outgoing edge) -> movement index."""
     program_states: tuple[str, ...] = ()
     """A net's own light only: the distinct green states of its program, in program order;
     they are the phases light controllers choose among (the derived rule below does not fit
@@ -153,10 +163,7 @@ class Intersection:
 
     def movement_index(self, from_edge: str, to_edge: str) -> int | None:
         """Index of the movement ``from_edge -> to_edge``, or None if there is none."""
-        for m in self.movements:
-            if m.from_edge == from_edge and m.to_edge == to_edge:
-                return m.index
-        return None
+        return self.movement_by_edges.get((from_edge, to_edge))
 
     def action_names(self) -> list[str]:
         """Readable names such as ``()`` or ``(W-E, W-S)``, one per action."""
@@ -501,6 +508,7 @@ def _build_intersection(
             e.getID() for e in node.getOutgoing() if e.getFunction() != "internal"
         ),
         internal_movement=internal_movement,
+        movement_by_edges={(m.from_edge, m.to_edge): m.index for m in movements},
         tls_links=tuple(tls_links.get(i, -1) for i in range(n_links)),
         tls_id=tls_id,
         program_states=_green_states(net.getTLS(tls_id)) if own_programs and tls_id else (),

@@ -23,6 +23,7 @@ from cvtsc_bench.controllers import controller_label, load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.metrics import PASSAGE_FIELDS, TRIP_FIELDS, passage_rows, summarize, trip_rows
+from cvtsc_bench.network import read_text
 from cvtsc_bench.scenario import Scenario
 from cvtsc_bench.sumo_home import sumo_version
 
@@ -107,7 +108,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
             _validate_actions(label, index, env, actions)
             observations, _rewards, _terms, _truncs, infos = env.step(actions)
         record = env.episode_record()
-        route_xml = Path(env.route_file).read_text() if env.route_file else ""
+        route_xml = read_text(Path(env.route_file)) if env.route_file else ""
         drawn = env.demand_episode.vehicles if env.demand_episode is not None else ()
         cav_draws = {v.id: v.cav_draw for v in drawn}
     finally:

@@ -1,0 +1,104 @@
+"""The env on the largest road net inside the SUMO package, against the plain ``sumo`` binary.
+
+Issue target: a one-hour episode under ``rs`` within 1.5x of ``sumo`` on the same route file,
+timed as whole processes (imports and results included), and under ``courteous`` within 2x.
+
+The net is ``tools/game/DRT/osm.net.xml`` (an OpenStreetMap import, 337 agents); the demand is
+made by SUMO's own ``randomTrips.py --vclass passenger --validate`` (one trip every
+``--period`` seconds for an hour, seed ``--seed``), so both sides read the same routes.
+Each command runs ``--repeats`` times, interleaved; the table shows the median wall time and
+the largest resident memory of each.
+
+    python benchmarks/large_net.py [--period 2] [--seed 42] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from cvtsc_bench.scenario import PINNED_SUMO_OPTIONS
+from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary, sumo_version
+
+DURATION = 3600
+
+
+def timed(cmd: list[str]) -> tuple[float, float]:
+    """Wall seconds and peak resident memory (MiB) of one whole process."""
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _pid, status, usage = os.wait4(proc.pid, 0)
+    elapsed = time.perf_counter() - start
+    if status != 0:
+        raise SystemExit(f"failed: {' '.join(cmd)}\n{proc.stderr.read().decode()[-2000:]}")
+    return elapsed, usage.ru_maxrss / 1024
+
+
+def make_routes(net: Path, folder: Path, period: float, seed: int) -> Path:
+    """Validated passenger trips by SUMO's own randomTrips.py."""
+    home = Path(ensure_sumo_home() or "")
+    routes = folder / "trips.rou.xml"
+    env = {**os.environ, "PATH": f"{Path(sumo_binary('duarouter')).parent}:{os.environ['PATH']}"}
+    subprocess.run(
+        [sys.executable, str(home / "tools" / "randomTrips.py"), "-n", str(net),
+         "-o", str(folder / "trips.xml"), "-r", str(routes), "--vclass", "passenger",
+         "--validate", "--end", str(DURATION), "--period", str(period), "--seed", str(seed)],
+        check=True, capture_output=True, env=env, cwd=folder,
+    )  # fmt: skip
+    return routes
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--period", type=float, default=2.0, help="s between trips (2: 1800)")
+    parser.add_argument("--seed", type=int, default=42)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+
+    net = Path(ensure_sumo_home() or "") / "tools" / "game" / "DRT" / "osm.net.xml"
+    folder = Path(tempfile.mkdtemp(prefix="cvtsc-large-net-"))
+    try:
+        routes = make_routes(net, folder, args.period, args.seed)
+        trips = routes.read_text().count("<vehicle ")
+        cli = [sys.executable, "-m", "cvtsc_bench.cli", "run", "--net", str(net), "--routes",
+               str(routes), "--cav-rate", "0.5", "--episodes", "1", "--duration",
+               str(DURATION), "--no-progress", "--out", str(folder / "out")]  # fmt: skip
+        outputs = ["--statistic-output", str(folder / "stats.xml"),
+                   "--collision-output", str(folder / "collisions.xml")]  # fmt: skip
+        quiet = ["--no-step-log", "true", "--no-warnings", "true"]
+        sumo = [sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *PINNED_SUMO_OPTIONS,
+                "--seed", "0", "--end", str(DURATION), *outputs, *quiet]  # fmt: skip
+        commands = {
+            "sumo": sumo,
+            "rs": [*cli, "--controller", "rs"],
+            "courteous": [*cli, "--controller", "courteous"],
+        }
+        wall: dict[str, list[float]] = {k: [] for k in commands}
+        memory: dict[str, float] = dict.fromkeys(commands, 0.0)
+        for _ in range(args.repeats):
+            for name, cmd in commands.items():
+                seconds, mib = timed(cmd)
+                wall[name].append(seconds)
+                memory[name] = max(memory[name], mib)
+        base = statistics.median(wall["sumo"])
+        print(f"DRT osm.net.xml, {trips} trips from randomTrips.py (period {args.period:g} s, "
+              f"seed {args.seed}), {DURATION} s, SUMO {sumo_version()}, "
+              f"median of {args.repeats}")  # fmt: skip
+        print("| run | wall s | x sumo | peak memory MiB |")
+        print("|---|---|---|---|")
+        for name in commands:
+            median = statistics.median(wall[name])
+            print(f"| {name} | {median:.2f} | {median / base:.2f} | {memory[name]:.0f} |")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
