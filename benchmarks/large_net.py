@@ -9,7 +9,11 @@ made by SUMO's own ``randomTrips.py --vclass passenger --validate`` (one trip ev
 Each command runs ``--repeats`` times, interleaved; the table shows the median wall time and
 the largest resident memory of each.
 
-    python benchmarks/large_net.py [--period 2] [--seed 42] [--repeats 3]
+``--phases`` also times, in this process, where an ``rs`` run's time goes: loading the
+scenario (net, routes, route file), the env's reset, its 3600 steps, and libsumo alone
+stepping the same files without reading anything.
+
+    python benchmarks/large_net.py [--period 2] [--seed 42] [--repeats 3] [--phases]
 """
 
 from __future__ import annotations
@@ -55,11 +59,43 @@ def make_routes(net: Path, folder: Path, period: float, seed: int) -> Path:
     return routes
 
 
+def phases(net: Path, routes: Path, folder: Path) -> None:
+    """Seconds of each part of an rs run in this process, and of libsumo by itself."""
+    import libsumo
+
+    from cvtsc_bench.env import CvtscParallelEnv
+    from cvtsc_bench.scenario import custom_scenario
+
+    start = time.perf_counter()
+    scenario = custom_scenario(net, routes)
+    loaded = time.perf_counter()
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, duration=DURATION, seed=0)
+    env.reset(seed=0)
+    reset = time.perf_counter()
+    while env.agents:
+        env.step(dict.fromkeys(env.agents, 0))
+    stepped = time.perf_counter()
+    env.close()
+    libsumo.start([sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *PINNED_SUMO_OPTIONS,
+                   "--seed", "0", "--end", str(DURATION), "--no-step-log", "true",
+                   "--no-warnings", "true"])  # fmt: skip
+    alone = time.perf_counter()
+    while libsumo.simulation.getTime() < DURATION:
+        libsumo.simulationStep()
+    libsumo.close()
+    done = time.perf_counter()
+    agents = len(env.possible_agents)
+    print(f"phases of an rs run in one process: scenario {loaded - start:.2f} s, env + reset "
+          f"{reset - loaded:.2f} s, {DURATION} steps {stepped - reset:.2f} s; libsumo alone "
+          f"on the same files {done - alone:.2f} s ({agents} agents)")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--period", type=float, default=2.0, help="s between trips (2: 1800)")
     parser.add_argument("--seed", type=int, default=42)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--phases", action="store_true", help="where an rs run's time goes")
     args = parser.parse_args()
 
     net = Path(ensure_sumo_home() or "") / "tools" / "game" / "DRT" / "osm.net.xml"
@@ -96,6 +132,8 @@ def main() -> None:
         for name in commands:
             median = statistics.median(wall[name])
             print(f"| {name} | {median:.2f} | {median / base:.2f} | {memory[name]:.0f} |")
+        if args.phases:
+            phases(net, routes, folder)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
