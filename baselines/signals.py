@@ -1,7 +1,9 @@
 """Non-learned traffic-light controllers for the signalized variant (``controls = "signals"``).
 
 Both use only the public interface: the env's intersections (phases, movements) and zone
-vehicles. A phase change always passes through the env's 3 s amber.
+vehicles. A phase change always passes through the env's amber and all-red clearance
+(``CHANGE`` s in all), during which the old phase has lost its green and the new one has not
+got it yet: the greens below are the seconds a phase really shows green.
 """
 
 from __future__ import annotations
@@ -9,6 +11,10 @@ from __future__ import annotations
 from typing import Any
 
 from cvtsc_bench.controllers import Controller
+from cvtsc_bench.env import ALL_RED, AMBER
+
+CHANGE = AMBER + ALL_RED
+"""s from asking for another phase to its green (amber, then all-red)."""
 
 
 class FixedTime(Controller):
@@ -41,13 +47,13 @@ class FixedTime(Controller):
         actions = {}
         for agent in observations:
             durations = self.plans[agent]
-            cycle = sum(durations) + 3 * len(durations)  # greens plus ambers
+            cycle = sum(durations) + CHANGE * len(durations)  # greens plus changes
             t = self.env.time % cycle
             for phase, green in enumerate(durations):
-                if t < green + 3:
+                if t < green + CHANGE:
                     actions[agent] = phase
                     break
-                t -= green + 3
+                t -= green + CHANGE
         return actions
 
 
@@ -75,7 +81,7 @@ class MaxPressure(Controller):
         actions = {}
         for agent in observations:
             phases = self.env.intersection(agent).signal_phases
-            if self.env.time - self.since[agent] < self.min_green + 3:
+            if self.env.time - self.since[agent] < self.min_green + CHANGE:
                 actions[agent] = self.current[agent]
                 continue
             queued = [0] * len(self.env.intersection(agent).movements)

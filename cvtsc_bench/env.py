@@ -97,6 +97,8 @@ class VehicleRecord:
     passages: list[Passage] = field(default_factory=list)
     arrival: float | None = None
     last_release: float | None = None
+    collided: bool = False
+    """Removed from the network by a collision: it never arrives (``arrival`` stays None)."""
 
 
 @dataclass(frozen=True)
@@ -963,6 +965,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             )
             for row in read_collisions(self._workdir / "collisions.xml")
         )
+        self._mark_collided(collisions)
         for record in self._vehicles.values():
             pending = self._next_passage(record)
             if pending is not None:
@@ -982,6 +985,22 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             sumo_options=self.sumo_options,
             collisions=collisions,
         )
+
+    def _mark_collided(self, collisions: tuple[Collision, ...]) -> None:
+        """Vehicles a collision removed never arrive and are never released where they were
+        due (their travel time runs to the episode's end), so a collision cannot pay."""
+        options = list(self.sumo_options)
+        action = "teleport"  # SUMO's default
+        if "--collision.action" in options:
+            action = options[options.index("--collision.action") + 1]
+        if action != "remove":
+            return
+        for collision in collisions:
+            for vid in (collision.collider, collision.victim):
+                record = self._vehicles.get(vid)
+                if record is not None:
+                    record.arrival = None
+                    record.collided = True
 
     def _next_passage(self, record: VehicleRecord) -> Passage | None:
         """The intersection a vehicle was due at but had not passed when the episode ended."""

@@ -160,6 +160,8 @@ def _cached_network(
 
 
 TLS_KINDS = {"signals": "static", "static": "static", "actuated": "actuated"}
+ACTUATED_ALL_RED = 2
+"""s of all-red after each amber in SUMO's actuated programs (as the env's ``ALL_RED``)."""
 """Signalized variants: name -> netconvert's --tls.default-type."""
 
 
@@ -167,14 +169,21 @@ def signals_netconvert_args(
     net_file: Path, agents: tuple[str, ...] | None, out: Path, kind: str = "signals"
 ) -> list[str]:
     """netconvert arguments that turn a net into its signalized variant (``agents`` None:
-    the net's own lights, their programs rebuilt)."""
+    the net's own lights, their programs rebuilt).
+
+    SUMO's actuated programs get the same all-red clearance after every amber as the env's
+    own phases (``ALL_RED`` s): netconvert's defaults have none, and with junction collision
+    checks on, vehicles that entered on amber then collided with the next phase's.
+    """
     where = ["--tls.rebuild"] if agents is None else ["--tls.set", ",".join(agents)]
+    clearance = ["--tls.allred.time", str(ACTUATED_ALL_RED)] if kind == "actuated" else []
     return [
         "--sumo-net-file",
         str(net_file),
         *where,
         "--tls.default-type",
         TLS_KINDS[kind],
+        *clearance,
         "-o",
         str(out),
     ]

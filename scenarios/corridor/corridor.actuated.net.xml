@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-13T08:39:35.079334+00:00 by Eclipse SUMO netconvert 1.28.0
+<!-- generated on 2026-12-14T17:16:21.365925+00:00 by Eclipse SUMO netconvert 1.28.0
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
@@ -20,6 +20,7 @@
 
     <tls_building>
         <tls.set value="J1,J2,J3"/>
+        <tls.allred.time value="2"/>
         <tls.default-type value="actuated"/>
     </tls_building>
 
@@ -142,22 +143,28 @@
     </edge>
 
     <tlLogic id="J1" type="actuated" programID="0" offset="0">
-        <phase duration="42" state="GgrrGG" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="yyrrGy"/>
-        <phase duration="42" state="rrGGGr" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="rryyGr"/>
+        <phase duration="40" state="GgrrGG" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="yyrryy"/>
+        <phase duration="2"  state="rrrrrr"/>
+        <phase duration="40" state="rrGGGr" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="rryyyr"/>
+        <phase duration="2"  state="rrrrrr"/>
     </tlLogic>
     <tlLogic id="J2" type="actuated" programID="0" offset="0">
-        <phase duration="42" state="rrGGGg" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="rrGyyy"/>
-        <phase duration="42" state="GGGrrr" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="yyGrrr"/>
+        <phase duration="40" state="rrGGGg" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="rryyyy"/>
+        <phase duration="2"  state="rrrrrr"/>
+        <phase duration="40" state="GGGrrr" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="yyyrrr"/>
+        <phase duration="2"  state="rrrrrr"/>
     </tlLogic>
     <tlLogic id="J3" type="actuated" programID="0" offset="0">
-        <phase duration="42" state="GgrrGG" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="yyrrGy"/>
-        <phase duration="42" state="rrGGGr" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="rryyGr"/>
+        <phase duration="40" state="GgrrGG" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="yyrryy"/>
+        <phase duration="2"  state="rrrrrr"/>
+        <phase duration="40" state="rrGGGr" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="rryyyr"/>
+        <phase duration="2"  state="rrrrrr"/>
     </tlLogic>
 
     <junction id="E" type="dead_end" x="850.00" y="0.00" incLanes="J32E_0" intLanes="" shape="850.00,0.00 850.00,-3.20 850.00,0.00"/>

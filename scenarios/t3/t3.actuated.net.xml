@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-13T08:39:34.391789+00:00 by Eclipse SUMO netconvert 1.28.0
+<!-- generated on 2026-12-14T17:16:21.666896+00:00 by Eclipse SUMO netconvert 1.28.0
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
@@ -20,6 +20,7 @@
 
     <tls_building>
         <tls.set value="C"/>
+        <tls.allred.time value="2"/>
         <tls.default-type value="actuated"/>
     </tls_building>
 
@@ -76,10 +77,12 @@
     </edge>
 
     <tlLogic id="C" type="actuated" programID="0" offset="0">
-        <phase duration="42" state="GgrrGG" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="yyrrGy"/>
-        <phase duration="42" state="rrGGGr" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="rryyGr"/>
+        <phase duration="40" state="GgrrGG" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="yyrryy"/>
+        <phase duration="2"  state="rrrrrr"/>
+        <phase duration="40" state="rrGGGr" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="rryyyr"/>
+        <phase duration="2"  state="rrrrrr"/>
     </tlLogic>
 
     <junction id="C" type="traffic_light" x="0.00" y="0.00" incLanes="E2C_0 S2C_0 W2C_0" intLanes=":C_0_0 :C_6_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0" shape="7.20,3.20 7.20,-3.20 4.98,-3.64 4.20,-4.20 3.64,-4.98 3.31,-5.98 3.20,-7.20 -3.20,-7.20 -3.64,-4.98 -4.20,-4.20 -4.98,-3.64 -5.98,-3.31 -7.20,-3.20 -7.20,3.20">

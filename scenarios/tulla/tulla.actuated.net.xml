@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-13T08:39:34.775448+00:00 by Eclipse SUMO netconvert 1.28.0
+<!-- generated on 2026-12-14T17:16:22.001015+00:00 by Eclipse SUMO netconvert 1.28.0
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
@@ -20,6 +20,7 @@
 
     <tls_building>
         <tls.set value="C"/>
+        <tls.allred.time value="2"/>
         <tls.default-type value="actuated"/>
     </tls_building>
 
@@ -84,12 +85,14 @@
     </edge>
 
     <tlLogic id="C" type="actuated" programID="0" offset="0">
-        <phase duration="38" state="GgrrGG" minDur="5" maxDur="50"/>
+        <phase duration="36" state="GgrrGG" minDur="5" maxDur="50"/>
         <phase duration="3"  state="Ggrryy"/>
         <phase duration="6"  state="GGrrrr" minDur="5" maxDur="50"/>
         <phase duration="3"  state="yyrrrr"/>
-        <phase duration="37" state="rrGGGr" minDur="5" maxDur="50"/>
-        <phase duration="3"  state="rryyGr"/>
+        <phase duration="2"  state="rrrrrr"/>
+        <phase duration="35" state="rrGGGr" minDur="5" maxDur="50"/>
+        <phase duration="3"  state="rryyyr"/>
+        <phase duration="2"  state="rrrrrr"/>
     </tlLogic>
 
     <junction id="C" type="traffic_light" x="0.00" y="0.00" incLanes="F2C_0 F2C_1 E2C_0 S2C_0" intLanes=":C_0_0 :C_6_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0" shape="-6.40,7.20 3.20,7.20 3.64,4.98 4.20,4.20 4.98,3.64 5.98,3.31 7.20,3.20 7.20,-3.20 4.98,-3.64 4.20,-4.20 3.64,-4.98 3.31,-5.98 3.20,-7.20 -3.20,-7.20 -3.44,-4.08 -4.03,-1.83 -5.57,1.83 -6.16,4.08">
