@@ -31,9 +31,9 @@ from cvtsc_bench.suite import PAPER_LEVELS, PAPER_RATES, get_suite
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import return_scaling_ablation as ablation  # the sibling script, for its table
+from readme_block import update_block
 
 ROOT = Path(__file__).resolve().parents[1]
-README = ROOT / "README.md"
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
 EXTRA = ROOT / "docs" / "paper-t3-extra.json"
 BEGIN = "<!-- paper-comparison:begin (python docs/paper_comparison.py) -->"
@@ -398,23 +398,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.measure:
         measure(args.measure)
-    text = README.read_text()
-    if BEGIN not in text or END not in text:
-        print(f"paper_comparison: README has no {BEGIN} ... {END} block", file=sys.stderr)
-        return 2
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    new = head + block(load_rows()) + tail
-    if args.check:
-        if new != text:
-            print(
-                "paper_comparison: README block is stale; run python docs/paper_comparison.py",
-                file=sys.stderr,
-            )
-            return 1
-        return 0
-    README.write_text(new)
-    return 0
+    return update_block(BEGIN, END, block(load_rows()), args.check, "paper_comparison")
 
 
 if __name__ == "__main__":

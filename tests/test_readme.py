@@ -34,3 +34,12 @@ def test_readme_paper_comparison_matches_the_leaderboard() -> None:
     script = README.parent / "docs" / "paper_comparison.py"
     done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_readme_safety_block_matches_the_leaderboard() -> None:
+    import subprocess
+    import sys
+
+    script = README.parent / "docs" / "safety_table.py"
+    done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

@@ -53,3 +53,26 @@ def test_the_same_pair_without_a_crash_is_released(tmp_path: Path) -> None:
     fine = sum(p["travel_time"] for p in passage_rows(record, 0))
     worse = sum(p["travel_time"] for p in passage_rows(crashed, 0))
     assert worse > fine  # the collision makes the score worse, never better
+
+
+def test_road_signs_one_corridor_collision_comes_from_sumo_impatience() -> None:
+    """The board's only collision under road signs (corridor-v0, 1500-2500 v/h, episode 7,
+    seed 302007): a side-road driver who has waited past SUMO's ``--time-to-impatience``
+    (180 s) forces its way into the main road at J3. Without impatience it does not happen.
+    A known SUMO behaviour, kept: changing it would change every scenario's congestion."""
+    found = {}
+    for extra in ((), ("--time-to-impatience", "1000000")):
+        env = CvtscParallelEnv(
+            "corridor-v0", cav_rate=0.5, demand="1500-2500", seed=302007, sumo_options=extra
+        )
+        try:
+            env.reset(seed=302007)
+            while env.agents:
+                env.step({a: 0 for a in env.agents})
+            found[extra] = env.episode_record().collisions
+        finally:
+            env.close()
+    (collision,) = found[()]
+    assert (collision.time, collision.junction) == (1350.0, "J3")
+    assert {collision.collider, collision.victim} == {"v00385", "v00817"}  # side S3, main E
+    assert found[("--time-to-impatience", "1000000")] == ()
