@@ -10,13 +10,10 @@ from __future__ import annotations
 
 import hashlib
 import itertools
-import math
 import shutil
 import tempfile
 import weakref
-from array import array
-from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +21,15 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from cvtsc_bench.actuators import (  # noqa: F401  (re-exported)
+    ALL_RED,
+    AMBER,
+    STOP_DURATION,
+    STOP_MARGIN,
+    CourtesyStops,
+    SignalPhases,
+)
+from cvtsc_bench.agent import FEATURES, TIME_SCALE, AgentState
 from cvtsc_bench.demand import (
     DemandEpisode,
     DemandSpec,
@@ -34,36 +40,21 @@ from cvtsc_bench.demand import (
 )
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
+from cvtsc_bench.records import (
+    Collision,
+    EpisodeRecord,
+    Passage,
+    VehicleRecord,
+    ZoneVehicle,
+)
 from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession, read_collisions, read_statistics
+from cvtsc_bench.zones import ZoneReader, make_zone_reader
 
-# traci constants (plain ints, identical for libsumo)
-_CMD_GET_VEHICLE_VARIABLE = 0xA4
-_VAR_LANE_ID = 0x51
-_VAR_LANEPOSITION = 0x56
-_VAR_SPEED = 0x40
-_VAR_LAST_STEP_VEHICLE_ID_LIST = 0x12
-
-STOP_MARGIN = 0.5
-"""m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
-STOP_DURATION = 1e6
-"""s: a courtesy stop lasts until it is cancelled."""
 CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
 nothing (SUMO's actuated lights, or the lights' own fixed programs, run by themselves; one
 no-op action)."""
-AMBER = 3
-"""s of amber whenever a signalized junction changes phase."""
-ALL_RED = 2
-"""s of clearance after the amber: links that lost green stay red before the new ones go
-green, so a vehicle that entered on amber clears the junction (without it SUMO shows
-junction collisions between amber runners and the next phase)."""
-TIME_SCALE = 100.0
-LANE_READER_MAX_LANES = 200
-"""Zones of more lanes than this (large nets) are read vehicle by vehicle (libsumo)."""
-"""s: time in zone is observed in units of 100 s."""
-FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
-"""Per-vehicle features of one observation slot, followed by a one-hot of its movement."""
 
 
 @dataclass(frozen=True)
@@ -72,267 +63,6 @@ class RewardConfig:
 
     eta_a: float = 0.0027
     eta_b: float = 0.946
-
-
-@dataclass
-class Passage:
-    """One vehicle's way through one intersection."""
-
-    junction: str
-    movement: int
-    t_ref: float
-    """When the vehicle was due at this intersection: its scheduled spawn time, or its release
-    from the previous intersection on its route."""
-    release: float | None = None
-
-
-@dataclass
-class VehicleRecord:
-    """What the env knows of one vehicle over an episode."""
-
-    id: str
-    scheduled: float
-    is_cav: bool
-    route: tuple[str, ...]
-    passages: list[Passage] = field(default_factory=list)
-    arrival: float | None = None
-    last_release: float | None = None
-    collided: bool = False
-    """Removed from the network by a collision: it never arrives (``arrival`` stays None)."""
-
-
-@dataclass(frozen=True)
-class ZoneVehicle:
-    """A vehicle inside an intersection's zone this step."""
-
-    id: str
-    segment: int
-    lane: str
-    distance: float
-    """Along the road to the stop line (m); negative once past it, inside the junction."""
-    speed: float
-    entered: float
-    is_cav: bool
-    movement: int
-    on_approach: bool
-    """True on a lane that ends at this junction's stop line (where a stop can be set)."""
-
-
-@dataclass(frozen=True)
-class Collision:
-    """One collision SUMO reported: when, where (junction and lane), between whom."""
-
-    time: float
-    junction: str
-    """The junction whose inside or approach holds the lane ("" if unknown)."""
-    lane: str
-    kind: str
-    """SUMO's collision type (``junction``, ``collision`` on a lane, ``frontal``, ...)."""
-    collider: str
-    victim: str
-
-
-@dataclass(frozen=True)
-class EpisodeRecord:
-    """Everything an episode produced, for :mod:`cvtsc_bench.metrics`."""
-
-    scenario: str
-    duration: float
-    seed: int
-    cav_rate: float | None
-    demand: str
-    vehicles: tuple[VehicleRecord, ...]
-    movements: dict[str, tuple[tuple[str, bool], ...]]
-    """junction -> (movement name, main road) per movement index."""
-    safety: dict[str, int]
-    sumo_options: tuple[str, ...]
-    collisions: tuple[Collision, ...] = ()
-    """Each collision with its time and junction (``safety`` has their count)."""
-
-
-class _Agent:
-    """Per-intersection bookkeeping: lane lookup, observation layout, zone, stops."""
-
-    def __init__(
-        self, inter: Intersection, zone_range: float, duration: float, control: str
-    ) -> None:
-        self.inter = inter
-        self.zone_range = zone_range
-        self.control = control
-        self.signals = control == "signals"
-        """the env drives the lights phase by phase"""
-        self.lights = control != "cav"
-        """traffic lights rule (the env's or SUMO's own actuated program)"""
-        self.phases = inter.signal_phases if self.signals else ()
-        self.green_states = list(inter.program_states) if self.signals else []
-        if not self.green_states:
-            self.green_states = [self._green(phase) for phase in self.phases]
-        # lane -> (segment, base, limit, stop position): the distance to the stop line is
-        # base - lane position; in the zone iff distance <= limit; a stop can be set at the
-        # stop position (the lane's end) only on lanes that end at this junction's stop line.
-        self.lanes: dict[str, tuple[int, float, float, float]] = {}
-        self.slot_start: list[int] = []
-        slot = 0
-        for k, seg in enumerate(inter.segments):
-            if seg.kind == "approach":
-                stop_at = seg.length if seg.offset == 0.0 and not seg.lane.startswith(":") else -1.0
-                entry = (k, seg.offset + seg.length, zone_range - seg.centre_offset, stop_at)
-            else:
-                entry = (k, -seg.offset, math.inf, -1.0)
-            self.lanes[seg.lane] = entry
-            self.slot_start.append(slot)
-            slot += seg.capacity
-        self.capacity = [seg.capacity for seg in inter.segments]
-        self.n_slots = slot
-        self.n_features = len(FEATURES) + len(inter.movements)
-        self.blank = array("f", bytes(4 * self.n_slots * self.n_features))
-        self.offset = self.size = 0
-        """where this agent's empty observation lies in a step's block of them (set by env)"""
-        self.observation_space = self._space(duration)
-        n_actions = {
-            "cav": len(inter.actions), "signals": len(self.phases), "actuated": 1, "static": 1
-        }  # fmt: skip
-        self.action_space = spaces.Discrete(n_actions[control])
-        self.n_actions = n_actions[control]
-        self.reset()
-
-    def _green(self, phase: frozenset[int]) -> str:
-        """Signal state of a green phase: G for priority, g where it must yield, r otherwise."""
-        chars = []
-        for movement in self.inter.tls_links:
-            if movement < 0 or movement not in phase:
-                chars.append("r")
-            elif self.inter.movements[movement].yields_to & phase:
-                chars.append("g")
-            else:
-                chars.append("G")
-        return "".join(chars)
-
-    def amber_state(self, target: int) -> str:
-        """Amber from the current phase towards ``target``: links losing green go yellow."""
-        now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join("y" if c in "Gg" and n == "r" else c for c, n in zip(now, nxt, strict=True))
-
-    def clearance_state(self, target: int) -> str:
-        """All-red clearance: links losing green are red, new greens not yet given."""
-        now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join(c if c in "Gg" and n in "Gg" else "r" for c, n in zip(now, nxt, strict=True))
-
-    def _space(self, duration: float) -> spaces.Box:
-        n_mov = len(self.inter.movements)
-        internal = [s.offset + s.length for s in self.inter.segments if s.kind == "internal"]
-        dist_low = -max(internal, default=0.0) / self.zone_range
-        low = np.array([0.0, min(dist_low, 0.0), 0.0, 0.0, 0.0] + [0.0] * n_mov, np.float32)
-        high = np.array([1.0, 1.0, 2.0, duration / TIME_SCALE, 1.0] + [1.0] * n_mov, np.float32)
-        return spaces.Box(
-            low=np.tile(low, self.n_slots), high=np.tile(high, self.n_slots), dtype=np.float32
-        )
-
-    def reset(self) -> None:
-        self.tracked: dict[str, tuple[float, bool, int]] = {}
-        """vehicle in the zone -> (time it entered, is CAV, movement index or -1)"""
-        self.commanded: dict[str, tuple[str, float, int]] = {}
-        self.zone: list[tuple[int, float, str, float, float, bool, int, str]] = []
-        """(segment, distance, id, speed, entered, is CAV, movement, lane), sorted"""
-        self.has_cav = False
-        self.action = 0
-        self.phase = 0
-        """Signalized variant: the green phase shown (or left, during amber)."""
-        self.amber_left = 0
-        self.target = 0
-
-
-class _LaneListReader:
-    """Where the zones' vehicles are, for libsumo: each zone lane's vehicle list by
-    subscription, lane position and speed by getter, asked only of vehicles inside a zone.
-    In-process getters cost less than building a context subscription's results
-    (``python benchmarks/env_overhead.py --breakdown``)."""
-
-    def __init__(self, api: Any, lanes: set[str]) -> None:
-        self._api = api
-        for lane in sorted(lanes):
-            api.lane.subscribe(lane, [_VAR_LAST_STEP_VEHICLE_ID_LIST])
-        # the compiled functions behind libsumo's Python wrappers, when they are there
-        compiled = getattr(api, "_libsumo", None)
-        self.position = getattr(compiled, "vehicle_getLanePosition", api.vehicle.getLanePosition)
-        self.speed = getattr(compiled, "vehicle_getSpeed", api.vehicle.getSpeed)
-        self.on_lane: dict[str, Sequence[str]] = {}
-        """zone lane -> its vehicles, the one nearest the lane's end first"""
-
-    def refresh(self) -> None:
-        self.on_lane = {
-            lane: ids[::-1]
-            for lane, found in self._api.lane.getAllSubscriptionResults().items()
-            if (ids := found[_VAR_LAST_STEP_VEHICLE_ID_LIST])
-        }
-
-
-class _VehicleReader:
-    """Where the zones' vehicles are, for libsumo on a large net: every vehicle's lane by
-    getter, then lane position (and speed, when asked) of those on a zone lane. Its cost
-    grows with the vehicles in the net, not with the zone lanes, of which a large net has
-    thousands, mostly empty (``python benchmarks/large_net.py``); getters cost less than
-    subscribing every vehicle."""
-
-    def __init__(self, api: Any, lanes: set[str]) -> None:
-        self._lanes = lanes
-        compiled = getattr(api, "_libsumo", None)
-        self._ids = getattr(compiled, "vehicle_getIDList", api.vehicle.getIDList)
-        self._lane = getattr(compiled, "vehicle_getLaneID", api.vehicle.getLaneID)
-        self._position = getattr(compiled, "vehicle_getLanePosition", api.vehicle.getLanePosition)
-        self.speed = getattr(compiled, "vehicle_getSpeed", api.vehicle.getSpeed)
-        self._positions: dict[str, float] = {}
-        self.on_lane: dict[str, Sequence[str]] = {}
-
-    def position(self, vid: str) -> float:
-        return self._positions[vid]
-
-    def refresh(self) -> None:
-        lanes, lane_of, position_of = self._lanes, self._lane, self._position
-        positions: dict[str, float] = {}
-        by_lane: dict[str, list[tuple[float, str]]] = {}
-        for vid in self._ids():
-            lane = lane_of(vid)
-            if lane in lanes:
-                at = positions[vid] = position_of(vid)
-                by_lane.setdefault(lane, []).append((-at, vid))
-        self._positions = positions
-        self.on_lane = {lane: [vid for _, vid in sorted(found)] for lane, found in by_lane.items()}
-
-
-class _ContextReader:
-    """Where the zones' vehicles are, for traci, where every getter is a socket round trip:
-    one context subscription per junction brings the vehicles near it with their lane, lane
-    position and speed."""
-
-    def __init__(self, api: Any, junctions: list[str], radius: float) -> None:
-        self._api = api
-        self._junctions = junctions
-        for junction in junctions:
-            api.junction.subscribeContext(
-                junction,
-                _CMD_GET_VEHICLE_VARIABLE,
-                radius,
-                [_VAR_LANE_ID, _VAR_LANEPOSITION, _VAR_SPEED],
-            )
-        self._values: dict[str, dict[int, Any]] = {}
-        self.on_lane: dict[str, Sequence[str]] = {}
-
-    def position(self, vid: str) -> float:
-        return float(self._values[vid][_VAR_LANEPOSITION])
-
-    def speed(self, vid: str) -> float:
-        return float(self._values[vid][_VAR_SPEED])
-
-    def refresh(self) -> None:
-        values: dict[str, dict[int, Any]] = {}
-        for junction in self._junctions:
-            values.update(self._api.junction.getContextSubscriptionResults(junction))
-        by_lane: dict[str, list[tuple[float, str]]] = {}
-        for vid, v in values.items():
-            by_lane.setdefault(v[_VAR_LANE_ID], []).append((-v[_VAR_LANEPOSITION], vid))
-        self._values = values
-        self.on_lane = {lane: [vid for _, vid in sorted(found)] for lane, found in by_lane.items()}
 
 
 class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
@@ -410,7 +140,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
         self.extra_sumo_options = tuple(sumo_options)
         self._agents = {
-            inter.id: _Agent(inter, self.scenario.zone_range, self.duration, control)
+            inter.id: AgentState(inter, self.scenario.zone_range, self.duration, control)
             for inter in self.network.intersections
         }
         self.possible_agents = list(self._agents)
@@ -434,9 +164,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.route_file: Path | None = None
         self.demand_episode: DemandEpisode | None = None
         self._vehicles: dict[str, VehicleRecord] = {}
-        self._decel: dict[str, float] = {}
+        self._actuator: CourtesyStops | SignalPhases | None = None
+        """what the actions do in SUMO (made when a simulation starts; None: lights that run
+        by themselves)"""
         self._positions: dict[str, tuple[float, float]] = {}
-        self._zone_reader: _LaneListReader | _ContextReader
+        self._zone_reader: ZoneReader
         """reads the zones' vehicles after each step (made when a simulation starts)"""
         self._time = 0.0
         self._record: EpisodeRecord | None = None
@@ -459,7 +191,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._next_seed = self.seed + 1
         self._record = None
         self._vehicles = {}
-        self._decel = {}
         self._positions = {}
         for agent in self._agents.values():
             agent.reset()
@@ -489,12 +220,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         if not self.agents:
             raise ValueError("step() called before reset() or after the episode ended")
         self.check_actions(actions)
+        actuator = self._actuator
         for agent_id, state in self._agents.items():
             state.action = int(actions[agent_id])
-            if state.signals:
-                self._apply_signals(state)
-            elif not state.lights and (state.action or state.commanded):
-                self._apply_courtesy(state)  # else road signs rule and no stop to cancel
+            # courtesy at action 0 with no stop to cancel: the road signs rule, nothing to do
+            if actuator is not None and (state.signals or state.action or state.commanded):
+                actuator.apply(state)
         api = self._api
         try:
             api.simulationStep()
@@ -617,7 +348,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise ValueError("no simulation is running: call reset() first")
         return self._session.api
 
-    def _agent(self, agent: str) -> _Agent:
+    def _agent(self, agent: str) -> AgentState:
         try:
             return self._agents[agent]
         except KeyError:
@@ -702,14 +433,19 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         for output in ("statistics.xml", "collisions.xml"):
             (self._workdir / output).unlink(missing_ok=True)
         self._session.start(self.sumo_arguments())
-        if self._session.backend == "libsumo":
-            lanes = {lane for agent in self._agents.values() for lane in agent.lanes}
-            reader = _VehicleReader if len(lanes) > LANE_READER_MAX_LANES else _LaneListReader
-            self._zone_reader = reader(self._api, lanes)
+        if self.control == "cav":
+            self._actuator = CourtesyStops(self._api)
+        elif self.control == "signals":
+            self._actuator = SignalPhases(self._api)
         else:
-            self._zone_reader = _ContextReader(
-                self._api, list(self._agents), self.scenario.zone_range + 1.0
-            )
+            self._actuator = None  # the lights run their own programs
+        self._zone_reader = make_zone_reader(
+            self._api,
+            self._session.backend,
+            {lane for agent in self._agents.values() for lane in agent.lanes},
+            list(self._agents),
+            self.scenario.zone_range + 1.0,
+        )
 
     def _generate_demand(self, seed: int) -> DemandEpisode:
         spec = self.demand_spec
@@ -750,7 +486,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             if record is not None:
                 record.arrival = self._time
 
-    def _movement_for(self, agent: _Agent, vid: str, lane: str) -> int:
+    def _movement_for(self, agent: AgentState, vid: str, lane: str) -> int:
         """Index of the movement a vehicle takes through ``agent`` (-1 if none)."""
         inter = agent.inter
         movement = inter.internal_movement.get(lane, -1)
@@ -766,7 +502,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 return found
         return -1
 
-    def _observe_zone(self, agent: _Agent, busy_lanes: list[str]) -> list[tuple[str, float]]:
+    def _observe_zone(self, agent: AgentState, busy_lanes: list[str]) -> list[tuple[str, float]]:
         """Refresh the zone snapshot from the zone's ``busy_lanes`` (those holding vehicles);
         return the vehicles released this step with τ.
 
@@ -836,65 +572,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         except Exception:  # vehicle gone (collision removal)
             return ""
 
-    def _apply_courtesy(self, agent: _Agent) -> None:
-        """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
-        halted = agent.inter.actions[agent.action]
-        if not halted and not agent.commanded:
-            return  # road signs rule: nothing to do
-        api = self._api
-        keep: set[str] = set()
-        for _seg, distance, vid, speed, _entered, is_cav, movement, lane in agent.zone:
-            if not is_cav or movement not in halted:
-                continue
-            stop_at = agent.lanes[lane][3]
-            if stop_at < 0:
-                continue  # inside the junction, or upstream of the stop-line lane
-            if vid in agent.commanded:
-                keep.add(vid)
-                continue
-            decel = self._decel.get(vid)
-            if decel is None:
-                decel = self._decel[vid] = float(api.vehicle.getDecel(vid))
-            if distance < speed**2 / (2.0 * decel) + STOP_MARGIN:
-                continue  # too close to stop comfortably: it ignores the command
-            edge, index = lane.rsplit("_", 1)
-            try:
-                api.vehicle.setStop(vid, edge, stop_at, int(index), STOP_DURATION)
-            except Exception:
-                continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
-            agent.commanded[vid] = (edge, stop_at, int(index))
-            keep.add(vid)
-        for vid in [v for v in agent.commanded if v not in keep]:
-            del agent.commanded[vid]
-            self._cancel_stop(vid)
-
-    def _apply_signals(self, agent: _Agent) -> None:
-        """Signalized variant: the action is the wanted green phase; a change passes through
-        AMBER s of amber and ALL_RED s of clearance, during which actions are ignored."""
-        tls = self._api.trafficlight
-        if agent.amber_left > 0:
-            agent.amber_left -= 1
-            if agent.amber_left == ALL_RED:
-                tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
-            elif agent.amber_left == 0:
-                agent.phase = agent.target
-                tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
-        elif agent.action != agent.phase:
-            agent.target = agent.action
-            agent.amber_left = AMBER + ALL_RED
-            tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
-
-    def _cancel_stop(self, vid: str) -> None:
-        api = self._api
-        try:
-            if api.vehicle.isStopped(vid):
-                api.vehicle.resume(vid)
-            else:
-                api.vehicle.replaceStop(vid, 0, "")
-        except Exception:
-            pass  # the vehicle left the simulation or already passed
-
-    def _observation(self, agent: _Agent) -> np.ndarray:
+    def _observation(self, agent: AgentState) -> np.ndarray:
         """Fill the agent's slots from its sorted zone snapshot.
 
         Runs every second for every agent: it writes into a fresh copy of a zeroed float32
@@ -927,7 +605,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 flat[i + first_movement + movement] = 1.0
         return np.frombuffer(flat, dtype=np.float32)
 
-    def _info(self, agent: _Agent, released: list[tuple[str, float]]) -> dict[str, Any]:
+    def _info(self, agent: AgentState, released: list[tuple[str, float]]) -> dict[str, Any]:
         return {
             "needs_action": (
                 agent.has_cav

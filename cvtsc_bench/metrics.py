@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from cvtsc_bench.env import EpisodeRecord
+from cvtsc_bench.records import EpisodeRecord
 
 GROUPS = ("main_hv", "main_cav", "side")
 SAFETY_KEYS = ("collisions", "teleports", "emergency_brakes", "emergency_stops")

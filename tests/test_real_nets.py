@@ -188,12 +188,12 @@ def test_own_lights_keep_their_program_phases() -> None:
 
 
 def test_vehicle_reader_reads_zones_as_the_lane_reader_does(monkeypatch) -> None:
-    import cvtsc_bench.env as env_module
+    import cvtsc_bench.zones as zones
 
     net = SUMO_HOME / "tools" / "game" / "fkk_in" / "ingolstadt.net.xml.gz"
     scenario = custom_scenario(net)
     lanes = short_run(scenario, "courteous", duration=300.0)
-    monkeypatch.setattr(env_module, "LANE_READER_MAX_LANES", 0)  # every net counts as large
+    monkeypatch.setattr(zones, "LANE_READER_MAX_LANES", 0)  # every net counts as large
     vehicles = short_run(scenario, "courteous", duration=300.0)
     assert lanes.episodes[0].passages == vehicles.episodes[0].passages
     assert lanes.summary == vehicles.summary

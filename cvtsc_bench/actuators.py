@@ -1,0 +1,99 @@
+"""What an agent's action does in SUMO: one actuator per kind of control.
+
+* :class:`CourtesyStops` (``cav``): stop-line stops for the CAVs of the halted movements;
+* :class:`SignalPhases` (``signals``): the wanted green phase, through amber and all-red.
+
+Lights that run by themselves (``actuated``, ``static``) need none.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from cvtsc_bench.agent import AgentState
+
+STOP_MARGIN = 0.5
+"""m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
+STOP_DURATION = 1e6
+"""s: a courtesy stop lasts until it is cancelled."""
+AMBER = 3
+"""s of amber whenever a signalized junction changes phase."""
+ALL_RED = 2
+"""s of clearance after the amber: links that lost green stay red before the new ones go
+green, so a vehicle that entered on amber clears the junction (without it SUMO shows
+junction collisions between amber runners and the next phase)."""
+
+
+class CourtesyStops:
+    """Courtesy control: a CAV on a halted movement gets a stop at the stop line, if it can
+    still stop comfortably; the stop is cancelled once the action no longer halts it."""
+
+    def __init__(self, api: Any) -> None:
+        self._api = api
+        self._decel: dict[str, float] = {}
+        """vehicle -> its comfortable deceleration (asked once per vehicle)"""
+
+    def apply(self, agent: AgentState) -> None:
+        """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
+        halted = agent.inter.actions[agent.action]
+        if not halted and not agent.commanded:
+            return  # road signs rule: nothing to do
+        api = self._api
+        keep: set[str] = set()
+        for _seg, distance, vid, speed, _entered, is_cav, movement, lane in agent.zone:
+            if not is_cav or movement not in halted:
+                continue
+            stop_at = agent.lanes[lane][3]
+            if stop_at < 0:
+                continue  # inside the junction, or upstream of the stop-line lane
+            if vid in agent.commanded:
+                keep.add(vid)
+                continue
+            decel = self._decel.get(vid)
+            if decel is None:
+                decel = self._decel[vid] = float(api.vehicle.getDecel(vid))
+            if distance < speed**2 / (2.0 * decel) + STOP_MARGIN:
+                continue  # too close to stop comfortably: it ignores the command
+            edge, index = lane.rsplit("_", 1)
+            try:
+                api.vehicle.setStop(vid, edge, stop_at, int(index), STOP_DURATION)
+            except Exception:
+                continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
+            agent.commanded[vid] = (edge, stop_at, int(index))
+            keep.add(vid)
+        for vid in [v for v in agent.commanded if v not in keep]:
+            del agent.commanded[vid]
+            self._cancel(vid)
+
+    def _cancel(self, vid: str) -> None:
+        api = self._api
+        try:
+            if api.vehicle.isStopped(vid):
+                api.vehicle.resume(vid)
+            else:
+                api.vehicle.replaceStop(vid, 0, "")
+        except Exception:
+            pass  # the vehicle left the simulation or already passed
+
+
+class SignalPhases:
+    """The signalized variant: the env drives each light phase by phase."""
+
+    def __init__(self, api: Any) -> None:
+        self._api = api
+
+    def apply(self, agent: AgentState) -> None:
+        """Signalized variant: the action is the wanted green phase; a change passes through
+        AMBER s of amber and ALL_RED s of clearance, during which actions are ignored."""
+        tls = self._api.trafficlight
+        if agent.amber_left > 0:
+            agent.amber_left -= 1
+            if agent.amber_left == ALL_RED:
+                tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
+            elif agent.amber_left == 0:
+                agent.phase = agent.target
+                tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
+        elif agent.action != agent.phase:
+            agent.target = agent.action
+            agent.amber_left = AMBER + ALL_RED
+            tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
