@@ -29,7 +29,7 @@ from cvtsc_bench.actuators import (  # noqa: F401  (re-exported)
     CourtesyStops,
     SignalPhases,
 )
-from cvtsc_bench.agent import FEATURES, TIME_SCALE, AgentState
+from cvtsc_bench.agent import AgentState
 from cvtsc_bench.demand import (
     DemandEpisode,
     DemandSpec,
@@ -40,6 +40,7 @@ from cvtsc_bench.demand import (
 )
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
+from cvtsc_bench.observation import FEATURES, TIME_SCALE  # noqa: F401  (re-exported)
 from cvtsc_bench.records import (
     Collision,
     EpisodeRecord,
@@ -153,8 +154,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         """zone lane -> the agents whose zone holds it (zones may overlap)"""
         offset = 0
         for state in self._agents.values():  # each agent's place in one step's empty block
-            state.offset, state.size = offset, len(state.blank)
-            offset += state.size
+            state.offset = offset
+            offset += state.encoder.size
         self._observation_total = offset
         self._session = SumoSession(backend=backend, gui=gui)
         self._workdir = Path(tempfile.mkdtemp(prefix="cvtsc-"))
@@ -204,7 +205,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 )
         # No vehicle is inserted before the first step, and libsumo may still hold the last
         # episode's subscription results: every zone starts empty.
-        observations = {a: self._observation(self._agents[a]) for a in self.agents}
+        observations = {
+            a: self._agents[a].encoder.encode(self._agents[a].zone, self._time) for a in self.agents
+        }
         infos = {a: self._info(self._agents[a], []) for a in self.agents}
         return observations, infos
 
@@ -254,7 +257,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             lanes = busy.get(agent_id)
             if lanes is None and not state.tracked:
                 # nothing in its zone now nor a step ago: the zone stays empty, no CAV, no stop
-                observations[agent_id] = empty[state.offset : state.offset + state.size]
+                observations[agent_id] = empty[state.offset : state.offset + state.encoder.size]
                 rewards[agent_id] = 0.0
                 infos[agent_id] = {
                     "needs_action": False, "released": [], "time": now, "halted": 0,
@@ -262,7 +265,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 }  # fmt: skip
                 continue
             released = self._observe_zone(state, lanes or [])
-            observations[agent_id] = self._observation(state)
+            observations[agent_id] = state.encoder.encode(state.zone, now)
             rewards[agent_id] = (
                 float(eta_a * sum(tau for _, tau in released) + eta_b * len(released))
                 if released
@@ -572,39 +575,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         except Exception:  # vehicle gone (collision removal)
             return ""
 
-    def _observation(self, agent: AgentState) -> np.ndarray:
-        """Fill the agent's slots from its sorted zone snapshot.
-
-        Runs every second for every agent: it writes into a fresh copy of a zeroed float32
-        buffer (a memcpy) and hands that memory to numpy without another copy.
-        """
-        flat = agent.blank[:]
-        n_feat = agent.n_features
-        filled = [0] * len(agent.capacity)
-        capacity = agent.capacity
-        slot_start = agent.slot_start
-        inv_range = 1.0 / self.scenario.zone_range
-        inv_speed = 1.0 / _REFERENCE_SPEED
-        inv_time = 1.0 / TIME_SCALE
-        now = self._time
-        first_movement = len(FEATURES)
-        for seg, distance, _vid, speed, entered, is_cav, movement, _lane in agent.zone:
-            k = filled[seg]
-            if k >= capacity[seg]:
-                continue  # more vehicles than a jam holds (short vehicles): drop the farthest
-            filled[seg] = k + 1
-            i = (slot_start[seg] + k) * n_feat
-            flat[i] = 1.0
-            flat[i + 1] = distance * inv_range
-            speed_ratio = speed * inv_speed
-            flat[i + 2] = speed_ratio if speed_ratio < 2.0 else 2.0
-            flat[i + 3] = (now - entered) * inv_time
-            if is_cav and not agent.lights:  # lights apply to everyone: no CAV flag
-                flat[i + 4] = 1.0
-            if movement >= 0:
-                flat[i + first_movement + movement] = 1.0
-        return np.frombuffer(flat, dtype=np.float32)
-
     def _info(self, agent: AgentState, released: list[tuple[str, float]]) -> dict[str, Any]:
         return {
             "needs_action": (
@@ -695,10 +665,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                     break
                 return Passage(agent.inter.id, movement, t_ref)
         return None
-
-
-_REFERENCE_SPEED = 13.89
-"""m/s (50 km/h): speeds are observed relative to this."""
 
 
 def parallel_env(scenario: Scenario | str, **kwargs: Any) -> CvtscParallelEnv:

@@ -1,0 +1,102 @@
+"""What an agent sees: observation encoders, one object per agent.
+
+:class:`SlotObservation` is the paper's fixed vector (Sec. III-B): the zone's lane segments
+as slots, each slot a vehicle's features and a one-hot of its movement. An encoder owns its
+layout and space and turns an agent's sorted zone snapshot into one observation; the env
+asks nothing else of it, so a layout-free encoder (vehicle tokens) can take its place.
+"""
+
+from __future__ import annotations
+
+from array import array
+from typing import Any, Protocol
+
+import numpy as np
+from gymnasium import spaces
+
+from cvtsc_bench.network import Intersection
+
+TIME_SCALE = 100.0
+"""s: time in zone is observed in units of 100 s."""
+REFERENCE_SPEED = 13.89
+"""m/s (50 km/h): speeds are observed relative to this."""
+FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
+"""Per-vehicle features of one observation slot, followed by a one-hot of its movement."""
+
+ZoneRow = tuple[int, float, str, float, float, bool, int, str]
+"""(segment, distance, id, speed, entered, is CAV, movement, lane): one zone vehicle."""
+
+
+class ObservationEncoder(Protocol):
+    """What the env asks of an agent's observation encoder."""
+
+    space: spaces.Space
+    size: int
+    """Values in one (flat) observation."""
+
+    def encode(self, zone: list[ZoneRow], now: float) -> np.ndarray: ...
+
+
+class SlotObservation:
+    """The paper's observation for one intersection (see the module docstring)."""
+
+    def __init__(
+        self, inter: Intersection, zone_range: float, duration: float, cav_flag: bool
+    ) -> None:
+        """``cav_flag``: show which vehicles are CAVs (lights apply to everyone: no flag)."""
+        self.inv_range = 1.0 / zone_range
+        self.cav_flag = cav_flag
+        self.capacity = [seg.capacity for seg in inter.segments]
+        self.slot_start: list[int] = []
+        slot = 0
+        for seg in inter.segments:
+            self.slot_start.append(slot)
+            slot += seg.capacity
+        self.n_slots = slot
+        self.n_features = len(FEATURES) + len(inter.movements)
+        self.size = self.n_slots * self.n_features
+        self._blank = array("f", bytes(4 * self.size))
+        self.space = self._space(inter, zone_range, duration)
+
+    def _space(self, inter: Intersection, zone_range: float, duration: float) -> spaces.Box:
+        n_mov = len(inter.movements)
+        internal = [s.offset + s.length for s in inter.segments if s.kind == "internal"]
+        dist_low = -max(internal, default=0.0) / zone_range
+        low = np.array([0.0, min(dist_low, 0.0), 0.0, 0.0, 0.0] + [0.0] * n_mov, np.float32)
+        high = np.array([1.0, 1.0, 2.0, duration / TIME_SCALE, 1.0] + [1.0] * n_mov, np.float32)
+        return spaces.Box(
+            low=np.tile(low, self.n_slots), high=np.tile(high, self.n_slots), dtype=np.float32
+        )
+
+    def encode(self, zone: list[Any], now: float) -> np.ndarray:
+        """Fill the slots from the sorted zone snapshot.
+
+        Runs every second for every agent with vehicles near: it writes into a fresh copy of
+        a zeroed float32 buffer (a memcpy) and hands that memory to numpy without a copy.
+        """
+        flat = self._blank[:]
+        n_feat = self.n_features
+        filled = [0] * len(self.capacity)
+        capacity = self.capacity
+        slot_start = self.slot_start
+        inv_range = self.inv_range
+        inv_speed = 1.0 / REFERENCE_SPEED
+        inv_time = 1.0 / TIME_SCALE
+        cav_flag = self.cav_flag
+        first_movement = len(FEATURES)
+        for seg, distance, _vid, speed, entered, is_cav, movement, _lane in zone:
+            k = filled[seg]
+            if k >= capacity[seg]:
+                continue  # more vehicles than a jam holds (short vehicles): drop the farthest
+            filled[seg] = k + 1
+            i = (slot_start[seg] + k) * n_feat
+            flat[i] = 1.0
+            flat[i + 1] = distance * inv_range
+            speed_ratio = speed * inv_speed
+            flat[i + 2] = speed_ratio if speed_ratio < 2.0 else 2.0
+            flat[i + 3] = (now - entered) * inv_time
+            if is_cav and cav_flag:
+                flat[i + 4] = 1.0
+            if movement >= 0:
+                flat[i + first_movement + movement] = 1.0
+        return np.frombuffer(flat, dtype=np.float32)
