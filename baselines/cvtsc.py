@@ -41,11 +41,22 @@ def nearest_candidates(scenario_name: str, controls: str = "cav") -> dict[str, d
     }
 
 
-def choose_agent(scenario_name: str, cav_rate: float | None, variant: str | None) -> str:
+RULES_INSTEAD = {"cav": "courteous", "signals": "max-pressure, fixed-time or actuated"}
+"""What to run where no learned agent ships, by what the agent controls."""
+
+
+def choose_agent(
+    scenario_name: str, cav_rate: float | None, variant: str | None, controls: str = "cav"
+) -> str:
     """The agent name to use: ``variant`` if given, else the nearest CAV rate."""
     index = agent_index(scenario_name)
     if not index:
-        raise CvtscError(f"no trained CVTSC agent ships for scenario {scenario_name!r}")
+        ships = sorted(p.name for p in shipped.agents_folder().iterdir() if p.is_dir())
+        what = "learned light controller (tl)" if controls == "signals" else "CVTSC agent"
+        raise CvtscError(
+            f"no trained {what} ships for scenario {scenario_name!r} (they ship for "
+            f"{', '.join(ships)}); run a rule there: {RULES_INSTEAD.get(controls, 'rs')}"
+        )
     if variant is not None:
         if variant not in index:
             raise CvtscError(
@@ -91,7 +102,7 @@ class CvtscAgent(Controller):
             self.agent_name = str(self.agent_file)
             agent = AgentFile.load(resolve_agent_path(str(self.agent_file)))
         else:
-            self.agent_name = choose_agent(scenario, env.cav_rate, self.variant)
+            self.agent_name = choose_agent(scenario, env.cav_rate, self.variant, self.controls)
             entry = agent_index(scenario)[self.agent_name]
             agent = AgentFile.load(agents_folder(scenario) / entry["file"])
         self.policies = {}

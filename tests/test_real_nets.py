@@ -207,3 +207,11 @@ def test_collisions_are_reported_per_junction() -> None:
     assert total == result.summary["collisions"] > 0  # the net's own program collides
     assert all(c["time"] <= 600 and c["lane"] for v in found.values() for c in v)
     assert not math.isnan(result.summary["travel_time_mean"])
+
+
+@pytest.mark.parametrize(("controller", "rule"), [("cvtsc", "courteous"), ("tl", "max-pressure")])
+def test_learned_controllers_on_a_users_net_name_a_rule_instead(controller: str, rule: str) -> None:
+    ramp = SUMO_HOME / "tools" / "game" / "ramp" / "ramp.net.xml"
+    done = run_cli("run", "--net", str(ramp), "--controller", controller, "--episodes", "1",
+                   "--duration", "30", "--no-progress")  # fmt: skip
+    assert done.returncode == 2 and rule in done.stderr and "ships for" in done.stderr
