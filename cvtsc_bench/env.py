@@ -45,11 +45,11 @@ from cvtsc_bench.records import (
     Collision,
     EpisodeRecord,
     Passage,
-    VehicleRecord,
     ZoneVehicle,
 )
 from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession, read_collisions, read_statistics
+from cvtsc_bench.vehicle_log import VehicleLog
 from cvtsc_bench.zones import ZoneReader, make_zone_reader
 
 CONTROLS = ("cav", "signals", "actuated", "static")
@@ -164,7 +164,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.seed: int | None = None
         self.route_file: Path | None = None
         self.demand_episode: DemandEpisode | None = None
-        self._vehicles: dict[str, VehicleRecord] = {}
+        self._log = VehicleLog()
         self._actuator: CourtesyStops | SignalPhases | None = None
         """what the actions do in SUMO (made when a simulation starts; None: lights that run
         by themselves)"""
@@ -191,7 +191,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.seed = int(seed) if seed is not None else self._next_seed
         self._next_seed = self.seed + 1
         self._record = None
-        self._vehicles = {}
+        self._log = VehicleLog()
         self._positions = {}
         for agent in self._agents.values():
             agent.reset()
@@ -424,7 +424,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             self.demand_episode = None
             for vid, (depart, vtype, edges) in self._fixed_routes.items():
                 if depart <= self.duration:
-                    self._add_vehicle(vid, depart, self._is_cav_custom(vid, vtype), edges)
+                    self._log.add(vid, depart, self._is_cav_custom(vid, vtype), edges)
         else:
             self.demand_episode = self._generate_demand(self.seed)
             routes = {r.name: r.edges for r in self.network.routes}
@@ -432,7 +432,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             rate = self.cav_rate if self.cav_rate is not None else 0.0
             write_route_file(self.route_file, self.demand_episode, self.network.routes, rate)
             for v in self.demand_episode.vehicles:
-                self._add_vehicle(v.id, v.depart, v.is_cav(rate), routes[v.route])
+                self._log.add(v.id, v.depart, v.is_cav(rate), routes[v.route])
         for output in ("statistics.xml", "collisions.xml"):
             (self._workdir / output).unlink(missing_ok=True)
         self._session.start(self.sumo_arguments())
@@ -468,26 +468,17 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         digest = hashlib.blake2b(f"{self.seed}:{vid}".encode(), digest_size=8).digest()
         return int.from_bytes(digest, "big") / 2**64 < self.cav_rate
 
-    def _add_vehicle(
-        self, vid: str, scheduled: float, is_cav: bool, route: tuple[str, ...]
-    ) -> VehicleRecord:
-        record = VehicleRecord(id=vid, scheduled=scheduled, is_cav=is_cav, route=route)
-        self._vehicles[vid] = record
-        return record
-
     def _track_departures_and_arrivals(self) -> None:
         api = self._api
         for vid in api.simulation.getDepartedIDList():
-            if vid not in self._vehicles:  # e.g. from a <flow> of a user route file
+            if vid not in self._log:  # e.g. from a <flow> of a user route file
                 scheduled = api.vehicle.getDeparture(vid) - api.vehicle.getDepartDelay(vid)
                 vtype = api.vehicle.getTypeID(vid)
-                self._add_vehicle(
+                self._log.add(
                     vid, scheduled, self._is_cav_custom(vid, vtype), api.vehicle.getRoute(vid)
                 )
         for vid in api.simulation.getArrivedIDList():
-            record = self._vehicles.get(vid)
-            if record is not None:
-                record.arrival = self._time
+            self._log.arrived(vid, self._time)
 
     def _movement_for(self, agent: AgentState, vid: str, lane: str) -> int:
         """Index of the movement a vehicle takes through ``agent`` (-1 if none)."""
@@ -495,7 +486,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         movement = inter.internal_movement.get(lane, -1)
         if movement >= 0:
             return movement
-        record = self._vehicles.get(vid)
+        record = self._log.get(vid)
         if record is not None and not record.route:  # a trip: SUMO chose the route
             record.route = tuple(self._api.vehicle.getRoute(vid))
         route = record.route if record else tuple(self._api.vehicle.getRoute(vid))
@@ -541,7 +532,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 zone.append((seg, distance, vid, speed(vid), static[0], static[1], static[2], lane))
         # by id: the order earlier versions tracked them in (releases, and so rewards, sum alike)
         for vid, lane, place in sorted(new):
-            record = self._vehicles.get(vid)
+            record = self._log.get(vid)
             static = tracked[vid] = (
                 now,
                 bool(record and record.is_cav),
@@ -559,7 +550,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             inside = {z[2] for z in zone}
             for vid in [v for v in tracked if v not in inside]:
                 movement = tracked.pop(vid)[2]
-                record = self._vehicles.get(vid)
+                record = self._log.get(vid)
                 if record is None or record.arrival is not None:
                     continue
                 if self._road_of(vid) in agent.inter.outgoing_edges:
@@ -592,9 +583,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         """Close SUMO (flushing its statistics) and assemble the episode record."""
         api = self._api
         for vid in api.simulation.getPendingVehicles():
-            if vid not in self._vehicles:
+            if vid not in self._log:
                 scheduled = self._time - api.vehicle.getDepartDelay(vid)
-                self._add_vehicle(
+                self._log.add(
                     vid,
                     scheduled,
                     self._is_cav_custom(vid, api.vehicle.getTypeID(vid)),
@@ -613,18 +604,16 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             )
             for row in read_collisions(self._workdir / "collisions.xml")
         )
-        self._mark_collided(collisions)
-        for record in self._vehicles.values():
-            pending = self._next_passage(record)
-            if pending is not None:
-                record.passages.append(pending)
+        if _collision_action(self.sumo_options) == "remove":
+            self._log.mark_collided(collisions)
+        vehicles = self._log.close(a.inter for a in self._agents.values())
         self._record = EpisodeRecord(
             scenario=self.scenario.id,
             duration=self.duration,
             seed=int(self.seed or 0),
             cav_rate=self.cav_rate,
             demand=self.demand_spec.label if self._fixed_routes is None else "route-file",
-            vehicles=tuple(sorted(self._vehicles.values(), key=lambda r: (r.scheduled, r.id))),
+            vehicles=vehicles,
             movements={
                 a.inter.id: tuple((m.name, m.main_road) for m in a.inter.movements)
                 for a in self._agents.values()
@@ -634,37 +623,13 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             collisions=collisions,
         )
 
-    def _mark_collided(self, collisions: tuple[Collision, ...]) -> None:
-        """Vehicles a collision removed never arrive and are never released where they were
-        due (their travel time runs to the episode's end), so a collision cannot pay."""
-        options = list(self.sumo_options)
-        action = "teleport"  # SUMO's default
-        if "--collision.action" in options:
-            action = options[options.index("--collision.action") + 1]
-        if action != "remove":
-            return
-        for collision in collisions:
-            for vid in (collision.collider, collision.victim):
-                record = self._vehicles.get(vid)
-                if record is not None:
-                    record.arrival = None
-                    record.collided = True
 
-    def _next_passage(self, record: VehicleRecord) -> Passage | None:
-        """The intersection a vehicle was due at but had not passed when the episode ended."""
-        if record.arrival is not None:
-            return None
-        passed = {p.junction for p in record.passages}
-        t_ref = record.last_release if record.last_release is not None else record.scheduled
-        for a, b in itertools.pairwise(record.route):
-            for agent in self._agents.values():
-                movement = agent.inter.movement_index(a, b)
-                if movement is None:
-                    continue
-                if agent.inter.id in passed:
-                    break
-                return Passage(agent.inter.id, movement, t_ref)
-        return None
+def _collision_action(options: tuple[str, ...]) -> str:
+    """What SUMO does with colliding vehicles under these options (its default: teleport)."""
+    found = list(options)
+    if "--collision.action" in found:
+        return found[found.index("--collision.action") + 1]
+    return "teleport"
 
 
 def parallel_env(scenario: Scenario | str, **kwargs: Any) -> CvtscParallelEnv:

@@ -8,8 +8,9 @@ from pathlib import Path
 import pytest
 from conftest import T3_NET, route_file
 
-from cvtsc_bench.env import CvtscParallelEnv, EpisodeRecord, Passage, VehicleRecord
+from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
+from cvtsc_bench.records import EpisodeRecord, Passage, VehicleRecord
 from cvtsc_bench.scenario import custom_scenario
 
 MOVES = {"C": (("W-E", True), ("S-W", False))}
