@@ -9,7 +9,6 @@ stay with SUMO's driver models. The env knows nothing about which scenario it ru
 from __future__ import annotations
 
 import hashlib
-import itertools
 import shutil
 import tempfile
 import weakref
@@ -44,12 +43,12 @@ from cvtsc_bench.observation import FEATURES, TIME_SCALE  # noqa: F401  (re-expo
 from cvtsc_bench.records import (
     Collision,
     EpisodeRecord,
-    Passage,
     ZoneVehicle,
 )
 from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession, read_collisions, read_statistics
 from cvtsc_bench.vehicle_log import VehicleLog
+from cvtsc_bench.zone_tracking import observe_zone
 from cvtsc_bench.zones import ZoneReader, make_zone_reader
 
 CONTROLS = ("cav", "signals", "actuated", "static")
@@ -264,7 +263,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                     "vehicles": 0,
                 }  # fmt: skip
                 continue
-            released = self._observe_zone(state, lanes or [])
+            released = observe_zone(
+                state, lanes or [], self._zone_reader, self._log, now, self._api
+            )
+            if self.render_mode is not None:
+                for item in state.zone:
+                    self._positions[item[2]] = self._api.vehicle.getPosition(item[2])
             observations[agent_id] = state.encoder.encode(state.zone, now)
             rewards[agent_id] = (
                 float(eta_a * sum(tau for _, tau in released) + eta_b * len(released))
@@ -479,92 +483,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 )
         for vid in api.simulation.getArrivedIDList():
             self._log.arrived(vid, self._time)
-
-    def _movement_for(self, agent: AgentState, vid: str, lane: str) -> int:
-        """Index of the movement a vehicle takes through ``agent`` (-1 if none)."""
-        inter = agent.inter
-        movement = inter.internal_movement.get(lane, -1)
-        if movement >= 0:
-            return movement
-        record = self._log.get(vid)
-        if record is not None and not record.route:  # a trip: SUMO chose the route
-            record.route = tuple(self._api.vehicle.getRoute(vid))
-        route = record.route if record else tuple(self._api.vehicle.getRoute(vid))
-        for a, b in itertools.pairwise(route):
-            found = inter.movement_index(a, b)  # None unless a -> b passes this junction
-            if found is not None:
-                return found
-        return -1
-
-    def _observe_zone(self, agent: AgentState, busy_lanes: list[str]) -> list[tuple[str, float]]:
-        """Refresh the zone snapshot from the zone's ``busy_lanes`` (those holding vehicles);
-        return the vehicles released this step with τ.
-
-        This runs every second for every agent with vehicles near, so it works on plain
-        tuples. Lanes are read in segment order and each lane's vehicles come nearest to the
-        stop line first, so the snapshot comes out sorted by (segment, distance), and reading
-        a lane stops at the first vehicle beyond the zone.
-        """
-        reader = self._zone_reader
-        on_lane = reader.on_lane
-        position, speed = reader.position, reader.speed
-        tracked = agent.tracked
-        now = self._time
-        zone: list[Any] = []
-        new: list[tuple[str, str, int]] = []
-        """vehicles that entered this step: (id, lane, place in the zone)"""
-        has_cav = False
-        lanes = agent.lanes
-        if len(busy_lanes) > 1:
-            busy_lanes.sort(key=lambda lane: lanes[lane][0])
-        for lane in busy_lanes:
-            seg, base, limit, _stop_at = lanes[lane]
-            for vid in on_lane[lane]:
-                distance = base - position(vid)
-                if distance > limit:
-                    break  # beyond the zone, and so is everyone behind it
-                static = tracked.get(vid)
-                if static is None:  # entered this step: completed below
-                    new.append((vid, lane, len(zone)))
-                    zone.append((seg, distance, vid, speed(vid)))
-                    continue
-                has_cav = has_cav or static[1]
-                zone.append((seg, distance, vid, speed(vid), static[0], static[1], static[2], lane))
-        # by id: the order earlier versions tracked them in (releases, and so rewards, sum alike)
-        for vid, lane, place in sorted(new):
-            record = self._log.get(vid)
-            static = tracked[vid] = (
-                now,
-                bool(record and record.is_cav),
-                self._movement_for(agent, vid, lane),
-            )
-            has_cav = has_cav or static[1]
-            zone[place] = (*zone[place], *static, lane)
-        if self.render_mode is not None:
-            for item in zone:
-                self._positions[item[2]] = self._api.vehicle.getPosition(item[2])
-        agent.zone = zone
-        agent.has_cav = has_cav
-        released: list[tuple[str, float]] = []
-        if len(tracked) > len(zone):
-            inside = {z[2] for z in zone}
-            for vid in [v for v in tracked if v not in inside]:
-                movement = tracked.pop(vid)[2]
-                record = self._log.get(vid)
-                if record is None or record.arrival is not None:
-                    continue
-                if self._road_of(vid) in agent.inter.outgoing_edges:
-                    t_ref = record.scheduled if record.last_release is None else record.last_release
-                    record.passages.append(Passage(agent.inter.id, movement, t_ref, now))
-                    record.last_release = now
-                    released.append((vid, now - t_ref))
-        return released
-
-    def _road_of(self, vid: str) -> str:
-        try:
-            return str(self._api.vehicle.getRoadID(vid))
-        except Exception:  # vehicle gone (collision removal)
-            return ""
 
     def _info(self, agent: AgentState, released: list[tuple[str, float]]) -> dict[str, Any]:
         return {
