@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from gymnasium import spaces
 
 from cvtsc_bench.network import Intersection
@@ -88,3 +89,31 @@ class AgentState:
         """Signalized variant: the green phase shown (or left, during amber)."""
         self.amber_left = 0
         self.target = 0
+
+
+def check_actions(actions: dict[str, int], states: dict[str, AgentState], live: list[str]) -> None:
+    """Raise ValueError, saying what is wrong, unless ``actions`` (one per ``live`` agent)
+    is a valid step input."""
+    if type(actions) is dict and len(actions) == len(live):  # the common case, fast
+        for agent, action in actions.items():
+            state = states.get(agent)
+            if state is None or type(action) is not int or not 0 <= action < state.n_actions:
+                break
+        else:
+            return
+    if not isinstance(actions, dict):
+        raise ValueError(f"expected a dict agent -> int, got {type(actions).__name__}")
+    unknown = [a for a in actions if a not in states]
+    if unknown:
+        raise ValueError(
+            f"unknown agent(s) {', '.join(map(str, unknown))}; agents: {', '.join(states)}"
+        )
+    missing = [a for a in live if a not in actions]
+    if missing:
+        raise ValueError(f"no action for agent(s) {', '.join(missing)}")
+    for agent, action in actions.items():
+        n = states[agent].action_space.n
+        if isinstance(action, bool) or not isinstance(action, int | np.integer):
+            raise ValueError(f"action for {agent} must be an int in [0, {n - 1}], got {action!r}")
+        if not 0 <= int(action) < n:
+            raise ValueError(f"action for {agent} must be in [0, {n - 1}], got {action}")

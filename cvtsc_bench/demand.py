@@ -9,9 +9,10 @@ one seed, and the route file written from it is byte-identical for the same seed
 from __future__ import annotations
 
 import csv
+import hashlib
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -220,6 +221,37 @@ def counts_demand(
             arrivals.extend((float(t), direction) for t in times)
     text = f"{period} counts ({len(intervals)} x 15 min)"
     return _assemble(arrivals, cav_rng, table.duration(period), text)
+
+
+def episode_demand(
+    routes: tuple[Route, ...],
+    spec: DemandSpec,
+    counts: CountTable | None,
+    duration: float,
+    seed: int,
+) -> DemandEpisode:
+    """One episode's vehicles for ``spec``: the generator's, or real counts cut to
+    ``duration`` (a shorter run takes the first part of the counts)."""
+    if spec.kind != "counts":
+        return random_demand(routes, spec, duration, seed)
+    if counts is None:
+        raise CvtscError(f"demand {spec.label!r} needs counts and this scenario has none")
+    episode = counts_demand(routes, counts, spec.period, seed)
+    if episode.duration > duration:
+        kept = tuple(v for v in episode.vehicles if v.depart < duration)
+        episode = replace(episode, vehicles=kept, duration=duration)
+    return episode
+
+
+def is_cav_in_route_file(
+    vid: str, vtype: str, seed: int, cav_rate: float | None, cav_types: tuple[str, ...]
+) -> bool:
+    """Whether a vehicle of a user's route file is a CAV: by its vType when no CAV rate is
+    given, else a draw from a hash of (episode seed, vehicle id), the same in every run."""
+    if cav_rate is None:
+        return vtype in cav_types
+    digest = hashlib.blake2b(f"{seed}:{vid}".encode(), digest_size=8).digest()
+    return int.from_bytes(digest, "big") / 2**64 < cav_rate
 
 
 def write_route_file(

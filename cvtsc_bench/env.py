@@ -8,11 +8,10 @@ stay with SUMO's driver models. The env knows nothing about which scenario it ru
 
 from __future__ import annotations
 
-import hashlib
 import shutil
 import tempfile
 import weakref
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -28,12 +27,12 @@ from cvtsc_bench.actuators import (  # noqa: F401  (re-exported)
     CourtesyStops,
     SignalPhases,
 )
-from cvtsc_bench.agent import AgentState
+from cvtsc_bench.agent import AgentState, check_actions
 from cvtsc_bench.demand import (
     DemandEpisode,
     DemandSpec,
-    counts_demand,
-    random_demand,
+    episode_demand,
+    is_cav_in_route_file,
     read_route_file,
     write_route_file,
 )
@@ -365,32 +364,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     def check_actions(self, actions: dict[str, int]) -> None:
         """Raise ValueError, saying what is wrong, unless ``actions`` is a valid step input."""
-        if type(actions) is dict and len(actions) == len(self.agents):  # the common case, fast
-            for agent, action in actions.items():
-                state = self._agents.get(agent)
-                if state is None or type(action) is not int or not 0 <= action < state.n_actions:
-                    break
-            else:
-                return
-        if not isinstance(actions, dict):
-            raise ValueError(f"expected a dict agent -> int, got {type(actions).__name__}")
-        unknown = [a for a in actions if a not in self._agents]
-        if unknown:
-            raise ValueError(
-                f"unknown agent(s) {', '.join(map(str, unknown))}; "
-                f"agents: {', '.join(self.possible_agents)}"
-            )
-        missing = [a for a in self.agents if a not in actions]
-        if missing:
-            raise ValueError(f"no action for agent(s) {', '.join(missing)}")
-        for agent, action in actions.items():
-            n = self._agents[agent].action_space.n
-            if isinstance(action, bool) or not isinstance(action, int | np.integer):
-                raise ValueError(
-                    f"action for {agent} must be an int in [0, {n - 1}], got {action!r}"
-                )
-            if not 0 <= int(action) < n:
-                raise ValueError(f"action for {agent} must be in [0, {n - 1}], got {action}")
+        check_actions(actions, self._agents, self.agents)
 
     def sumo_arguments(self) -> list[str]:
         """The SUMO command-line arguments of the current episode (without the binary)."""
@@ -430,7 +404,13 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 if depart <= self.duration:
                     self._log.add(vid, depart, self._is_cav_custom(vid, vtype), edges)
         else:
-            self.demand_episode = self._generate_demand(self.seed)
+            self.demand_episode = episode_demand(
+                self.network.routes,
+                self.demand_spec,
+                self.scenario.counts,
+                self.duration,
+                self.seed,
+            )
             routes = {r.name: r.edges for r in self.network.routes}
             self.route_file = self._workdir / f"episode-{self.seed}.rou.xml"
             rate = self.cav_rate if self.cav_rate is not None else 0.0
@@ -454,23 +434,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             self.scenario.zone_range + 1.0,
         )
 
-    def _generate_demand(self, seed: int) -> DemandEpisode:
-        spec = self.demand_spec
-        if spec.kind == "counts":
-            table = self.scenario.counts
-            assert table is not None
-            episode = counts_demand(self.network.routes, table, spec.period, seed)
-            if episode.duration > self.duration:  # a shorter run: the first part of the counts
-                kept = tuple(v for v in episode.vehicles if v.depart < self.duration)
-                episode = replace(episode, vehicles=kept, duration=self.duration)
-            return episode
-        return random_demand(self.network.routes, spec, self.duration, seed)
-
     def _is_cav_custom(self, vid: str, vtype: str) -> bool:
-        if self.cav_rate is None:
-            return vtype in self.scenario.cav_types
-        digest = hashlib.blake2b(f"{self.seed}:{vid}".encode(), digest_size=8).digest()
-        return int.from_bytes(digest, "big") / 2**64 < self.cav_rate
+        return is_cav_in_route_file(
+            vid, vtype, int(self.seed or 0), self.cav_rate, self.scenario.cav_types
+        )
 
     def _track_departures_and_arrivals(self) -> None:
         api = self._api
