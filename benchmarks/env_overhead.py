@@ -47,8 +47,10 @@ def env_episode(seed: int, routes_copy: Path) -> tuple[float, list[str]]:
 def plain_sumo(arguments: list[str], folder: Path) -> float:
     """Seconds for the sumo binary on the same inputs and options."""
     args = list(arguments)
-    i = args.index("--statistic-output")
-    args[i + 1] = str(folder / "statistics.xml")
+    for option, name in (("--statistic-output", "statistics.xml"),
+                         ("--collision-output", "collisions.xml")):  # fmt: skip
+        if option in args:  # the env's own folder is gone with the env
+            args[args.index(option) + 1] = str(folder / name)
     start = time.perf_counter()
     subprocess.run([sumo_binary("sumo"), *args], check=True, capture_output=True)
     return time.perf_counter() - start
