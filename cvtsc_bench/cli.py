@@ -391,6 +391,9 @@ def _sec(x: float) -> str:
     return "-" if x != x else f"{x:.1f}"
 
 
+SHOWN_JUNCTIONS = 10
+
+
 def format_table(result: Any) -> str:
     """A plain-text results table: overall, per group, per intersection."""
     from cvtsc_bench.runner import result_duration
@@ -406,18 +409,27 @@ def format_table(result: Any) -> str:
     rows = [("all vehicles", s)]
     names = {"main_hv": "main-road HV", "main_cav": "main-road CAV", "side": "side road"}
     rows += [(names[g], s["groups"][g]) for g in names]
-    rows += [(f"junction {j}", f) for j, f in s.get("intersections", {}).items()]
+    junctions = list(s.get("intersections", {}).items())
+    if len(junctions) > SHOWN_JUNCTIONS:  # a large net: the busiest ones (--out has them all)
+        junctions = sorted(junctions, key=lambda item: -item[1]["due"])[:SHOWN_JUNCTIONS]
+    rows += [(f"junction {j}", f) for j, f in junctions]
     header = (
         f"{'':16}{'due':>8}{'through':>9}{'TT mean':>9}{'TT std':>8}"
         f"{'rel mean':>9}{'rel std':>8}{'median':>8}{'q1':>7}{'q3':>7}"
     )
     lines = [head, header]
+    hidden = len(s.get("intersections", {})) - len(junctions)
     for label, f in rows:
         lines.append(
             f"{label:16}{f['due']:>8}{_pct(f['throughput']):>9}{_sec(f['travel_time_mean']):>9}"
             f"{_sec(f['travel_time_std']):>8}{_sec(f['released_travel_time_mean']):>9}"
             f"{_sec(f['released_travel_time_std']):>8}{_sec(f['released_travel_time_median']):>8}"
             f"{_sec(f['released_travel_time_q1']):>7}{_sec(f['released_travel_time_q3']):>7}"
+        )
+    if hidden > 0:
+        lines.append(
+            f"... and {hidden} more junctions (the {SHOWN_JUNCTIONS} with most vehicles shown; "
+            "--out writes them all to vehicles.csv, --json lists them)"
         )
     lines.append(
         f"vehicles {s['vehicles']}  arrived {s['arrived']}  trip time "

@@ -215,3 +215,14 @@ def test_learned_controllers_on_a_users_net_name_a_rule_instead(controller: str,
     done = run_cli("run", "--net", str(ramp), "--controller", controller, "--episodes", "1",
                    "--duration", "30", "--no-progress")  # fmt: skip
     assert done.returncode == 2 and rule in done.stderr and "ships for" in done.stderr
+
+
+def test_the_table_of_a_large_net_shows_its_busiest_junctions(capsys) -> None:
+    from cvtsc_bench.cli import SHOWN_JUNCTIONS, main
+
+    net = SUMO_HOME / "tools" / "game" / "bs3d" / "bs.net.xml"
+    assert main(["run", "--net", str(net), "--episodes", "1", "--duration", "200",
+                 "--no-progress"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert out.count("\njunction ") == SHOWN_JUNCTIONS
+    assert "more junctions (the 10 with most vehicles shown" in out
