@@ -40,15 +40,14 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
 from cvtsc_bench.observation import FEATURES, TIME_SCALE  # noqa: F401  (re-exported)
 from cvtsc_bench.records import (
-    Collision,
     EpisodeRecord,
     ZoneVehicle,
 )
 from cvtsc_bench.scenario import Scenario, get_scenario
-from cvtsc_bench.sim import SumoSession, read_collisions, read_statistics
+from cvtsc_bench.sim import SumoSession, collision_action, read_collisions, read_statistics
 from cvtsc_bench.vehicle_log import VehicleLog
 from cvtsc_bench.zone_tracking import observe_zone
-from cvtsc_bench.zones import ZoneReader, make_zone_reader
+from cvtsc_bench.zones import ZoneReader, agents_by_lane, make_zone_reader
 
 CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
@@ -144,11 +143,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         }
         self.possible_agents = list(self._agents)
         self.agents: list[str] = []
-        lane_agents: dict[str, list[str]] = {}
-        for agent_id, state in self._agents.items():
-            for lane in state.lanes:
-                lane_agents.setdefault(lane, []).append(agent_id)
-        self._lane_agents = {lane: tuple(ids) for lane, ids in lane_agents.items()}
+        self._lane_agents = agents_by_lane({a: s.lanes for a, s in self._agents.items()})
         """zone lane -> the agents whose zone holds it (zones may overlap)"""
         offset = 0
         for state in self._agents.values():  # each agent's place in one step's empty block
@@ -369,26 +364,14 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def sumo_arguments(self) -> list[str]:
         """The SUMO command-line arguments of the current episode (without the binary)."""
         assert self.route_file is not None and self.seed is not None
+        outputs = ["--statistic-output", str(self._workdir / "statistics.xml"),
+                   "--collision-output", str(self._workdir / "collisions.xml")]  # fmt: skip
         return [
-            "-n",
-            str(self.network.path),
-            "-r",
-            str(self.route_file),
-            *self.scenario.sumo_options,
-            *self.extra_sumo_options,
-            "--seed",
-            str(self.seed % 2**31),
-            "--end",
-            str(self.duration),
-            "--statistic-output",
-            str(self._workdir / "statistics.xml"),
-            "--collision-output",
-            str(self._workdir / "collisions.xml"),
-            "--no-step-log",
-            "true",
-            "--no-warnings",
-            "true",
-        ]
+            "-n", str(self.network.path), "-r", str(self.route_file),
+            *self.scenario.sumo_options, *self.extra_sumo_options,
+            "--seed", str(self.seed % 2**31), "--end", str(self.duration), *outputs,
+            "--no-step-log", "true", "--no-warnings", "true",
+        ]  # fmt: skip
 
     @property
     def sumo_options(self) -> tuple[str, ...]:
@@ -478,18 +461,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 )
         self._session.close()
         safety = read_statistics(self._workdir / "statistics.xml")
-        collisions = tuple(
-            Collision(
-                time=float(row.get("time", "nan")),
-                junction=self.network.junction_of_lane(row.get("lane", "")),
-                lane=row.get("lane", ""),
-                kind=row.get("type", ""),
-                collider=row.get("collider", ""),
-                victim=row.get("victim", ""),
-            )
-            for row in read_collisions(self._workdir / "collisions.xml")
+        collisions = read_collisions(
+            self._workdir / "collisions.xml", self.network.junction_of_lane
         )
-        if _collision_action(self.sumo_options) == "remove":
+        if collision_action(self.sumo_options) == "remove":
             self._log.mark_collided(collisions)
         vehicles = self._log.close(a.inter for a in self._agents.values())
         self._record = EpisodeRecord(
@@ -507,14 +482,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             sumo_options=self.sumo_options,
             collisions=collisions,
         )
-
-
-def _collision_action(options: tuple[str, ...]) -> str:
-    """What SUMO does with colliding vehicles under these options (its default: teleport)."""
-    found = list(options)
-    if "--collision.action" in found:
-        return found[found.index("--collision.action") + 1]
-    return "teleport"
 
 
 def parallel_env(scenario: Scenario | str, **kwargs: Any) -> CvtscParallelEnv:

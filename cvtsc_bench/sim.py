@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import itertools
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.records import Collision
 from cvtsc_bench.sumo_home import check_gui_possible, ensure_sumo_home, sumo_binary
 
 BACKENDS = ("libsumo", "traci")
@@ -93,14 +95,32 @@ def _first_line(exc: BaseException) -> str:
     return text.splitlines()[0]
 
 
-def read_collisions(path: Path) -> list[dict[str, str]]:
-    """The rows of SUMO's ``--collision-output`` file (time, type, lane, collider, victim...);
-    empty if the file is missing."""
+def read_collisions(path: Path, junction_of_lane: Callable[[str], str]) -> tuple[Collision, ...]:
+    """The collisions in SUMO's ``--collision-output`` file, each placed at a junction by
+    its lane; empty if the file is missing."""
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError):
-        return []
-    return [dict(c.attrib) for c in root.iter("collision")]
+        return ()
+    return tuple(
+        Collision(
+            time=float(row.get("time", "nan")),
+            junction=junction_of_lane(row.get("lane", "")),
+            lane=row.get("lane", ""),
+            kind=row.get("type", ""),
+            collider=row.get("collider", ""),
+            victim=row.get("victim", ""),
+        )
+        for row in root.iter("collision")
+    )
+
+
+def collision_action(options: tuple[str, ...]) -> str:
+    """What SUMO does with colliding vehicles under these options (its default: teleport)."""
+    found = list(options)
+    if "--collision.action" in found:
+        return found[found.index("--collision.action") + 1]
+    return "teleport"
 
 
 def read_statistics(path: Path) -> dict[str, int]:
