@@ -259,18 +259,17 @@ def load_network(
     if not net.getEdges(withInternal=False):
         raise CvtscError(f"net file {path} has no edges: is it a SUMO .net.xml?")
 
-    def eligible_node(node) -> bool:
-        if signalized:
-            return _is_single_light(net, node)
-        return _is_controllable(node)
-
-    eligible = [node for node in net.getNodes() if eligible_node(node)]
+    nodes = net.getNodes()
+    courtesy_nodes = [node for node in nodes if _is_controllable(node)]
+    light_nodes = [node for node in nodes if _is_single_light(net, node)]
+    eligible = light_nodes if signalized else courtesy_nodes
     if agents is not None:
-        known = {node.getID(): node for node in net.getNodes()}
+        known = {node.getID(): node for node in nodes}
         missing = [a for a in agents if a not in known]
         if missing:
             raise CvtscError(f"junction(s) {', '.join(missing)} not in net {path.name}")
-        not_ok = [a for a in agents if not eligible_node(known[a])]
+        fit = {node.getID() for node in eligible}
+        not_ok = [a for a in agents if a not in fit]
         if not_ok:
             kind = (
                 "traffic lights of their own" if signalized
@@ -278,9 +277,7 @@ def load_network(
             )  # fmt: skip
             raise CvtscError(f"junction(s) {', '.join(not_ok)} in {path.name} are not {kind}")
         eligible = [known[a] for a in agents]
-    nodes = net.getNodes()
-    courtesy = sum(map(_is_controllable, nodes))
-    lights = sum(_is_single_light(net, node) for node in nodes)
+    courtesy, lights = len(courtesy_nodes), len(light_nodes)
     shared = sum(len(_light_junctions(tls)) > 1 for tls in net.getTrafficLights())
     if not eligible and require_agents:
         raise CvtscError(_nothing_to_control(path.name, signalized, courtesy, lights, shared))
