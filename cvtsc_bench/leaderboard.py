@@ -61,11 +61,6 @@ def working_tree_board() -> Path | None:
     return None
 
 
-def default_root() -> Path:
-    """Where ``leaderboard`` and ``submit`` read and write without ``--leaderboard``."""
-    return working_tree_board() or Path("leaderboard")
-
-
 @contextmanager
 def _locked(root: Path) -> Iterator[None]:
     root.mkdir(parents=True, exist_ok=True)

@@ -207,11 +207,6 @@ def _built_signals_net(net_file: str, agents: tuple[str, ...] | None, kind: str)
     return out
 
 
-def scenarios_root() -> Path:
-    """Folder holding the shipped scenarios (inside the installed package)."""
-    return shipped.scenarios_folder()
-
-
 def _from_declaration(directory: Path) -> Scenario:
     decl_path = directory / "scenario.toml"
     try:
@@ -253,7 +248,7 @@ def _from_declaration(directory: Path) -> Scenario:
 def shipped_scenarios() -> dict[str, Scenario]:
     """All shipped scenarios by id (``t3-v0``)."""
     found: dict[str, Scenario] = {}
-    root = scenarios_root()
+    root = shipped.scenarios_folder()
     for directory in sorted(p for p in root.iterdir() if (p / "scenario.toml").is_file()):
         scenario = _from_declaration(directory)
         found[scenario.id] = scenario
