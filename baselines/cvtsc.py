@@ -113,11 +113,11 @@ class CvtscAgent(Controller):
                     f"agent {self.agent_name} was trained for another layout than {a} of "
                     f"{env.scenario.id} ({agent.policy.obs_dim} inputs, {obs_dim} given)"
                 )
-            self.policies[a] = agent.policy
+            self.policies[a] = agent.policy.frozen()
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         return {
-            a: self.policies[a].act(obs, greedy=True)[0] if infos[a]["needs_action"] else 0
+            a: self.policies[a].greedy(obs) if infos[a]["needs_action"] else 0
             for a, obs in observations.items()
         }
 

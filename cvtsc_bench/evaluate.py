@@ -16,10 +16,9 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import json
-import multiprocessing
 import os
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -32,6 +31,7 @@ from cvtsc_bench.runner import RunConfig, run_episode
 from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.suite import Suite, Task
 from cvtsc_bench.sumo_home import sumo_version
+from cvtsc_bench.workers import process_pool
 
 
 def package_version() -> str:
@@ -245,8 +245,7 @@ class Evaluation:
         return self.summary()
 
     def _run_parallel(self, todo: list[Task], workers: int, bar: Any) -> None:
-        context = multiprocessing.get_context("spawn")
-        executor = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+        executor = process_pool(workers)
         futures: dict[Future, list[Task]] = {}
         queue = self.units(todo)
         try:

@@ -50,7 +50,7 @@ def test_tiny_training_run_writes_a_checkpoint_that_loads_and_acts(tmp_path: Pat
     try:
         observations, _ = env.reset()
         while env.agents:
-            action = agent.policy.act(observations["C"], greedy=True)[0]
+            action = agent.policy.frozen().greedy(observations["C"])
             assert env.action_space("C").contains(action)
             observations, *_ = env.step({"C": action})
     finally:
@@ -74,11 +74,11 @@ def test_traffic_light_agent_trains_on_the_signalized_variant(tmp_path: Path) ->
 
 
 def test_no_return_scaling_changes_the_returns(tmp_path: Path) -> None:
-    from cvtsc_bench.learn.rollout import build_policies, collect_episode
-    from cvtsc_bench.learn.trainer import _states
+    from cvtsc_bench.learn.rollout import collect_episode
+    from cvtsc_bench.learn.trainer import build_policies, frozen_policies
 
     cfg = TrainConfig(**TINY)
-    states = _states(build_policies(cfg, None))
+    states = frozen_policies(build_policies(cfg))
     scaled = collect_episode(cfg, states, seed=4)["batches"]
     cfg.return_scaling = False
     plain = collect_episode(cfg, states, seed=4)["batches"]
@@ -142,3 +142,40 @@ def test_shipped_agents_resolve_by_their_place_in_baselines() -> None:
 
     assert resolve_agent_path("baselines/agents/t3/a5.pt").is_file()
     assert resolve_agent_path("agents/t3/a5.pt").is_file()
+
+
+def _final_weights(path: Path) -> dict[str, torch.Tensor]:
+    """The policy network an agent file holds (it ships no value network)."""
+    return AgentFile.load(path).policy.policy.state_dict()
+
+
+def _same(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> bool:
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+@pytest.mark.parametrize("overlap", [False, True])
+def test_one_and_two_workers_train_the_same_policy(tmp_path: Path, overlap: bool) -> None:
+    cfg = TrainConfig(**{**TINY, "total_steps": 900}, overlap_update=overlap)
+    one = Trainer(cfg, tmp_path / "one").train(progress=False)
+    two = Trainer(replace(cfg, workers=2), tmp_path / "two").train(progress=False)
+    assert _same(_final_weights(one), _final_weights(two))
+    if overlap:  # the next rollouts were played by the policy before the update: one stale
+        serial = replace(cfg, overlap_update=False)
+        plain = Trainer(serial, tmp_path / "serial").train(progress=False)
+        assert not _same(_final_weights(one), _final_weights(plain))
+
+
+def test_a_resumed_overlapping_run_matches_an_uninterrupted_one(tmp_path: Path) -> None:
+    from cvtsc_bench.learn.trainer import _InlineExecutor
+
+    cfg = TrainConfig(**{**TINY, "total_steps": 900}, overlap_update=True)
+    whole = Trainer(cfg, tmp_path / "whole").train(progress=False)
+    part = Trainer(cfg, tmp_path / "part")
+    (tmp_path / "part").mkdir()
+    executor = _InlineExecutor()
+    part.reference_eval = part._evaluate(executor, road_signs=True)
+    part._step(executor)  # one iteration, the next one's episodes already played ...
+    part.checkpoint()  # ... and dropped here: resume plays them again with the same weights
+    resumed = Trainer.resume(tmp_path / "part")
+    assert resumed.iteration == 1 and resumed._rollout_policies is not None
+    assert _same(_final_weights(whole), _final_weights(resumed.train(progress=False)))

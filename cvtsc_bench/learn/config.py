@@ -46,10 +46,11 @@ class TrainConfig:
     """GAE lambda per decision."""
     clip: float = 0.2
     """PPO clipping threshold (paper: 0.001 with 32 actors and a tiny learning rate)."""
-    epochs: int = 8
-    """Passes over each batch (paper: 8)."""
-    minibatch: int = 100
-    """Transitions per minibatch (paper: 100)."""
+    epochs: int = 4
+    """Passes over each batch (paper: 8; 4 here, as every shipped agent)."""
+    minibatch: int = 256
+    """Transitions per minibatch (paper: 100; 256 here: a quarter of the update time, see
+    ``benchmarks/train_overhead.py``)."""
     value_coef: float = 0.5
     """Weight of the value loss."""
     entropy_coef: float = 0.01
@@ -72,6 +73,11 @@ class TrainConfig:
     """Seconds per evaluation episode."""
     workers: int = 2
     """Rollout worker processes (one SUMO each)."""
+    overlap_update: bool = False
+    """Play the next iteration's episodes while the update runs, with the policy from before
+    the update (one iteration stale; PPO's clipped ratio treats it as the old policy); the
+    same results for any number of workers. Pays where there are more cores than workers;
+    on 2 cores with 2 workers it is slower (``benchmarks/train_overhead.py --overlap``)."""
     init_policy: str = ""
     """Agent file (.pt) whose policy starts this run: a warm start, e.g. another CAV rate's
     agent (``baselines/agents/t3/a5.pt``; resolved in the installed package too). Empty: random."""

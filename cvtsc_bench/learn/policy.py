@@ -7,12 +7,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import torch
 from torch import nn
 
 from cvtsc_bench import shipped
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.learn.inference import FrozenPolicy, Layers
 
 FORMAT = "cvtsc-bench-agent-v1"
 
@@ -43,20 +43,18 @@ class ActorCritic(nn.Module):
     def distribution(self, obs: torch.Tensor) -> torch.distributions.Categorical:
         return torch.distributions.Categorical(logits=self.policy(obs))
 
-    @torch.no_grad()
-    def act(
-        self, obs: np.ndarray, generator: torch.Generator | None = None, greedy: bool = False
-    ) -> tuple[int, float, float]:
-        """(action, log-probability, value) for one observation."""
-        x = torch.as_tensor(obs, dtype=torch.float32).unsqueeze(0)
-        logits = self.policy(x)[0]
-        if greedy:
-            action = int(torch.argmax(logits))
-        else:
-            probs = torch.softmax(logits, dim=-1)
-            action = int(torch.multinomial(probs, 1, generator=generator))
-        logp = float(torch.log_softmax(logits, dim=-1)[action])
-        return action, logp, float(self.value(x)[0, 0])
+    def frozen(self) -> FrozenPolicy:
+        """A numpy copy for acting (rollouts, evaluation, the shipped controller)."""
+        return FrozenPolicy.from_layers(_layers(self.policy), _layers(self.value))
+
+
+def _layers(net: nn.Sequential) -> Layers:
+    """(weight as inputs x outputs, bias) of each linear layer, as numpy copies."""
+    return tuple(
+        (m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy())
+        for m in net
+        if isinstance(m, nn.Linear)
+    )
 
 
 def resolve_agent_path(text: str) -> Path:

@@ -11,11 +11,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import torch
 
 from cvtsc_bench.env import CvtscParallelEnv, RewardConfig
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.policy import ActorCritic
+from cvtsc_bench.learn.inference import FrozenPolicy
 from cvtsc_bench.learn.returns import adaptive_gae, return_scale
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.scenario import get_scenario
@@ -37,25 +36,6 @@ def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> Cv
         reward=RewardConfig(eta_a=config.eta_a, eta_b=config.eta_b),
         control="signals" if config.controller == "tl" else "cav",
     )
-
-
-def build_policies(config: TrainConfig, states: dict[str, dict] | None) -> dict[str, ActorCritic]:
-    """One ActorCritic per layout of the scenario, loaded from ``states`` when given."""
-    env = make_env(config, 10.0, "0-0", 0)
-    try:
-        layouts = {layout_key(env, a): env for a in env.possible_agents}
-        policies = {}
-        for key in layouts:
-            obs_dim, n_actions = (int(x) for x in key.split("x"))
-            policies[key] = ActorCritic(obs_dim, n_actions, config.hidden)
-    finally:
-        env.close()
-    if states:
-        for key, state in states.items():
-            policies[key].load_state_dict(
-                {k: torch.as_tensor(v) for k, v in state.items()}, strict=True
-            )
-    return policies
 
 
 @dataclass
@@ -91,11 +71,14 @@ class Trajectory:
         self.seconds.append(p.seconds)
 
 
-def collect_episode(config: TrainConfig, states: dict[str, dict], seed: int) -> dict[str, Any]:
-    """One training episode; returns per-layout batches with advantages and returns."""
-    torch.set_num_threads(1)
-    policies = build_policies(config, states)
-    generator = torch.Generator().manual_seed(seed)
+def collect_episode(
+    config: TrainConfig, policies: dict[str, FrozenPolicy], seed: int
+) -> dict[str, Any]:
+    """One training episode; returns per-layout batches with advantages and returns.
+
+    The agents that need a decision in a step are acted for together: one batched forward
+    per layout."""
+    rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
     gamma = config.gamma
     try:
@@ -108,23 +91,28 @@ def collect_episode(config: TrainConfig, states: dict[str, dict], seed: int) -> 
         trajectories = {a: Trajectory() for a in env.possible_agents}
         total_reward = 0.0
         while env.agents:
-            actions = {}
+            actions = dict.fromkeys(env.agents, 0)
+            deciding: dict[str, list[str]] = {}
             for agent in env.agents:
-                if not infos[agent]["needs_action"]:
-                    actions[agent] = 0
-                    continue
-                policy = policies[layout[agent]]
-                action, logp, value = policy.act(observations[agent], generator)
-                scale = (
-                    return_scale(infos[agent]["vehicles"], capacity[agent], config.scaling_power)
-                    if config.return_scaling
-                    else 1.0
-                )
-                previous = pending[agent]
-                if previous is not None:
-                    trajectories[agent].add(previous)
-                pending[agent] = _Pending(observations[agent], action, logp, value, scale)
-                actions[agent] = action
+                if infos[agent]["needs_action"]:
+                    deciding.setdefault(layout[agent], []).append(agent)
+            for key, agents in deciding.items():
+                obs = np.stack([observations[a] for a in agents])
+                chosen, logps, values = policies[key].sample(obs, rng)
+                for i, agent in enumerate(agents):
+                    scale = (
+                        return_scale(infos[agent]["vehicles"], capacity[agent],
+                                     config.scaling_power)
+                        if config.return_scaling
+                        else 1.0
+                    )  # fmt: skip
+                    previous = pending[agent]
+                    if previous is not None:
+                        trajectories[agent].add(previous)
+                    action = int(chosen[i])
+                    pending[agent] = _Pending(obs[i], action, float(logps[i]),
+                                              float(values[i]), scale)  # fmt: skip
+                    actions[agent] = action
             observations, rewards, _, _, infos = env.step(actions)
             for agent, reward in rewards.items():
                 total_reward += reward
@@ -132,8 +120,7 @@ def collect_episode(config: TrainConfig, states: dict[str, dict], seed: int) -> 
                 if p is not None:
                     p.reward += gamma**p.seconds * reward
                     p.seconds += 1
-        last_obs = observations
-        batches = _finish(config, policies, layout, trajectories, pending, last_obs, infos,
+        batches = _finish(config, policies, layout, trajectories, pending, observations, infos,
                           capacity)  # fmt: skip
     finally:
         env.close()
@@ -149,7 +136,7 @@ def collect_episode(config: TrainConfig, states: dict[str, dict], seed: int) -> 
 
 def _finish(
     config: TrainConfig,
-    policies: dict[str, ActorCritic],
+    policies: dict[str, FrozenPolicy],
     layout: dict[str, str],
     trajectories: dict[str, Trajectory],
     pending: dict[str, _Pending | None],
@@ -169,8 +156,7 @@ def _finish(
         obs_last = last_obs.get(agent)
         last_value = 0.0
         if obs_last is not None:
-            with torch.no_grad():
-                v = float(policy.value(torch.as_tensor(obs_last).unsqueeze(0))[0, 0])
+            v = float(policy.values(obs_last[None])[0])
             n_last = last_infos.get(agent, {}).get("vehicles", 0)
             last_scale = (
                 return_scale(n_last, capacity[agent], config.scaling_power)
@@ -200,18 +186,16 @@ def _finish(
 
 
 def evaluate_episode(
-    config: TrainConfig, states: dict[str, dict] | None, demand: str, seed: int
+    config: TrainConfig, policies: dict[str, FrozenPolicy] | None, demand: str, seed: int
 ) -> dict[str, Any]:
-    """One greedy evaluation episode (``states=None``: road signs); the paper's figures."""
-    torch.set_num_threads(1)
-    policies = build_policies(config, states) if states is not None else None
+    """One greedy evaluation episode (``policies=None``: road signs); the paper's figures."""
     env = make_env(config, config.eval_duration, demand, seed)
     try:
         observations, infos = env.reset(seed=seed)
         layout = {a: layout_key(env, a) for a in env.possible_agents}
         while env.agents:
             actions = {
-                a: policies[layout[a]].act(observations[a], greedy=True)[0]
+                a: policies[layout[a]].greedy(observations[a])
                 if policies is not None and infos[a]["needs_action"]
                 else 0
                 for a in env.agents

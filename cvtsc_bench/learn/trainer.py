@@ -10,9 +10,8 @@ from __future__ import annotations
 import csv
 import json
 import math
-import multiprocessing
 import time
-from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures import Executor, Future
 from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
@@ -23,17 +22,39 @@ import torch
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.inference import FrozenPolicy
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
 from cvtsc_bench.learn.rollout import (
-    build_policies,
     collect_episode,
     evaluate_episode,
+    layout_key,
+    make_env,
     summarize_eval,
 )
 from cvtsc_bench.sumo_home import sumo_version
+from cvtsc_bench.workers import process_pool
 
 EVAL_SEED = 900_000
 """Evaluation episodes use seeds from here on: never the leaderboard's test seeds."""
+
+
+def build_policies(config: TrainConfig) -> dict[str, ActorCritic]:
+    """One fresh ActorCritic per junction layout of the scenario."""
+    env = make_env(config, 10.0, "0-0", 0)
+    try:
+        keys = sorted({layout_key(env, a) for a in env.possible_agents})
+    finally:
+        env.close()
+    policies = {}
+    for key in keys:
+        obs_dim, n_actions = (int(x) for x in key.split("x"))
+        policies[key] = ActorCritic(obs_dim, n_actions, config.hidden)
+    return policies
+
+
+def frozen_policies(policies: dict[str, ActorCritic]) -> dict[str, FrozenPolicy]:
+    """What the trainer sends its rollout workers: the numpy copy of each layout's policy."""
+    return {key: policy.frozen() for key, policy in policies.items()}
 
 
 class _InlineExecutor(Executor):
@@ -48,11 +69,6 @@ class _InlineExecutor(Executor):
         return future
 
 
-def _states(policies: dict[str, ActorCritic]) -> dict[str, dict[str, np.ndarray]]:
-    return {k: {n: t.detach().numpy().copy() for n, t in p.state_dict().items()}
-            for k, p in policies.items()}  # fmt: skip
-
-
 class Trainer:
     """Trains one agent (a policy per junction layout) as described by a :class:`TrainConfig`."""
 
@@ -60,12 +76,15 @@ class Trainer:
         self.config = config
         self.out = Path(out)
         torch.manual_seed(config.seed)
-        self.policies = build_policies(config, None)
+        self.policies = build_policies(config)
         if config.init_policy:
             self._warm_start(config.init_policy)
         self.optimizers = {
             k: torch.optim.Adam(
-                p.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay
+                p.parameters(),
+                lr=config.learning_rate,
+                weight_decay=config.weight_decay,
+                fused=True,
             )
             for k, p in self.policies.items()
         }
@@ -78,6 +97,11 @@ class Trainer:
         self.reference_eval: dict[str, float] = {}
         """Road signs on the same evaluation episodes: the line the curves are read against."""
         self.rng = np.random.default_rng(config.seed)
+        self._ahead: list[Future] | None = None
+        """Episodes of the next iteration, submitted before this one's update (overlap)."""
+        self._rollout_policies: dict[str, FrozenPolicy] | None = None
+        """The policies those episodes are played with (checkpointed: a resumed run plays
+        them again with the same weights)."""
 
     def _warm_start(self, name: str) -> None:
         """Load a shipped agent's policy weights into every policy of its layout."""
@@ -113,6 +137,7 @@ class Trainer:
             "optimizers": {k: o.state_dict() for k, o in self.optimizers.items()},
             "rng": self.rng.bit_generator.state,
             "torch_rng": torch.get_rng_state(),
+            "rollout_policies": self._rollout_policies,
         }
         tmp = self.out / "checkpoint.pt.part"
         torch.save(state, tmp)
@@ -141,6 +166,7 @@ class Trainer:
         trainer.reference_eval = state.get("reference_eval", {})
         trainer.rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
+        trainer._rollout_policies = state.get("rollout_policies")
         return trainer
 
     def save_agent(self, name: str, extra: dict[str, Any] | None = None) -> Path:
@@ -180,9 +206,10 @@ class Trainer:
                        dynamic_ncols=True)  # fmt: skip
         executor: Executor
         if cfg.workers > 1:
-            executor = ProcessPoolExecutor(
-                cfg.workers, mp_context=multiprocessing.get_context("spawn")
-            )
+            executor = process_pool(cfg.workers)
+            if cfg.overlap_update:
+                # the update shares the cores with the workers: more threads only spin
+                torch.set_num_threads(1)
         else:
             executor = _InlineExecutor()
         try:
@@ -217,7 +244,9 @@ class Trainer:
         self.iteration += 1
         improved = False
         if self.iteration % cfg.eval_every == 0 or self.sim_seconds >= cfg.total_steps:
+            eval_started = time.perf_counter()
             self.last_eval = self._evaluate(executor)
+            stats["time/evaluation"] = round(time.perf_counter() - eval_started, 3)
             stats.update({f"eval/{k}": v for k, v in self.last_eval.items()})
             score = float(
                 np.mean([v for k, v in self.last_eval.items() if k.endswith("travel_time_mean")])
@@ -236,15 +265,37 @@ class Trainer:
         )
         return stats
 
-    def _iterate(self, executor: Executor) -> dict[str, float]:
+    def _submit_rollouts(
+        self, executor: Executor, iteration: int, policies: dict[str, FrozenPolicy]
+    ) -> list[Future]:
         cfg = self.config
-        states = _states(self.policies)
-        base = cfg.seed * 1_000_000 + self.iteration * cfg.episodes_per_iteration
+        base = cfg.seed * 1_000_000 + iteration * cfg.episodes_per_iteration
         seeds = [base + j for j in range(cfg.episodes_per_iteration)]
-        futures = [executor.submit(collect_episode, cfg, states, s) for s in seeds]
-        episodes = [f.result() for f in futures]  # in seed order, whatever the workers
+        return [executor.submit(collect_episode, cfg, policies, s) for s in seeds]
+
+    def _iterate(self, executor: Executor) -> dict[str, float]:
+        """Collect this iteration's episodes and update on them.
+
+        With ``overlap_update`` the next iteration's episodes are submitted before the update,
+        played by the policy as it was before it (one iteration stale): the workers play while
+        the update runs. The episodes and the update do not depend on when a worker ran them,
+        so the result is the same for any number of workers."""
+        cfg = self.config
+        started = time.perf_counter()
+        if self._ahead is None:
+            policies = self._rollout_policies or frozen_policies(self.policies)
+            self._ahead = self._submit_rollouts(executor, self.iteration, policies)
+        episodes = [f.result() for f in self._ahead]  # in seed order, whatever the workers
+        self._ahead = None
+        self._rollout_policies = None
         self.sim_seconds += sum(e["seconds"] for e in episodes)
         self.decisions += sum(e["decisions"] for e in episodes)
+        if cfg.overlap_update and self.sim_seconds < cfg.total_steps:
+            self._rollout_policies = frozen_policies(self.policies)
+            self._ahead = self._submit_rollouts(
+                executor, self.iteration + 1, self._rollout_policies
+            )
+        collected = time.perf_counter()
         stats: dict[str, float] = {
             "reward_per_episode": float(np.mean([e["reward"] for e in episodes])),
             "decisions_per_episode": float(np.mean([e["decisions"] for e in episodes])),
@@ -255,6 +306,8 @@ class Trainer:
                 continue
             batch = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
             stats.update(self._update(policy, self.optimizers[key], batch))
+        stats["time/rollout"] = round(collected - started, 3)
+        stats["time/update"] = round(time.perf_counter() - collected, 3)
         return stats
 
     def _update(
@@ -308,13 +361,13 @@ class Trainer:
         cfg = self.config
         if road_signs:
             cfg = replace(cfg, controller="cvtsc")  # RS: the unsignalized junction, action 0
-        states = None if road_signs else _states(self.policies)
+        frozen = None if road_signs else frozen_policies(self.policies)
         tasks = []
         for level, (low, high) in enumerate(DENSITY_LEVELS):
             demand = f"{low:g}-{high:g}"
             for i in range(cfg.eval_episodes):
                 seed = EVAL_SEED + 1000 * level + i
-                tasks.append(executor.submit(evaluate_episode, cfg, states, demand, seed))
+                tasks.append(executor.submit(evaluate_episode, cfg, frozen, demand, seed))
         return summarize_eval([t.result() for t in tasks])
 
 

@@ -1,0 +1,93 @@
+"""Acting with a trained policy in numpy: what rollout workers and the shipped controllers
+run every decision. No torch here, so a rollout worker never imports it (seconds per process).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+Layers = tuple[tuple[np.ndarray, np.ndarray], ...]
+"""(weight as inputs x outputs, bias) per linear layer, ReLU between them."""
+
+
+def _tail(layers: Layers, x: np.ndarray) -> np.ndarray:
+    """The layers after the first, from its (pre-activation) output."""
+    for weight, bias in layers:
+        np.maximum(x, 0.0, out=x)
+        x = x @ weight + bias
+    return x
+
+
+SPARSE_SHARE = 0.25
+"""A single observation with at most this share of non-zero inputs takes the sparse path."""
+
+
+@dataclass(frozen=True)
+class FrozenPolicy:
+    """The inference half of an ``ActorCritic`` in numpy: no autograd, no torch call per
+    decision (a torch forward of one observation costs several times the matrix products).
+
+    The first layers of both networks are one matrix, and a single observation multiplies only
+    the rows of its non-zero inputs: the paper's slot vector is mostly empty slots, and the
+    first layer is most of the work. Picklable: the trainer sends it to its rollout workers.
+    """
+
+    first_weight: np.ndarray
+    """Both networks' first layers side by side: inputs x (policy width + value width)."""
+    first_bias: np.ndarray
+    policy_width: int
+    policy_tail: Layers
+    value_tail: Layers
+
+    @classmethod
+    def from_layers(cls, policy: Layers, value: Layers) -> FrozenPolicy:
+        """From the policy and the value network's layers (see ``Layers``)."""
+        (pw, pb), *policy_tail = policy
+        (vw, vb), *value_tail = value
+        return cls(
+            first_weight=np.ascontiguousarray(np.concatenate([pw, vw], axis=1)),
+            first_bias=np.concatenate([pb, vb]),
+            policy_width=pw.shape[1],
+            policy_tail=tuple(policy_tail),
+            value_tail=tuple(value_tail),
+        )
+
+    def forward(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(logits (n, actions), values (n,)) for a batch of observations."""
+        obs = np.asarray(obs, dtype=np.float32)
+        if len(obs) == 1:
+            nonzero = np.flatnonzero(obs[0])
+            if len(nonzero) <= SPARSE_SHARE * obs.shape[1]:
+                first = (obs[0, nonzero] @ self.first_weight[nonzero] + self.first_bias)[None]
+            else:
+                first = obs @ self.first_weight + self.first_bias
+        else:
+            first = obs @ self.first_weight + self.first_bias
+        width = self.policy_width
+        logits = _tail(self.policy_tail, first[:, :width].copy())
+        values = _tail(self.value_tail, first[:, width:].copy())
+        return logits, values[:, 0]
+
+    def values(self, obs: np.ndarray) -> np.ndarray:
+        """Value estimates for a batch of observations, shape (n,)."""
+        return self.forward(obs)[1]
+
+    def greedy(self, obs: np.ndarray) -> int:
+        """The most likely action for one observation."""
+        return int(np.argmax(self.forward(obs[None])[0][0]))
+
+    def sample(
+        self, obs: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(actions, log-probabilities, values) for a batch, actions drawn from the policy."""
+        logits32, values = self.forward(obs)
+        logits = logits32.astype(np.float64)
+        logits -= logits.max(axis=1, keepdims=True)
+        logp_all = logits - np.log(np.exp(logits).sum(axis=1, keepdims=True))
+        cumulative = np.cumsum(np.exp(logp_all), axis=1)
+        draws = rng.random(len(obs))[:, None] * cumulative[:, -1:]
+        actions = np.minimum((cumulative <= draws).sum(axis=1), logits.shape[1] - 1)
+        logps = logp_all[np.arange(len(obs)), actions]
+        return actions, logps, values.astype(np.float64)
