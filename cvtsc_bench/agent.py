@@ -18,7 +18,12 @@ class AgentState:
     """Per-intersection bookkeeping: lane lookup, observation encoder, zone, stops, phase."""
 
     def __init__(
-        self, inter: Intersection, zone_range: float, duration: float, control: str
+        self,
+        inter: Intersection,
+        zone_range: float,
+        duration: float,
+        control: str,
+        observation: str = "slots",
     ) -> None:
         self.inter = inter
         self.zone_range = zone_range
@@ -42,15 +47,22 @@ class AgentState:
             else:
                 entry = (k, -seg.offset, math.inf, -1.0)
             self.lanes[seg.lane] = entry
-        self.encoder: ObservationEncoder = SlotObservation(
-            inter, zone_range, duration, cav_flag=not self.lights
-        )
-        self.observation_space = self.encoder.space
-        self.offset = 0
-        """where this agent's empty observation lies in a step's block of them (set by env)"""
         n_actions = {
             "cav": len(inter.actions), "signals": len(self.phases), "actuated": 1, "static": 1
         }  # fmt: skip
+        self.encoder: ObservationEncoder
+        if observation == "tokens":
+            from cvtsc_bench.tokens import TokenObservation
+
+            self.encoder = TokenObservation(
+                inter, zone_range, duration, not self.lights, n_actions[control],
+                phases=self.phases if self.signals else None,
+            )  # fmt: skip
+        else:
+            self.encoder = SlotObservation(inter, zone_range, duration, cav_flag=not self.lights)
+        self.observation_space = self.encoder.space
+        self.offset = 0
+        """where this agent's empty observation lies in a step's block of them (set by env)"""
         self.action_space = spaces.Discrete(n_actions[control])
         self.n_actions = n_actions[control]
         self.reset()

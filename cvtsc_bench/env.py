@@ -53,6 +53,8 @@ CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
 nothing (SUMO's actuated lights, or the lights' own fixed programs, run by themselves; one
 no-op action)."""
+OBSERVATIONS = ("slots", "tokens")
+"""Observation encoders: the paper's slot vector, or the layout-free tokens."""
 
 
 @dataclass(frozen=True)
@@ -76,6 +78,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         reward: the reward's equity factors.
         backend: ``"libsumo"`` (default, one per process) or ``"traci"``.
         gui: run sumo-gui on the same simulation.
+        control: see :data:`CONTROLS`.
+        observation: ``"slots"`` (the paper's vector, a ``Box``) or ``"tokens"`` (layout-free
+            vehicle, movement and action tokens, a ``Dict``: :mod:`cvtsc_bench.tokens`).
     """
 
     metadata = {  # noqa: RUF012 - PettingZoo reads this class attribute
@@ -98,6 +103,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         gui: bool = False,
         sumo_options: tuple[str, ...] = (),
         control: str = "cav",
+        observation: str = "slots",
     ) -> None:
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
         if cav_rate is None and self.scenario.route_file is None:
@@ -116,6 +122,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.reward_config = reward or RewardConfig()
         if control not in CONTROLS:
             raise CvtscError(f"unknown control {control!r}; valid: {', '.join(CONTROLS)}")
+        if observation not in OBSERVATIONS:
+            raise CvtscError(
+                f"unknown observation {observation!r}; valid: {', '.join(OBSERVATIONS)}"
+            )
         self.control = control
         self.network: Network = (
             self.scenario.network() if control == "cav" else self.scenario.signals_network(control)
@@ -138,7 +148,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
         self.extra_sumo_options = tuple(sumo_options)
         self._agents = {
-            inter.id: AgentState(inter, self.scenario.zone_range, self.duration, control)
+            inter.id: AgentState(
+                inter, self.scenario.zone_range, self.duration, control, observation
+            )
             for inter in self.network.intersections
         }
         self.possible_agents = list(self._agents)
@@ -250,7 +262,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             lanes = busy.get(agent_id)
             if lanes is None and not state.tracked:
                 # nothing in its zone now nor a step ago: the zone stays empty, no CAV, no stop
-                observations[agent_id] = empty[state.offset : state.offset + state.encoder.size]
+                observations[agent_id] = state.encoder.empty(empty, state.offset)
                 rewards[agent_id] = 0.0
                 infos[agent_id] = {
                     "needs_action": False, "released": [], "time": now, "halted": 0,

@@ -65,6 +65,16 @@ class Movement:
     """True when ``from_edge`` has the highest priority among the junction's incoming edges."""
     yields_to: frozenset[int]
     """Indices of the movements this one must yield to (empty for a priority movement)."""
+    turn: str = "straight"
+    """``left``, ``straight``, ``right`` or ``uturn`` (from netconvert's link direction)."""
+    heading: float = 0.0
+    """Direction of travel at the end of the incoming edge, degrees counterclockwise from +x."""
+    exit_heading: float = 0.0
+    """Direction of travel at the start of the outgoing edge, the same way."""
+    from_lanes: int = 1
+    """Lanes of the incoming edge."""
+    to_lanes: int = 1
+    """Lanes of the outgoing edge."""
 
 
 @dataclass(frozen=True)
@@ -112,6 +122,8 @@ class Intersection:
     """A net's own light only: the distinct green states of its program, in program order;
     they are the phases light controllers choose among (the derived rule below does not fit
     a junction whose approaches share one priority)."""
+    lefthand: bool = False
+    """The net drives on the left (netconvert's ``--lefthand``)."""
 
     @property
     def signal_phases(self) -> tuple[frozenset[int], ...]:
@@ -251,7 +263,8 @@ def load_network(
     path = Path(net_path)
     if not path.is_file():
         raise CvtscError(f"net file not found: {path}")
-    parse_xml(path, "net file")  # a quick well-formedness check gives a readable error
+    root = parse_xml(path, "net file").getroot()  # a well-formedness check: a readable error
+    lefthand = root.get("lefthand", "false").lower() == "true"
     try:
         net = sumolib.net.readNet(str(path), withInternal=True, withPrograms=own_programs)
     except Exception as exc:
@@ -283,7 +296,9 @@ def load_network(
         raise CvtscError(_nothing_to_control(path.name, signalized, courtesy, lights, shared))
     agent_ids = {node.getID() for node in eligible}
     intersections = tuple(
-        _build_intersection(net, node, zone_range, vehicle_spacing, agent_ids, own_programs)
+        _build_intersection(
+            net, node, zone_range, vehicle_spacing, agent_ids, own_programs, lefthand
+        )
         for node in sorted(eligible, key=lambda n: n.getID())
     )
     lanes = [lane for edge in net.getEdges(withInternal=True) for lane in edge.getLanes()]
@@ -406,8 +421,26 @@ def _green_states(tls) -> tuple[str, ...]:
     return tuple(states)
 
 
+TURNS = {"l": "left", "s": "straight", "r": "right", "t": "uturn"}
+"""netconvert's link directions (``L``/``R``: partly left/right, lower-cased first)."""
+
+
+def _heading(edge, at_end: bool) -> float:
+    """Direction of travel (degrees counterclockwise from +x) over an edge's last (first)
+    shape segment."""
+    shape = edge.getShape()
+    a, b = (shape[-2], shape[-1]) if at_end else (shape[0], shape[1])
+    return math.degrees(math.atan2(b[1] - a[1], b[0] - a[0])) % 360.0
+
+
 def _build_intersection(
-    net, node, zone_range: float, spacing: float, agent_ids: set[str], own_programs: bool = False
+    net,
+    node,
+    zone_range: float,
+    spacing: float,
+    agent_ids: set[str],
+    own_programs: bool = False,
+    lefthand: bool = False,
 ) -> Intersection:
     conns = _normal_connections(node)
     incoming = [e for e in node.getIncoming() if e.getFunction() != "internal"]
@@ -433,6 +466,9 @@ def _build_intersection(
         for bit, flag in enumerate(reversed(response)):
             if flag == "1" and bit in link_movement and link_movement[bit] != mine:
                 yields[mine].add(link_movement[bit])
+    direction = {}
+    for c in conns:
+        direction.setdefault((c.getFrom().getID(), c.getTo().getID()), c.getDirection())
     movements = tuple(
         Movement(
             index=i,
@@ -441,6 +477,11 @@ def _build_intersection(
             to_edge=t,
             main_road=net.getEdge(f).getPriority() == top_priority,
             yields_to=frozenset(yields[i]),
+            turn=TURNS.get(direction[(f, t)].lower(), "straight"),
+            heading=_heading(net.getEdge(f), at_end=True),
+            exit_heading=_heading(net.getEdge(t), at_end=False),
+            from_lanes=net.getEdge(f).getLaneNumber(),
+            to_lanes=net.getEdge(t).getLaneNumber(),
         )
         for i, (f, t) in enumerate(pairs)
     )
@@ -509,6 +550,7 @@ def _build_intersection(
         tls_links=tuple(tls_links.get(i, -1) for i in range(n_links)),
         tls_id=tls_id,
         program_states=_green_states(net.getTLS(tls_id)) if own_programs and tls_id else (),
+        lefthand=lefthand,
     )
 
 

@@ -34,7 +34,12 @@ class ObservationEncoder(Protocol):
     size: int
     """Values in one (flat) observation."""
 
-    def encode(self, zone: list[ZoneRow], now: float) -> np.ndarray: ...
+    def encode(self, zone: list[ZoneRow], now: float) -> Any: ...
+
+    def empty(self, block: np.ndarray, offset: int) -> Any:
+        """The observation of an empty zone; slot encoders hand out their part of ``block``
+        (one zeroed array per step for all agents), from ``offset`` on."""
+        ...
 
 
 class SlotObservation:
@@ -67,6 +72,9 @@ class SlotObservation:
         return spaces.Box(
             low=np.tile(low, self.n_slots), high=np.tile(high, self.n_slots), dtype=np.float32
         )
+
+    def empty(self, block: np.ndarray, offset: int) -> np.ndarray:
+        return block[offset : offset + self.size]
 
     def encode(self, zone: list[Any], now: float) -> np.ndarray:
         """Fill the slots from the sorted zone snapshot.

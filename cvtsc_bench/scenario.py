@@ -15,6 +15,8 @@ from pathlib import Path
 from cvtsc_bench import shipped
 from cvtsc_bench.demand import VEHICLE_SPACING, CountTable, DemandSpec, load_counts, parse_demand
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.generator import FAMILY, HELD_OUT_SEEDS, draw_layout, generated_net, parse_instance
+from cvtsc_bench.generator import VERSION as GENERATOR_VERSION
 from cvtsc_bench.network import Network, load_network
 from cvtsc_bench.versioning import pick
 
@@ -66,10 +68,14 @@ class Scenario:
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""
     notes: dict[str, str] = field(default_factory=dict)
+    instance: str = ""
+    """Which member of a generated family (its seed); empty for a single scenario."""
 
     @property
     def id(self) -> str:
-        return f"{self.name}-v{self.version}"
+        """``t3-v0``; a generated family's member adds its seed: ``random-junction-v0:17``."""
+        base = f"{self.name}-v{self.version}"
+        return f"{base}:{self.instance}" if self.instance else base
 
     @property
     def counts(self) -> CountTable | None:
@@ -256,8 +262,28 @@ def shipped_scenarios() -> dict[str, Scenario]:
 
 
 def get_scenario(name: str) -> Scenario:
-    """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version)."""
+    """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version), or a
+    generated junction (``random-junction:SEED``)."""
+    seed = parse_instance(name)
+    if seed is not None:
+        return generated_scenario(seed)
     return pick(name, shipped_scenarios(), "scenario")
+
+
+@cache
+def generated_scenario(seed: int) -> Scenario:
+    """Member ``seed`` of ``random-junction-v0`` (see :mod:`cvtsc_bench.generator`)."""
+    layout = draw_layout(seed)
+    legs = "/".join(str(len(legs) + 2) for legs in layout.side_legs)
+    return Scenario(
+        name=FAMILY,
+        version=GENERATOR_VERSION,
+        title=f"generated junctions, seed {seed}: {layout.junctions} junction(s) with "
+        f"{legs} legs, {layout.main_lanes}-lane main road",
+        net_file=generated_net(seed),
+        instance=str(seed),
+        notes={"held_out": str(seed >= HELD_OUT_SEEDS).lower()},
+    )
 
 
 def custom_scenario(

@@ -1,0 +1,203 @@
+"""``random-junction-v0``: a family of junction nets in which a seed picks the net.
+
+A seed draws a :class:`JunctionLayout`: one to three priority junctions along a main road,
+three or four legs each at varied angles, one or two lanes per approach, optional turn
+pockets, and which road has priority. :func:`plain_sources` writes it as netconvert's plain
+XML, :func:`generated_net` builds it once and caches it (the same seed gives the same net),
+and :func:`generated_scenario` makes it a scenario. Demand is the generic fringe-route demand
+of any net (``--demand`` is the total inflow).
+
+Seeds from :data:`HELD_OUT_SEEDS` on are kept out of training: they measure zero-shot results.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+import re
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cvtsc_bench.errors import CvtscError
+
+FAMILY = "random-junction"
+VERSION = 0
+HELD_OUT_SEEDS = 1_000_000
+"""Seeds at or above this are held out: training refuses them, zero-shot results use them."""
+NETCONVERT_OPTIONS = ("--no-turnarounds", "true", "--offset.disable-normalization", "true")
+
+
+@dataclass(frozen=True)
+class JunctionLayout:
+    """The shape of one generated net, all drawn from its seed."""
+
+    seed: int
+    spacing: float
+    """m between neighbouring junctions along the main road."""
+    approach: float
+    """m of each road from the outermost junctions to the net's edge."""
+    side_legs: tuple[tuple[float, ...], ...]
+    """Per junction, the bearings (degrees, counterclockwise from the main road's direction
+    of increasing x) of its side legs: one leg for a T, two for a four-way."""
+    main_lanes: int
+    side_lanes: int
+    main_speed: float
+    side_speed: float
+    side_has_priority: bool
+    """A single four-way whose crossing road has priority (the 'main road' yields)."""
+    turn_pockets: float
+    """Length (m) of an extra lane on the main road before each junction (netconvert gives
+    it turns); 0: none."""
+
+    @property
+    def junctions(self) -> int:
+        return len(self.side_legs)
+
+
+def draw_layout(seed: int) -> JunctionLayout:
+    """The layout of seed ``seed`` (a pure function of it)."""
+    if seed < 0:
+        raise CvtscError(f"{FAMILY} seeds are non-negative integers, not {seed}")
+    rng = np.random.default_rng([VERSION, seed])
+    count = int(rng.choice([1, 2, 3], p=[0.6, 0.25, 0.15]))
+    legs: list[tuple[float, ...]] = []
+    for _ in range(count):
+        north = 90.0 + float(rng.uniform(-20.0, 20.0))
+        south = 270.0 + float(rng.uniform(-20.0, 20.0))
+        shape = rng.choice(["north", "south", "both"], p=[0.3, 0.3, 0.4])
+        legs.append({"north": (north,), "south": (south,), "both": (north, south)}[str(shape)])
+    four_way_alone = count == 1 and len(legs[0]) == 2
+    return JunctionLayout(
+        seed=seed,
+        spacing=float(rng.uniform(200.0, 350.0)),
+        approach=float(rng.uniform(200.0, 350.0)),
+        side_legs=tuple(legs),
+        main_lanes=int(rng.choice([1, 2], p=[0.6, 0.4])),
+        side_lanes=int(rng.choice([1, 2], p=[0.8, 0.2])),
+        main_speed=float(rng.choice([11.11, 13.89, 16.67])),
+        side_speed=float(rng.choice([8.33, 11.11, 13.89])),
+        side_has_priority=bool(four_way_alone and rng.random() < 0.3),
+        turn_pockets=float(rng.uniform(30.0, 60.0)) if rng.random() < 0.3 else 0.0,
+    )
+
+
+def plain_sources(
+    layout: JunctionLayout, rotate: float = 0.0, mirror: bool = False, prefix: str = ""
+) -> tuple[str, str]:
+    """(nodes XML, edges XML) of a layout for netconvert.
+
+    ``rotate`` (degrees, about the origin), ``mirror`` (y -> -y) and ``prefix`` (put before
+    every id) give the same junctions placed or named otherwise: what the layout-free
+    observation must not notice."""
+    nodes: dict[str, tuple[float, float]] = {}
+    xs = [k * layout.spacing for k in range(layout.junctions)]
+    nodes["W"] = (-layout.approach, 0.0)
+    nodes["E"] = (xs[-1] + layout.approach, 0.0)
+    for k, x in enumerate(xs):
+        nodes[f"J{k}"] = (x, 0.0)
+        for leg, bearing in enumerate(layout.side_legs[k]):
+            rad = math.radians(bearing)
+            nodes[f"J{k}L{leg}"] = (x + layout.approach * math.cos(rad),
+                                    layout.approach * math.sin(rad))  # fmt: skip
+    main_priority, side_priority = (1, 2) if layout.side_has_priority else (2, 1)
+    roads: list[tuple[str, str, int, int, float]] = []  # from, to, lanes, priority, speed
+    chain = ["W", *(f"J{k}" for k in range(layout.junctions)), "E"]
+    for a, b in itertools.pairwise(chain):
+        roads.append((a, b, layout.main_lanes, main_priority, layout.main_speed))
+    for k in range(layout.junctions):
+        for leg in range(len(layout.side_legs[k])):
+            roads.append((f"J{k}L{leg}", f"J{k}", layout.side_lanes, side_priority,
+                          layout.side_speed))  # fmt: skip
+    cos_r, sin_r = math.cos(math.radians(rotate)), math.sin(math.radians(rotate))
+    node_lines = []
+    for name, (x, y) in nodes.items():
+        if mirror:
+            y = -y
+        x, y = x * cos_r - y * sin_r, x * sin_r + y * cos_r
+        node_lines.append(
+            f'    <node id="{prefix}{name}" x="{x:.3f}" y="{y:.3f}" type="priority"/>'
+        )
+    edge_lines = []
+    for a, b, lanes, priority, speed in roads:
+        for f, t in ((a, b), (b, a)):
+            attributes = (
+                f'id="{prefix}{f}_{t}" from="{prefix}{f}" to="{prefix}{t}" '
+                f'priority="{priority}" numLanes="{lanes}" speed="{speed}"'
+            )
+            pocket = layout.turn_pockets and lanes == layout.main_lanes and t.startswith("J")
+            if pocket and "L" not in f:
+                after = " ".join(str(i) for i in range(lanes + 1))
+                split = f'<split pos="-{layout.turn_pockets:.1f}" lanes="{after}"/>'
+                edge_lines.append(f"    <edge {attributes}>{split}</edge>")
+            else:
+                edge_lines.append(f"    <edge {attributes}/>")
+    header = f"<!-- {FAMILY}-v{VERSION} seed {layout.seed} -->"
+    return (
+        "\n".join(["<nodes>", header, *node_lines, "</nodes>"]) + "\n",
+        "\n".join(["<edges>", header, *edge_lines, "</edges>"]) + "\n",
+    )
+
+
+def build_net(layout: JunctionLayout, out: Path, **placement: object) -> Path:
+    """Build a layout's net with netconvert into ``out`` (``placement``: see plain_sources;
+    a mirrored net drives on the left, so that it is the mirror image of the traffic too)."""
+    from cvtsc_bench.sumo_home import sumo_binary
+
+    nodes, edges = plain_sources(layout, **placement)  # type: ignore[arg-type]
+    options = list(NETCONVERT_OPTIONS)
+    if placement.get("mirror"):
+        options += ["--lefthand", "true"]
+    with tempfile.TemporaryDirectory(prefix="cvtsc-gen-") as tmp:
+        (Path(tmp) / "net.nod.xml").write_text(nodes)
+        (Path(tmp) / "net.edg.xml").write_text(edges)
+        cmd = [
+            sumo_binary("netconvert"), "--node-files", "net.nod.xml", "--edge-files",
+            "net.edg.xml", *options, "--no-warnings", "true", "-o", "net.net.xml",
+        ]  # fmt: skip
+        done = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise CvtscError(f"netconvert failed for {FAMILY} seed {layout.seed}: "
+                             f"{done.stderr.strip()[:300]}")  # fmt: skip
+        text = (Path(tmp) / "net.net.xml").read_text()
+    # without the build time (the file names in its header are fixed): one seed, one file
+    Path(out).write_text(re.sub(r"generated on \S+ by", "generated by", text, count=1))
+    return Path(out)
+
+
+def cache_folder() -> Path:
+    """Where generated nets are kept: ``$CVTSC_BENCH_CACHE`` or the user's cache folder."""
+    root = os.environ.get("CVTSC_BENCH_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "cvtsc-bench"
+    )
+    return Path(root) / f"{FAMILY}-v{VERSION}"
+
+
+def generated_net(seed: int) -> Path:
+    """The net of ``seed``, built on first use and cached (written atomically)."""
+    path = cache_folder() / f"{seed}.net.xml"
+    if not path.is_file():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        part = path.with_name(f"{path.name}.{os.getpid()}.part")
+        try:
+            build_net(draw_layout(seed), part)
+            part.replace(path)
+        finally:
+            part.unlink(missing_ok=True)
+    return path
+
+
+def parse_instance(text: str) -> int | None:
+    """The seed of ``random-junction:SEED`` or ``random-junction-v0:SEED``; None otherwise."""
+    name, sep, seed = text.partition(":")
+    if not sep or name not in (FAMILY, f"{FAMILY}-v{VERSION}"):
+        if name.startswith(FAMILY + "-v") and sep:
+            raise CvtscError(f"{name} does not exist; the generator is {FAMILY}-v{VERSION}")
+        return None
+    if not seed.isdigit():
+        raise CvtscError(f"{text}: the part after ':' is the seed, a non-negative integer")
+    return int(seed)

@@ -1,0 +1,138 @@
+"""The layout-free token observation: its space, and that the same junction rotated, renamed
+or mirrored gives the same tokens."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.generator import build_net, draw_layout
+from cvtsc_bench.network import load_network
+from cvtsc_bench.scenario import custom_scenario
+from cvtsc_bench.tokens import MOVEMENT_DESCRIPTOR, TokenObservation
+
+SEED = 9  # a single four-way: 12 movements, 9 actions, asymmetric angles
+
+
+def _routes(net: Path, out: Path, prefix: str = "") -> Path:
+    """A route file over every fringe route of the unrenamed net, ids given ``prefix``."""
+    routes = load_network(net.with_name("plain.net.xml")).routes
+    lines = ["<routes>", '<vType id="hv"/>', '<vType id="cav"/>']
+    for k in range(60):
+        route = routes[k % len(routes)]
+        edges = " ".join(prefix + e for e in route.edges)
+        vtype = "cav" if k % 2 else "hv"
+        lines.append(f'<vehicle id="v{k}" type="{vtype}" depart="{2 * k}"><route edges="{edges}"/>'
+                     "</vehicle>")  # fmt: skip
+    out.write_text("\n".join([*lines, "</routes>"]) + "\n")
+    return out
+
+
+def _episode(net: Path, routes: Path, steps: int = 150) -> list[dict]:
+    env = CvtscParallelEnv(custom_scenario(net, routes, cav_types=("cav",)), cav_rate=None,
+                           duration=steps, seed=1, observation="tokens")  # fmt: skip
+    try:
+        observations, _ = env.reset()
+        (agent,) = env.possible_agents
+        seen = [observations[agent]]
+        while env.agents:
+            observations, *_ = env.step({agent: 0})
+            if agent in observations:
+                seen.append(observations[agent])
+    finally:
+        env.close()
+    return seen
+
+
+def _rows(array: np.ndarray) -> np.ndarray:
+    """Rows in an order that does not depend on the token order (sorted, rounded keys)."""
+    keys = np.round(array, 2)
+    return array[np.lexsort(keys.T[::-1])] if len(array) else array
+
+
+def _signature(obs: dict, vehicles: bool = True) -> tuple:
+    """The tokens as sets: movement and vehicle rows sorted, each action by its features and the
+    descriptors of the movements it halts and frees, the foe relation by descriptors."""
+    n_desc = len(MOVEMENT_DESCRIPTOR)
+    movements = obs["movements"][obs["movement_mask"] > 0]
+    desc = [tuple(np.round(row[:n_desc], 3)) for row in movements]
+    actions = []
+    for k in np.flatnonzero(obs["action_mask"]):
+        halted = sorted(desc[i] for i in np.flatnonzero(obs["halts"][k]))
+        freed = sorted(desc[i] for i in np.flatnonzero(obs["frees"][k]))
+        actions.append((tuple(np.round(obs["actions"][k], 3)), tuple(halted), tuple(freed)))
+    yields = sorted((desc[i], desc[j]) for i, j in zip(*np.nonzero(obs["yields"]), strict=True))
+    arrays = [_rows(movements if vehicles else movements[:, :n_desc])]
+    if vehicles:
+        arrays.append(_rows(obs["vehicles"][obs["vehicle_mask"] > 0]))
+    return (sorted(actions), yields), arrays
+
+
+def _same_tokens(a: tuple, b: tuple) -> bool:
+    """Equal descriptors and relations; live values equal up to SUMO's rounding of a net's
+    lengths (a rotated net's lanes differ in the last millimetres)."""
+    (exact_a, arrays_a), (exact_b, arrays_b) = a, b
+    return exact_a == exact_b and all(
+        x.shape == y.shape and np.allclose(x, y, atol=0.01)
+        for x, y in zip(arrays_a, arrays_b, strict=True)
+    )
+
+
+@pytest.fixture(scope="module")
+def nets(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    folder = tmp_path_factory.mktemp("tokens")
+    layout = draw_layout(SEED)
+    placements = {"plain": {}, "rotated": {"rotate": 73.0}, "renamed": {"prefix": "x"},
+                  "mirrored": {"mirror": True}}  # fmt: skip
+    return {
+        name: build_net(layout, folder / f"{name}.net.xml", **placement)
+        for name, placement in placements.items()
+    }
+
+
+def test_tokens_fit_their_space_and_mark_real_entries(nets: dict[str, Path]) -> None:
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=120, seed=2,
+                           observation="tokens")  # fmt: skip
+    try:
+        observations, _ = env.reset()
+        space = env.observation_space("C")
+        while env.agents:
+            assert space.contains(observations["C"])
+            observations, *_ = env.step({"C": 0})
+    finally:
+        env.close()
+    obs = observations["C"] if observations else None
+    inter = env.network.intersections[0]
+    assert obs is None or obs["movement_mask"].sum() == len(inter.movements)
+    encoder = TokenObservation(inter, 150.0, 120.0, True, len(inter.actions))
+    empty = encoder.empty(np.empty(0), 0)
+    assert empty["action_mask"].sum() == len(inter.actions)
+    assert empty["actions"][0, 0] == 1.0 and empty["halts"][0].sum() == 0  # road signs
+
+
+@pytest.mark.parametrize("variant", ["rotated", "renamed"])
+def test_rotating_or_renaming_a_junction_leaves_its_tokens_unchanged(
+    nets: dict[str, Path], variant: str, tmp_path: Path
+) -> None:
+    plain = _episode(nets["plain"], _routes(nets["plain"], tmp_path / "p.rou.xml"))
+    prefix = "x" if variant == "renamed" else ""
+    other = _episode(nets[variant], _routes(nets["plain"], tmp_path / "o.rou.xml", prefix))
+    assert len(plain) == len(other) > 100
+    busy = [o for o in plain if o["vehicle_mask"].sum() >= 3]
+    assert len(busy) > 30  # the comparison is not about empty zones
+    for mine, theirs in zip(plain, other, strict=True):
+        assert _same_tokens(_signature(mine), _signature(theirs))
+
+
+def test_mirroring_a_junction_leaves_its_movement_and_action_tokens_unchanged(
+    nets: dict[str, Path],
+) -> None:
+    def static(net: Path) -> tuple:
+        inter = load_network(net).intersections[0]
+        encoder = TokenObservation(inter, 150.0, 3600.0, True, len(inter.actions))
+        return _signature(encoder.empty(np.empty(0), 0), vehicles=False)
+
+    assert _same_tokens(static(nets["plain"]), static(nets["mirrored"]))
