@@ -132,3 +132,55 @@ class LearnedTrafficLights(CvtscAgent):
 
     def __init__(self, variant: str | None = None) -> None:
         super().__init__(variant or "tl")
+
+
+UNIVERSAL = "universal/cvtsc-universal"
+"""The layout-free agent's place under the shipped agents (``.pt`` weights, ``.toml`` recipe)."""
+
+
+class UniversalCvtsc(Controller):
+    """cvtsc-universal: one layout-free PPO policy (token observation, attention over
+    movements, a pointer over actions) for any junction and any CAV rate, zero-shot.
+    ``agent_file=PATH`` loads another token agent, e.g. a training run's ``best.pt``."""
+
+    name = "cvtsc-universal"
+    controls = "cav"
+    observation = "tokens"
+
+    def __init__(self, agent_file: str | Path | None = None) -> None:
+        self.agent_file = Path(agent_file) if agent_file is not None else None
+        self.actor: Any = None
+
+    def weights(self) -> Path:
+        if self.agent_file is not None:
+            return resolve_agent_path(str(self.agent_file))
+        path = shipped.agents_folder() / f"{UNIVERSAL}.pt"
+        if not path.is_file():
+            raise CvtscError(
+                "no trained cvtsc-universal ships yet: train one with `cvtsc-bench train "
+                "--controller cvtsc-universal`, then pass --controller-option agent_file=PATH"
+            )
+        return path
+
+    def fingerprint_files(self, scenario_name: str) -> list[Path]:
+        return [self.weights()]
+
+    def reset(self, env: Any) -> None:
+        if self.actor is None:
+            from cvtsc_bench.learn.token_policy import TokenActorCritic
+
+            policy = AgentFile.load(self.weights()).policy
+            if not isinstance(policy, TokenActorCritic):
+                raise CvtscError(f"{self.weights()} is not a layout-free (token) agent")
+            self.actor = policy.frozen()
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        from cvtsc_bench.learn.inference import stack
+
+        actions = dict.fromkeys(observations, 0)
+        deciding = [a for a in observations if infos[a]["needs_action"]]
+        if deciding:
+            logits, _ = self.actor.forward(stack([observations[a] for a in deciding]))
+            for agent, best in zip(deciding, logits.argmax(axis=1), strict=True):
+                actions[agent] = int(best)
+        return actions

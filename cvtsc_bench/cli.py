@@ -118,7 +118,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     train = sub.add_parser("train", help="train a learned controller (PPO)")
     train.add_argument("--scenario", help="scenario id or name (default: from --config)")
-    train.add_argument("--controller", choices=["cvtsc", "tl"], help="what to learn")
+    train.add_argument(
+        "--controller",
+        choices=["cvtsc", "tl", "cvtsc-universal"],
+        help="what to learn (cvtsc-universal: its shipped recipe, layout-free, over a mixture)",
+    )
+    train.add_argument("--net", type=Path, help="train on this SUMO net instead of a scenario")
     train.add_argument("--cav-rate", type=_cav_rate, help="CAV share of the training traffic")
     train.add_argument("--config", type=Path, help="TOML training config (TrainConfig fields)")
     train.add_argument("--steps", type=_positive_int, help="simulated seconds to train for")
@@ -255,12 +260,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _cmd_train(args: argparse.Namespace) -> int:
     from cvtsc_bench.learn.config import TrainConfig
+    from cvtsc_bench.learn.rollout import episode_scenario
     from cvtsc_bench.learn.trainer import Trainer
-    from cvtsc_bench.scenario import get_scenario
 
+    universal = args.controller == "cvtsc-universal"
+    if args.net is not None:
+        if args.scenario:
+            raise CvtscError("give --scenario or --net, not both")
+        if not args.net.is_file():
+            raise CvtscError(f"net file not found: {args.net}")
     overrides = {
-        "scenario": args.scenario,
-        "controller": args.controller,
+        "scenario": str(args.net) if args.net is not None else args.scenario,
+        "controller": None if universal else args.controller,
         "cav_rate": args.cav_rate,
         "total_steps": args.steps,
         "workers": args.workers,
@@ -270,13 +281,20 @@ def _cmd_train(args: argparse.Namespace) -> int:
     if args.resume is not None:
         trainer = Trainer.resume(args.resume, total_steps=args.steps, workers=args.workers)
     else:
-        if args.config is not None:
-            config = TrainConfig.from_toml(args.config, **overrides)
+        recipe = args.config
+        if recipe is None and universal:
+            from cvtsc_bench import shipped
+
+            recipe = shipped.agents_folder() / "universal" / "cvtsc-universal.toml"
+        if recipe is not None:
+            config = TrainConfig.from_toml(recipe, **overrides)
         else:
             config = TrainConfig(**{k: v for k, v in overrides.items() if v is not None})
-        get_scenario(config.scenario)  # one clear line for an unknown scenario
+        episode_scenario(config, 0)  # one clear line for an unknown scenario
         out = args.out or Path("runs") / (
-            f"{config.scenario}-{config.controller}-p{round(100 * config.cav_rate)}"
+            f"{Path(config.scenario).name.split('.')[0]}-{config.controller}"
+            f"{'-tokens' if config.observation == 'tokens' else ''}"
+            f"-p{round(100 * config.cav_rate)}"
             f"{'' if config.return_scaling else '-nors'}-s{config.seed}"
         )
         if (out / "checkpoint.pt").exists():

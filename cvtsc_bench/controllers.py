@@ -26,6 +26,7 @@ ENTRY_POINT_GROUP = "cvtsc_bench.controllers"
 BUILTIN: dict[str, str] = {
     "rs": "cvtsc_bench.baselines.road_signs:RoadSigns",
     "cvtsc": "cvtsc_bench.baselines.cvtsc:CvtscAgent",
+    "cvtsc-universal": "cvtsc_bench.baselines.cvtsc:UniversalCvtsc",
     "tl": "cvtsc_bench.baselines.cvtsc:LearnedTrafficLights",
     "fixed-time": "cvtsc_bench.baselines.signals:FixedTime",
     "max-pressure": "cvtsc_bench.baselines.signals:MaxPressure",
@@ -45,6 +46,8 @@ class Controller:
     ``signals``: the signalized variant (actions: green phases, 3 s amber, 2 s all-red);
     ``actuated``: the variant with SUMO's actuated lights, which need no action (always 0);
     ``static``: the lights' own fixed programs run untouched (a net's own lights; always 0)."""
+    observation = "slots"
+    """What the env shows it: ``slots`` (the paper's vector) or ``tokens`` (layout-free)."""
     cav_blind = False
     """True only if nothing the controller does depends on which vehicles are CAVs (it halts
     no CAV and reads no CAV flag). A suite evaluation then simulates each episode once and

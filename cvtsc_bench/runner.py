@@ -97,6 +97,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         seed=seed,
         gui=config.gui,
         control=control_of(controller, config.scenario),
+        observation=getattr(controller, "observation", "slots"),
     )
     try:
         observations, infos = env.reset(seed=seed)
@@ -168,6 +169,7 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
         demand=config.demand,
         duration=config.duration,
         control=control_of(probe, config.scenario),
+        observation=getattr(probe, "observation", "slots"),
     ).close()
     result = RunResult(
         config=config,

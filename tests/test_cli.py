@@ -195,7 +195,8 @@ def test_unknown_controller_lists_valid_ones(capsys) -> None:
     _bad(
         capsys,
         ["run", "--scenario", "t3", "--controller", "magic"],
-        "valid names: actuated, courteous, cvtsc, fixed-time, max-pressure, rs, tl",
+        "valid names: actuated, courteous, cvtsc, cvtsc-universal, fixed-time, max-pressure, "
+        "rs, tl",
     )
 
 

@@ -19,7 +19,15 @@ class TrainConfig:
     """PPO settings of one agent (see the field docstrings; TOML keys are the field names)."""
 
     scenario: str = "t3"
-    """Scenario id or name the agent is trained on."""
+    """Scenario id or name the agent is trained on; ``mixture``: each episode draws a
+    generated junction (seeds 0-999) or, one time in four, a shipped scenario."""
+    observation: str = "slots"
+    """``slots`` (the paper's vector, an MLP per junction layout) or ``tokens`` (the
+    layout-free observation and its attention policy: one network for every junction)."""
+    cav_rate_range: tuple[float, ...] = ()
+    """(low, high): each episode draws its CAV rate uniformly from it; empty: ``cav_rate``."""
+    token_width: int = 64
+    """Tokens only: width of the token embeddings and attention layers."""
     controller: str = "cvtsc"
     """``cvtsc`` (courteous stops for CAVs) or ``tl`` (traffic lights, signalized variant)."""
     cav_rate: float = 0.5
@@ -98,6 +106,8 @@ class TrainConfig:
         data.update({k: v for k, v in overrides.items() if v is not None})
         if "hidden" in data:
             data["hidden"] = tuple(int(h) for h in data["hidden"])
+        if "cav_rate_range" in data:
+            data["cav_rate_range"] = tuple(float(r) for r in data["cav_rate_range"])
         return cls(**data)
 
     def to_toml(self) -> str:

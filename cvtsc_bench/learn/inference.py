@@ -5,8 +5,22 @@ run every decision. No torch here, so a rollout worker never imports it (seconds
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
+
+
+class Actor(Protocol):
+    """What acts in rollouts and in the shipped controllers, whatever the network."""
+
+    def values(self, obs: Any) -> np.ndarray: ...
+
+    def greedy(self, obs: Any) -> int: ...
+
+    def sample(
+        self, obs: Any, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+
 
 Layers = tuple[tuple[np.ndarray, np.ndarray], ...]
 """(weight as inputs x outputs, bias) per linear layer, ReLU between them."""
@@ -82,12 +96,37 @@ class FrozenPolicy:
         self, obs: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(actions, log-probabilities, values) for a batch, actions drawn from the policy."""
-        logits32, values = self.forward(obs)
-        logits = logits32.astype(np.float64)
-        logits -= logits.max(axis=1, keepdims=True)
-        logp_all = logits - np.log(np.exp(logits).sum(axis=1, keepdims=True))
-        cumulative = np.cumsum(np.exp(logp_all), axis=1)
-        draws = rng.random(len(obs))[:, None] * cumulative[:, -1:]
-        actions = np.minimum((cumulative <= draws).sum(axis=1), logits.shape[1] - 1)
-        logps = logp_all[np.arange(len(obs)), actions]
+        logits, values = self.forward(obs)
+        actions, logps = draw(logits, rng)
         return actions, logps, values.astype(np.float64)
+
+
+Observation = np.ndarray | dict[str, np.ndarray]
+"""One observation: the paper's slot vector, or the token observation's arrays."""
+
+
+def stack(observations: list[Observation]) -> Observation:
+    """A batch from single observations (dicts stack key by key)."""
+    first = observations[0]
+    if isinstance(first, dict):
+        return {key: np.stack([o[key] for o in observations]) for key in first}  # type: ignore[index]
+    return np.stack(observations)  # type: ignore[arg-type]
+
+
+def concatenate(batches: list[Observation]) -> Observation:
+    """One batch from several (dicts key by key)."""
+    first = batches[0]
+    if isinstance(first, dict):
+        return {key: np.concatenate([b[key] for b in batches]) for key in first}  # type: ignore[index]
+    return np.concatenate(batches)  # type: ignore[arg-type]
+
+
+def draw(logits: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """(actions, log-probabilities) drawn from a batch of logits."""
+    logits = logits.astype(np.float64)
+    logits -= logits.max(axis=1, keepdims=True)
+    logp_all = logits - np.log(np.exp(logits).sum(axis=1, keepdims=True))
+    cumulative = np.cumsum(np.exp(logp_all), axis=1)
+    draws = rng.random(len(logits))[:, None] * cumulative[:, -1:]
+    actions = np.minimum((cumulative <= draws).sum(axis=1), logits.shape[1] - 1)
+    return actions, logp_all[np.arange(len(logits)), actions]

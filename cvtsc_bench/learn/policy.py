@@ -15,6 +15,8 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.inference import FrozenPolicy, Layers
 
 FORMAT = "cvtsc-bench-agent-v1"
+TOKEN_FORMAT = "cvtsc-bench-token-agent-v1"
+"""A layout-free agent: the whole token network (its value head is part of it)."""
 
 
 def mlp(inputs: int, hidden: tuple[int, ...], outputs: int) -> nn.Sequential:
@@ -73,20 +75,30 @@ def resolve_agent_path(text: str) -> Path:
 class AgentFile:
     """A trained agent as shipped: policy weights plus how it was made."""
 
-    policy: ActorCritic
+    policy: Any
+    """An :class:`ActorCritic` (slot observation) or a ``TokenActorCritic``."""
     meta: dict[str, Any] = field(default_factory=dict)
 
     def save(self, path: Path) -> None:
         """Write weights (float16 to keep files small) and metadata atomically."""
-        state = {k: v.to(torch.float16) for k, v in self.policy.policy.state_dict().items()}
-        payload = {
-            "format": FORMAT,
-            "obs_dim": self.policy.obs_dim,
-            "n_actions": self.policy.n_actions,
-            "hidden": list(self.policy.hidden),
-            "policy": state,
-            "meta": json.dumps(self.meta, sort_keys=True, default=str),
-        }
+        from cvtsc_bench.learn.token_policy import TokenActorCritic
+
+        meta = json.dumps(self.meta, sort_keys=True, default=str)
+        if isinstance(self.policy, TokenActorCritic):
+            width, layers, heads = self.policy.shape
+            payload: dict[str, Any] = {
+                "format": TOKEN_FORMAT, "width": width, "layers": layers, "heads": heads,
+                "state": _half(self.policy.state_dict()), "meta": meta,
+            }  # fmt: skip
+        else:
+            payload = {
+                "format": FORMAT,
+                "obs_dim": self.policy.obs_dim,
+                "n_actions": self.policy.n_actions,
+                "hidden": list(self.policy.hidden),
+                "policy": _half(self.policy.policy.state_dict()),
+                "meta": meta,
+            }
         tmp = path.with_name(path.name + ".part")
         torch.save(payload, tmp)
         tmp.replace(path)
@@ -97,9 +109,20 @@ class AgentFile:
             payload = torch.load(path, map_location="cpu", weights_only=True)
         except Exception as exc:
             raise CvtscError(f"cannot load agent file {path}: {exc}") from None
-        if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        kind = payload.get("format") if isinstance(payload, dict) else None
+        if kind == TOKEN_FORMAT:
+            from cvtsc_bench.learn.token_policy import TokenActorCritic
+
+            net = TokenActorCritic(payload["width"], payload["layers"], payload["heads"])
+            net.load_state_dict({k: v.float() for k, v in payload["state"].items()})
+            return cls(policy=net.eval(), meta=json.loads(payload["meta"]))
+        if kind != FORMAT:
             raise CvtscError(f"{path} is not a cvtsc-bench agent file")
         policy = ActorCritic(payload["obs_dim"], payload["n_actions"], tuple(payload["hidden"]))
         policy.policy.load_state_dict({k: v.float() for k, v in payload["policy"].items()})
         policy.eval()
         return cls(policy=policy, meta=json.loads(payload["meta"]))
+
+
+def _half(state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    return {k: v.to(torch.float16) for k, v in state.items()}

@@ -14,33 +14,68 @@ import numpy as np
 
 from cvtsc_bench.env import CvtscParallelEnv, RewardConfig
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.inference import FrozenPolicy
+from cvtsc_bench.learn.inference import Actor, Observation, concatenate, stack
 from cvtsc_bench.learn.returns import adaptive_gae, return_scale
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
-from cvtsc_bench.scenario import get_scenario
+from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario
+
+TOKENS = "tokens"
+"""The layout key of the token observation: one policy for every junction of every net."""
+MIXTURE = "mixture"
+"""``scenario = "mixture"``: each episode's seed draws its net (:func:`episode_scenario`)."""
+MIXTURE_SHIPPED = ("t3", "tulla", "corridor")
+MIXTURE_SHIPPED_SHARE = 0.25
+"""Share of a mixture's episodes on the shipped scenarios; the rest on generated junctions."""
+TRAIN_JUNCTIONS = 1000
+"""A mixture draws generated junctions from seeds 0-999 (far from the held-out seeds)."""
 
 
 def layout_key(env: CvtscParallelEnv, agent: str) -> str:
     """Agents whose observation and action sizes match share parameters."""
-    obs_dim = int(np.prod(env.observation_space(agent).shape))
+    space = env.observation_space(agent)
+    if space.shape is None:  # a Dict: the token observation
+        return TOKENS
+    obs_dim = int(np.prod(space.shape))
     return f"{obs_dim}x{env.action_space(agent).n}"
+
+
+def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
+    """The scenario an episode plays: the config's (a scenario or a net file), or for a
+    mixture one drawn from the seed."""
+    if config.scenario != MIXTURE:
+        if config.scenario.endswith((".xml", ".xml.gz")):
+            return custom_scenario(config.scenario)
+        return get_scenario(config.scenario)
+    rng = np.random.default_rng([seed, 1])
+    if rng.random() < MIXTURE_SHIPPED_SHARE:
+        return get_scenario(str(rng.choice(MIXTURE_SHIPPED)))
+    return get_scenario(f"random-junction:{int(rng.integers(0, TRAIN_JUNCTIONS))}")
+
+
+def episode_cav_rate(config: TrainConfig, seed: int) -> float:
+    """The config's CAV rate, or one drawn from ``cav_rate_range`` by the episode's seed."""
+    if not config.cav_rate_range:
+        return config.cav_rate
+    low, high = config.cav_rate_range
+    return float(np.random.default_rng([seed, 2]).uniform(low, high))
 
 
 def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> CvtscParallelEnv:
     return CvtscParallelEnv(
-        get_scenario(config.scenario),
-        cav_rate=config.cav_rate,
+        episode_scenario(config, seed),
+        cav_rate=episode_cav_rate(config, seed),
         demand=demand,
         duration=duration,
         seed=seed,
         reward=RewardConfig(eta_a=config.eta_a, eta_b=config.eta_b),
         control="signals" if config.controller == "tl" else "cav",
+        observation=config.observation,
     )
 
 
 @dataclass
 class _Pending:
-    obs: np.ndarray
+    obs: Observation
     action: int
     logp: float
     value: float  # the value net's (scaled) output
@@ -53,7 +88,7 @@ class _Pending:
 class Trajectory:
     """Finished decisions of one agent in one episode."""
 
-    obs: list[np.ndarray] = field(default_factory=list)
+    obs: list[Observation] = field(default_factory=list)
     actions: list[int] = field(default_factory=list)
     logps: list[float] = field(default_factory=list)
     values: list[float] = field(default_factory=list)
@@ -71,9 +106,7 @@ class Trajectory:
         self.seconds.append(p.seconds)
 
 
-def collect_episode(
-    config: TrainConfig, policies: dict[str, FrozenPolicy], seed: int
-) -> dict[str, Any]:
+def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) -> dict[str, Any]:
     """One training episode; returns per-layout batches with advantages and returns.
 
     The agents that need a decision in a step are acted for together: one batched forward
@@ -97,8 +130,8 @@ def collect_episode(
                 if infos[agent]["needs_action"]:
                     deciding.setdefault(layout[agent], []).append(agent)
             for key, agents in deciding.items():
-                obs = np.stack([observations[a] for a in agents])
-                chosen, logps, values = policies[key].sample(obs, rng)
+                batch = stack([observations[a] for a in agents])
+                chosen, logps, values = policies[key].sample(batch, rng)
                 for i, agent in enumerate(agents):
                     scale = (
                         return_scale(infos[agent]["vehicles"], capacity[agent],
@@ -110,7 +143,7 @@ def collect_episode(
                     if previous is not None:
                         trajectories[agent].add(previous)
                     action = int(chosen[i])
-                    pending[agent] = _Pending(obs[i], action, float(logps[i]),
+                    pending[agent] = _Pending(observations[agent], action, float(logps[i]),
                                               float(values[i]), scale)  # fmt: skip
                     actions[agent] = action
             observations, rewards, _, _, infos = env.step(actions)
@@ -136,11 +169,11 @@ def collect_episode(
 
 def _finish(
     config: TrainConfig,
-    policies: dict[str, FrozenPolicy],
+    policies: dict[str, Actor],
     layout: dict[str, str],
     trajectories: dict[str, Trajectory],
     pending: dict[str, _Pending | None],
-    last_obs: dict[str, np.ndarray],
+    last_obs: dict[str, Observation],
     last_infos: dict[str, dict],
     capacity: dict[str, int],
 ) -> dict[str, dict[str, np.ndarray]]:
@@ -156,7 +189,7 @@ def _finish(
         obs_last = last_obs.get(agent)
         last_value = 0.0
         if obs_last is not None:
-            v = float(policy.values(obs_last[None])[0])
+            v = float(policy.values(stack([obs_last]))[0])
             n_last = last_infos.get(agent, {}).get("vehicles", 0)
             last_scale = (
                 return_scale(n_last, capacity[agent], config.scaling_power)
@@ -177,16 +210,16 @@ def _finish(
         batch = out.setdefault(
             layout[agent], {"obs": [], "actions": [], "logps": [], "advantages": [], "returns": []}
         )
-        batch["obs"].append(np.stack(traj.obs))
+        batch["obs"].append(stack(traj.obs))
         batch["actions"].append(np.asarray(traj.actions))
         batch["logps"].append(np.asarray(traj.logps))
         batch["advantages"].append(adv * scales)
         batch["returns"].append(ret * scales)
-    return {key: {k: np.concatenate(v) for k, v in b.items()} for key, b in out.items()}
+    return {key: {k: concatenate(v) for k, v in b.items()} for key, b in out.items()}
 
 
 def evaluate_episode(
-    config: TrainConfig, policies: dict[str, FrozenPolicy] | None, demand: str, seed: int
+    config: TrainConfig, policies: dict[str, Actor] | None, demand: str, seed: int
 ) -> dict[str, Any]:
     """One greedy evaluation episode (``policies=None``: road signs); the paper's figures."""
     env = make_env(config, config.eval_duration, demand, seed)

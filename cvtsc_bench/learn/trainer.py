@@ -22,15 +22,17 @@ import torch
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.inference import FrozenPolicy
+from cvtsc_bench.learn.inference import Actor, Observation, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
 from cvtsc_bench.learn.rollout import (
+    TOKENS,
     collect_episode,
     evaluate_episode,
     layout_key,
     make_env,
     summarize_eval,
 )
+from cvtsc_bench.learn.token_policy import TokenActorCritic, trim
 from cvtsc_bench.sumo_home import sumo_version
 from cvtsc_bench.workers import process_pool
 
@@ -38,23 +40,38 @@ EVAL_SEED = 900_000
 """Evaluation episodes use seeds from here on: never the leaderboard's test seeds."""
 
 
-def build_policies(config: TrainConfig) -> dict[str, ActorCritic]:
-    """One fresh ActorCritic per junction layout of the scenario."""
+def build_policies(config: TrainConfig) -> dict[str, ActorCritic | TokenActorCritic]:
+    """One fresh network per junction layout of the scenario; tokens: one for all."""
+    if config.observation == TOKENS:
+        return {TOKENS: TokenActorCritic(width=config.token_width)}
     env = make_env(config, 10.0, "0-0", 0)
     try:
         keys = sorted({layout_key(env, a) for a in env.possible_agents})
     finally:
         env.close()
-    policies = {}
+    policies: dict[str, ActorCritic | TokenActorCritic] = {}
     for key in keys:
         obs_dim, n_actions = (int(x) for x in key.split("x"))
         policies[key] = ActorCritic(obs_dim, n_actions, config.hidden)
     return policies
 
 
-def frozen_policies(policies: dict[str, ActorCritic]) -> dict[str, FrozenPolicy]:
+def frozen_policies(policies: dict[str, ActorCritic | TokenActorCritic]) -> dict[str, Actor]:
     """What the trainer sends its rollout workers: the numpy copy of each layout's policy."""
     return {key: policy.frozen() for key, policy in policies.items()}
+
+
+def _tensors(obs: Observation) -> torch.Tensor | dict[str, torch.Tensor]:
+    if isinstance(obs, dict):
+        return {k: torch.as_tensor(v) for k, v in obs.items()}
+    return torch.as_tensor(obs, dtype=torch.float32)
+
+
+def _take(obs: torch.Tensor | dict[str, torch.Tensor], idx: torch.Tensor) -> Any:
+    """A minibatch; token observations lose the padding none of its rows uses."""
+    if isinstance(obs, dict):
+        return trim({k: v[idx] for k, v in obs.items()})
+    return obs[idx]
 
 
 class _InlineExecutor(Executor):
@@ -99,7 +116,7 @@ class Trainer:
         self.rng = np.random.default_rng(config.seed)
         self._ahead: list[Future] | None = None
         """Episodes of the next iteration, submitted before this one's update (overlap)."""
-        self._rollout_policies: dict[str, FrozenPolicy] | None = None
+        self._rollout_policies: dict[str, Actor] | None = None
         """The policies those episodes are played with (checkpointed: a resumed run plays
         them again with the same weights)."""
 
@@ -107,6 +124,15 @@ class Trainer:
         """Load a shipped agent's policy weights into every policy of its layout."""
         path = resolve_agent_path(name)
         agent = AgentFile.load(path).policy
+        if isinstance(agent, TokenActorCritic):
+            mine = self.policies.get(TOKENS)
+            if not isinstance(mine, TokenActorCritic) or mine.shape != agent.shape:
+                raise CvtscError(
+                    f"init_policy {name} is a token policy {agent.shape}; this run needs "
+                    "observation = 'tokens' and the same token_width"
+                )
+            mine.load_state_dict(agent.state_dict())
+            return
         matched = [
             p for p in self.policies.values()
             if (p.obs_dim, p.n_actions, p.hidden) == (agent.obs_dim, agent.n_actions, agent.hidden)
@@ -151,6 +177,7 @@ class Trainer:
         state = torch.load(path, map_location="cpu", weights_only=False)
         data = dict(state["config"])
         data["hidden"] = tuple(data["hidden"])
+        data["cav_rate_range"] = tuple(data.get("cav_rate_range", ()))
         data.update({k: v for k, v in overrides.items() if v is not None})
         trainer = cls(TrainConfig(**data), out)
         for k, p in trainer.policies.items():
@@ -266,7 +293,7 @@ class Trainer:
         return stats
 
     def _submit_rollouts(
-        self, executor: Executor, iteration: int, policies: dict[str, FrozenPolicy]
+        self, executor: Executor, iteration: int, policies: dict[str, Actor]
     ) -> list[Future]:
         cfg = self.config
         base = cfg.seed * 1_000_000 + iteration * cfg.episodes_per_iteration
@@ -304,7 +331,7 @@ class Trainer:
             parts = [e["batches"][key] for e in episodes if key in e["batches"]]
             if not parts:
                 continue
-            batch = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+            batch = {k: concatenate([p[k] for p in parts]) for k in parts[0]}
             stats.update(self._update(policy, self.optimizers[key], batch))
         stats["time/rollout"] = round(collected - started, 3)
         stats["time/update"] = round(time.perf_counter() - collected, 3)
@@ -314,7 +341,7 @@ class Trainer:
         self, policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dict[str, np.ndarray]
     ) -> dict[str, float]:
         cfg = self.config
-        obs = torch.as_tensor(batch["obs"], dtype=torch.float32)
+        obs = _tensors(batch["obs"])
         actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
         old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
         returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
@@ -328,14 +355,15 @@ class Trainer:
             order = self.rng.permutation(n)
             for start in range(0, n, cfg.minibatch):
                 idx = torch.as_tensor(order[start : start + cfg.minibatch])
-                dist = policy.distribution(obs[idx])
+                part = _take(obs, idx)
+                dist = policy.distribution(part)
                 logp = dist.log_prob(actions[idx])
                 ratio = torch.exp(logp - old_logp[idx])
                 a = adv[idx]
                 policy_loss = -torch.min(
                     ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a
                 ).mean()
-                value = policy.value(obs[idx]).squeeze(-1)
+                value = policy.value(part).squeeze(-1)
                 value_loss = ((value - returns[idx]) ** 2).mean()
                 entropy = dist.entropy().mean()
                 loss = cfg.value_coef * value_loss

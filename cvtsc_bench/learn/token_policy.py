@@ -1,0 +1,234 @@
+"""The layout-free policy: reads the env's token observation (``cvtsc_bench.tokens``) of any
+junction and scores each of its actions, however many there are.
+
+* vehicle tokens are embedded and pooled onto the movement they are on (mean, and their count);
+* movement tokens, with their vehicles' pool, are embedded and pass through self-attention
+  layers whose scores carry a learned bias for the foe relation (who yields to whom);
+* each action token is embedded with the mean of the movements it halts and of those it frees,
+  and a pointer head gives its logit (masked where the junction has no such action);
+* the value head reads the movements' masked mean and max.
+
+Everything pools over sets with masks, so the order and number of vehicles, movements and
+actions do not matter (``tests/test_token_policy.py``). One network serves every junction.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from cvtsc_bench.learn.inference import draw, stack
+from cvtsc_bench.tokens import (
+    ACTION_FEATURES,
+    MOVEMENT_DESCRIPTOR,
+    MOVEMENT_STATE,
+    VEHICLE_FEATURES,
+)
+
+KEYS = (
+    "vehicles", "vehicle_mask", "vehicle_movement", "movements", "movement_mask", "actions",
+    "action_mask", "halts", "frees", "yields",
+)  # fmt: skip
+"""The observation's arrays, as the env's ``Dict`` space names them."""
+
+
+def trim(obs: dict) -> dict:
+    """The same batch without the padding no observation in it uses (tokens come packed from
+    index 0, so the batch's largest count cuts each axis): masks make the result identical,
+    and the maths shrinks with the padding (numpy arrays or torch tensors alike)."""
+
+    def used(mask: Any) -> int:
+        counts = mask.sum(-1)
+        return max(int(counts.max()), 1)
+
+    v, m, a = used(obs["vehicle_mask"]), used(obs["movement_mask"]), used(obs["action_mask"])
+    return {
+        "vehicles": obs["vehicles"][:, :v], "vehicle_mask": obs["vehicle_mask"][:, :v],
+        "vehicle_movement": obs["vehicle_movement"][:, :v],
+        "movements": obs["movements"][:, :m], "movement_mask": obs["movement_mask"][:, :m],
+        "actions": obs["actions"][:, :a], "action_mask": obs["action_mask"][:, :a],
+        "halts": obs["halts"][:, :a, :m], "frees": obs["frees"][:, :a, :m],
+        "yields": obs["yields"][:, :m, :m],
+    }  # fmt: skip
+
+
+def _mlp(inputs: int, width: int, outputs: int) -> nn.Sequential:
+    return nn.Sequential(nn.Linear(inputs, width), nn.ReLU(), nn.Linear(width, outputs))
+
+
+class _RelationAttention(nn.Module):
+    """Self-attention over movements; the foe relation biases the scores."""
+
+    def __init__(self, width: int, heads: int) -> None:
+        super().__init__()
+        self.heads, self.width = heads, width
+        self.qkv = nn.Linear(width, 3 * width)
+        self.out = nn.Linear(width, width)
+        self.relation_bias = nn.Parameter(torch.zeros(2, heads))  # yields to / yielded by
+        self.norm1, self.norm2 = nn.LayerNorm(width), nn.LayerNorm(width)
+        self.feed = _mlp(width, 2 * width, width)
+
+    def forward(self, h: torch.Tensor, mask: torch.Tensor, yields: torch.Tensor) -> torch.Tensor:
+        b, m, _ = h.shape
+        q, k, v = self.qkv(self.norm1(h)).view(b, m, 3, self.heads, -1).unbind(2)
+        scores = torch.einsum("bihd,bjhd->bhij", q, k) / (q.shape[-1] ** 0.5)
+        to, by = (w.view(1, -1, 1, 1) for w in self.relation_bias)
+        scores = scores + yields.unsqueeze(1) * to + yields.transpose(1, 2).unsqueeze(1) * by
+        scores = scores.masked_fill(~mask.view(b, 1, 1, m), -1e9)
+        attended = torch.einsum("bhij,bjhd->bihd", scores.softmax(-1), v).reshape(b, m, -1)
+        h = h + self.out(attended)
+        return h + self.feed(self.norm2(h))
+
+
+class TokenActorCritic(nn.Module):
+    """Pointer policy and value over the token observation (see the module docstring)."""
+
+    def __init__(self, width: int = 64, layers: int = 2, heads: int = 4) -> None:
+        super().__init__()
+        self.width, self.layers, self.heads = width, layers, heads
+        self.shape = (width, layers, heads)
+        self.vehicle = _mlp(len(VEHICLE_FEATURES), width, width)
+        n_movement = len(MOVEMENT_DESCRIPTOR) + len(MOVEMENT_STATE)
+        self.movement = _mlp(n_movement + width + 1, width, width)
+        self.relations = nn.ModuleList(_RelationAttention(width, heads) for _ in range(layers))
+        self.action = _mlp(len(ACTION_FEATURES) + 2 * width, width, width)
+        self.pointer = _mlp(2 * width, width, 1)
+        self.value_head = _mlp(2 * width, width, 1)
+        nn.init.orthogonal_(self.pointer[-1].weight, gain=0.01)
+        nn.init.zeros_(self.pointer[-1].bias)
+
+    def encode(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """(action embeddings (B, A, W), junction summary (B, 2W))."""
+        vmask = obs["vehicle_mask"].unsqueeze(-1)
+        vehicles = self.vehicle(obs["vehicles"]) * vmask
+        n_mov = obs["movements"].shape[1]
+        onto = nn.functional.one_hot(obs["vehicle_movement"].long(), n_mov).float() * vmask
+        counts = onto.sum(1).unsqueeze(-1)  # (B, M, 1)
+        pooled = torch.einsum("bvm,bvw->bmw", onto, vehicles) / counts.clamp(min=1.0)
+        h = self.movement(torch.cat([obs["movements"], pooled, torch.log1p(counts)], -1))
+        mmask = obs["movement_mask"] > 0
+        for layer in self.relations:
+            h = layer(h, mmask, obs["yields"])
+        h = h * mmask.unsqueeze(-1)
+        mean = h.sum(1) / mmask.sum(1, keepdim=True).clamp(min=1)
+        peak = h.masked_fill(~mmask.unsqueeze(-1), -1e9).amax(1)
+        summary = torch.cat([mean, peak], -1)
+
+        def over(relation: torch.Tensor) -> torch.Tensor:
+            share = relation / relation.sum(-1, keepdim=True).clamp(min=1.0)
+            return torch.einsum("bam,bmw->baw", share, h)
+
+        features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
+        actions = self.action(torch.cat(features, -1))
+        return actions, summary
+
+    def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """(logits (B, A) with absent actions at -1e9, values (B,))."""
+        actions, summary = self.encode(obs)
+        context = summary[:, : self.width].unsqueeze(1).expand_as(actions)
+        logits = self.pointer(torch.cat([actions, context], -1)).squeeze(-1)
+        logits = logits.masked_fill(obs["action_mask"] <= 0, -1e9)
+        return logits, self.value_head(summary).squeeze(-1)
+
+    def distribution(self, obs: dict[str, torch.Tensor]) -> torch.distributions.Categorical:
+        return torch.distributions.Categorical(logits=self(obs)[0])
+
+    def value(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        return self(obs)[1].unsqueeze(-1)
+
+    def frozen(self) -> TokenActor:
+        return TokenActor(self)
+
+
+def _linear(state: dict[str, np.ndarray], name: str, x: np.ndarray) -> np.ndarray:
+    return x @ state[f"{name}.weight_t"] + state[f"{name}.bias"]
+
+
+def _mlp_np(state: dict[str, np.ndarray], name: str, x: np.ndarray) -> np.ndarray:
+    return _linear(state, f"{name}.2", np.maximum(_linear(state, f"{name}.0", x), 0.0))
+
+
+def _norm(state: dict[str, np.ndarray], name: str, x: np.ndarray) -> np.ndarray:
+    mean = x.mean(-1, keepdims=True)
+    var = ((x - mean) ** 2).mean(-1, keepdims=True)
+    return (x - mean) / np.sqrt(var + 1e-5) * state[f"{name}.weight"] + state[f"{name}.bias"]
+
+
+def numpy_forward(
+    state: dict[str, np.ndarray], shape: tuple[int, int, int], obs: dict[str, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`TokenActorCritic.forward` in numpy (the same maths, tested equal): a rollout
+    worker's decision without torch's per-call overhead. ``state``: the module's state dict
+    as arrays plus each linear weight transposed (``NAME.weight_t``), as :class:`TokenActor`
+    holds it."""
+    width, layers, heads = shape
+    vmask = obs["vehicle_mask"][..., None]
+    vehicles = _mlp_np(state, "vehicle", obs["vehicles"]) * vmask
+    b, n_mov = obs["movements"].shape[:2]
+    onto = (obs["vehicle_movement"][..., None] == np.arange(n_mov)) * vmask.astype(np.float32)
+    counts = onto.sum(1)[..., None]
+    pooled = (onto.transpose(0, 2, 1) @ vehicles) / np.maximum(counts, 1.0)
+    h = _mlp_np(state, "movement", np.concatenate([obs["movements"], pooled, np.log1p(counts)], -1))
+    mmask = obs["movement_mask"] > 0
+    yields = obs["yields"]
+    for k in range(layers):
+        name = f"relations.{k}"
+        qkv = _linear(state, f"{name}.qkv", _norm(state, f"{name}.norm1", h))
+        q, kk, v = qkv.reshape(b, n_mov, 3, heads, -1).transpose(2, 0, 3, 1, 4)  # (B, H, M, D)
+        scores = (q @ kk.transpose(0, 1, 3, 2)) / np.sqrt(q.shape[-1])
+        to, by = state[f"{name}.relation_bias"]
+        scores = scores + yields[:, None] * to[None, :, None, None]
+        scores = scores + yields.transpose(0, 2, 1)[:, None] * by[None, :, None, None]
+        scores = np.where(mmask[:, None, None, :], scores, -1e9)
+        scores = np.exp(scores - scores.max(-1, keepdims=True))
+        scores /= scores.sum(-1, keepdims=True)
+        attended = (scores @ v).transpose(0, 2, 1, 3).reshape(b, n_mov, -1)
+        h = h + _linear(state, f"{name}.out", attended)
+        h = h + _mlp_np(state, f"{name}.feed", _norm(state, f"{name}.norm2", h))
+    h = h * mmask[..., None]
+    mean = h.sum(1) / np.maximum(mmask.sum(1, keepdims=True), 1)
+    peak = np.where(mmask[..., None], h, -1e9).max(1)
+    summary = np.concatenate([mean, peak], -1)
+
+    def over(relation: np.ndarray) -> np.ndarray:
+        share = relation / np.maximum(relation.sum(-1, keepdims=True), 1.0)
+        return share @ h
+
+    features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
+    actions = _mlp_np(state, "action", np.concatenate(features, -1))
+    context = np.broadcast_to(summary[:, None, :width], actions.shape)
+    logits = _mlp_np(state, "pointer", np.concatenate([actions, context], -1))[..., 0]
+    logits = np.where(obs["action_mask"] > 0, logits, -1e9)
+    return logits, _mlp_np(state, "value_head", summary)[:, 0]
+
+
+class TokenActor:
+    """What rollout workers and the shipped controller act with: the network's weights as
+    numpy arrays (picklable) and :func:`numpy_forward`, one batched forward per step."""
+
+    def __init__(self, module: TokenActorCritic) -> None:
+        self.shape = module.shape
+        self.state = {k: v.detach().numpy().copy() for k, v in module.state_dict().items()}
+        for key in [k for k in self.state if k.endswith(".weight") and self.state[k].ndim == 2]:
+            self.state[key + "_t"] = np.ascontiguousarray(self.state[key].T)
+
+    def forward(self, obs: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """(logits (B, A'), values (B,)) for a batch of token observations; A' is the batch's
+        largest action count (the padding beyond it is cut, see :func:`trim`)."""
+        return numpy_forward(self.state, self.shape, trim(obs))
+
+    def values(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        return self.forward(obs)[1]
+
+    def greedy(self, obs: dict[str, np.ndarray]) -> int:
+        return int(np.argmax(self.forward(stack([obs]))[0][0]))  # type: ignore[arg-type]
+
+    def sample(
+        self, obs: dict[str, np.ndarray], rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        logits, values = self.forward(obs)
+        actions, logps = draw(logits, rng)
+        return actions, logps, values.astype(np.float64)

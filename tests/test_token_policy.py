@@ -1,0 +1,124 @@
+"""The layout-free policy: order- and count-free, masks respected, trains on a mixture."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from conftest import run_cli
+
+from cvtsc_bench import shipped
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.inference import stack
+from cvtsc_bench.learn.policy import AgentFile
+from cvtsc_bench.learn.token_policy import TokenActorCritic
+from cvtsc_bench.learn.trainer import Trainer
+
+
+@pytest.fixture(autouse=True)
+def _cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
+
+
+def _busy_observation(scenario: str, steps: int = 90) -> dict[str, np.ndarray]:
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1500-2500", duration=steps + 10,
+                           seed=4, observation="tokens")  # fmt: skip
+    try:
+        observations, _ = env.reset()
+        for _ in range(steps):
+            observations, *_ = env.step(dict.fromkeys(env.agents, 0))
+        return observations[env.possible_agents[0]]
+    finally:
+        env.close()
+
+
+def test_the_order_of_vehicles_and_movements_does_not_matter() -> None:
+    obs = _busy_observation("t3")
+    assert obs["vehicle_mask"].sum() >= 3
+    rng = np.random.default_rng(0)
+
+    def shuffled(mask: np.ndarray) -> np.ndarray:  # tokens stay packed before the padding
+        used = int(mask.sum())
+        return np.concatenate([rng.permutation(used), np.arange(used, len(mask))])
+
+    perm, vperm = shuffled(obs["movement_mask"]), shuffled(obs["vehicle_mask"])
+    moved = {k: a.copy() for k, a in obs.items()}
+    moved["movements"], moved["movement_mask"] = obs["movements"][perm], obs["movement_mask"][perm]
+    moved["vehicle_movement"] = np.argsort(perm)[obs["vehicle_movement"]]
+    for key in ("halts", "frees"):
+        moved[key] = obs[key][:, perm]
+    moved["yields"] = obs["yields"][perm][:, perm]
+    for key in ("vehicles", "vehicle_mask", "vehicle_movement"):
+        moved[key] = moved[key][vperm]
+    torch.manual_seed(0)
+    actor = TokenActorCritic().frozen()
+    (logits, value), (logits2, value2) = actor.forward(stack([obs])), actor.forward(stack([moved]))
+    assert np.allclose(logits, logits2, atol=1e-5) and np.allclose(value, value2, atol=1e-5)
+
+
+def test_one_network_reads_junctions_with_different_action_counts() -> None:
+    t3 = _busy_observation("t3")
+    four_way = _busy_observation("random-junction:9")  # a single four-way: 9 actions
+    assert t3["action_mask"].sum() == 4 and four_way["action_mask"].sum() == 9
+    torch.manual_seed(0)
+    actor = TokenActorCritic().frozen()
+    batch = stack([t3, four_way])
+    logits, values = actor.forward(batch)
+    assert logits.shape == (2, 9) and values.shape == (2,)  # padding beyond 9 actions is cut
+    assert (logits[0, 4:] < -1e8).all() and (logits[1, :9] > -1e8).all()
+    actions, _, _ = actor.sample(stack([t3] * 200), np.random.default_rng(1))
+    assert set(actions.tolist()) <= {0, 1, 2, 3}
+
+
+def test_a_token_policy_trains_on_a_mixture_and_ships(tmp_path: Path) -> None:
+    cfg = TrainConfig(observation="tokens", scenario="mixture", cav_rate_range=(0.05, 0.95),
+                      episode_duration=150.0, episodes_per_iteration=2, total_steps=300,
+                      eval_every=1, eval_episodes=1, eval_duration=60.0, workers=1,
+                      token_width=16)  # fmt: skip
+    agent = AgentFile.load(Trainer(cfg, tmp_path / "run").train(progress=False))
+    assert isinstance(agent.policy, TokenActorCritic) and agent.policy.shape[0] == 16
+    assert agent.meta["config"]["cav_rate_range"] == [0.05, 0.95]
+    obs = _busy_observation("random-junction:9", steps=30)
+    assert 0 <= agent.policy.frozen().greedy(obs) < obs["action_mask"].sum()
+    final = tmp_path / "run" / "final.pt"
+    done = run_cli("run", "--scenario", "random-junction:9", "--controller", "cvtsc-universal",
+                   "--controller-option", f"agent_file={final}", "--duration", "120",
+                   "--episodes", "1", "--no-progress", "--json")  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["controller"] == "cvtsc-universal" and result["vehicles"] > 0
+
+
+def test_universal_controller_without_weights_says_how_to_get_them() -> None:
+    if (shipped.agents_folder() / "universal" / "cvtsc-universal.pt").is_file():
+        pytest.skip("a trained cvtsc-universal ships")
+    done = run_cli("run", "--scenario", "t3", "--controller", "cvtsc-universal",
+                   "--duration", "30", "--no-progress")  # fmt: skip
+    assert done.returncode != 0 and "train --controller cvtsc-universal" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_the_universal_recipe_trains_layout_free_over_a_mixture() -> None:
+    recipe = shipped.agents_folder() / "universal" / "cvtsc-universal.toml"
+    config = TrainConfig.from_toml(recipe)
+    assert (config.observation, config.scenario) == ("tokens", "mixture")
+    assert config.cav_rate_range == (0.05, 0.95)
+
+
+def test_workers_act_with_numpy_maths_equal_to_the_network() -> None:
+    obs = stack([_busy_observation("t3"), _busy_observation("random-junction:9")])
+    torch.manual_seed(1)
+    net = TokenActorCritic()
+    for parameter in net.parameters():  # not the near-uniform start: a real test of the maths
+        torch.nn.init.normal_(parameter, std=0.2)
+    with torch.no_grad():
+        logits, values = net({k: torch.as_tensor(v) for k, v in obs.items()})
+    mine, my_values = net.frozen().forward(obs)
+    used = mine.shape[1]  # the batch's largest action count: the rest is padding
+    assert used == 9 and (logits.numpy()[:, used:] < -1e8).all()
+    assert np.allclose(mine, logits.numpy()[:, :used], atol=1e-4, rtol=1e-4)
+    assert np.allclose(my_values, values.numpy(), atol=1e-4, rtol=1e-4)
