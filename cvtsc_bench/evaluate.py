@@ -6,7 +6,7 @@ invalid action fails its own episodes, each with an ``.error.json`` report, and 
 
 Layout of an evaluation folder::
 
-    manifest.json                 suite, controller, code fingerprint, versions
+    manifest.json                 suite, controller, its identity (fingerprint), versions
     episodes/SETTING/NNN.json     evidence of one episode (see metrics.episode_evidence)
     episodes/SETTING/NNN.error.json   why that episode failed (rerun to retry it)
 """
@@ -14,7 +14,6 @@ Layout of an evaluation folder::
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import json
 import os
 from collections.abc import Callable
@@ -24,6 +23,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from cvtsc_bench import shipped
 from cvtsc_bench.controllers import controller_label, load_controller, registered_names
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.metrics import episode_evidence, pool
@@ -40,26 +40,55 @@ def package_version() -> str:
     return __version__
 
 
-def controller_fingerprint(spec: str, scenario_name: str) -> str:
-    """sha256 over the controller's source file and any weights it ships for the scenario."""
+def controller_identity(spec: str, scenario_name: str) -> dict[str, Any]:
+    """What decides a controller's behaviour, declared: the class it names, its options, the
+    sha256 of each weight file it may load on the scenario, and, for a one-file submission
+    (``file.py:Class``), that file's sha256. Package source edits (a refactor, a comment)
+    leave it alone: whether behaviour changed is the replay test's question
+    (``tests/test_leaderboard_replay.py`` re-simulates committed episodes)."""
     names = registered_names()
     base = spec.partition("-")[0]
     target = names.get(spec) or (names.get(base) if base in names else spec)
+    identity: dict[str, Any] = {"controller": spec, "target": target, "options": {}}
     module_name = target.partition(":")[0]
-    digest = hashlib.sha256()
     if module_name.endswith(".py"):
-        files = [Path(module_name)]
-    else:
-        found = importlib.util.find_spec(module_name)
-        files = [Path(found.origin)] if found and found.origin else []
+        identity["source_sha256"] = _sha256(Path(module_name))
     controller = load_controller(spec)
     extra = getattr(controller, "fingerprint_files", None)
-    if callable(extra):
-        files += list(extra(scenario_name))
-    for path in files:
-        digest.update(path.name.encode())
-        digest.update(Path(path).read_bytes())
-    return digest.hexdigest()[:16]
+    files = list(extra(scenario_name)) if callable(extra) else []
+    identity["weights"] = {Path(f).name: _sha256(Path(f)) for f in files}
+    return identity
+
+
+def controller_fingerprint(spec: str, scenario_name: str) -> str:
+    """A short sha256 of :func:`controller_identity`: the key of evaluations and rows."""
+    text = json.dumps(controller_identity(spec, scenario_name), sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def source_commit() -> str:
+    """The commit of the clone the package runs from (``+`` if it has local changes), or
+    empty for an installed package."""
+    import subprocess
+
+    checkout = shipped.source_checkout()
+    if checkout is None:
+        return ""
+    try:
+        head = subprocess.run(["git", "-C", str(checkout), "rev-parse", "HEAD"],
+                              capture_output=True, text=True, timeout=10)  # fmt: skip
+        dirty = subprocess.run(["git", "-C", str(checkout), "status", "--porcelain",
+                                "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10)  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    if head.returncode != 0:
+        return ""
+    return head.stdout.strip() + ("+" if dirty.stdout.strip() else "")
 
 
 @dataclass(frozen=True)
@@ -141,6 +170,7 @@ class Evaluation:
         probe = load_controller(controller)
         self.label = controller_label(controller, probe)
         self.cav_blind = bool(getattr(probe, "cav_blind", False))
+        self.identity = controller_identity(controller, self.scenario.name)
         self.fingerprint = controller_fingerprint(controller, self.scenario.name)
 
     def manifest(self) -> dict[str, Any]:
@@ -150,7 +180,9 @@ class Evaluation:
             "controller": self.controller,
             "label": self.label,
             "fingerprint": self.fingerprint,
+            "identity": self.identity,
             "package_version": package_version(),
+            "commit": source_commit(),
             "sumo_version": sumo_version(),
         }
 

@@ -39,7 +39,7 @@ COLUMNS = (
     "released_travel_time_std",
     *(f"{g}_{m}" for g in GROUPS for m in ("throughput", "travel_time_median", "travel_time_q1",
                                            "travel_time_q3")),
-    "collisions", "teleports", "emergency_brakes", "episodes", "controller", "code_hash",
+    "collisions", "teleports", "emergency_brakes", "episodes", "controller", "fingerprint",
     "package_version", "sumo_version", "date", "evidence_sha256",
 )  # fmt: skip
 NAME_OK = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.")
@@ -126,7 +126,7 @@ def build_rows(root: Path) -> list[dict[str, Any]]:
                 "emergency_brakes": s["emergency_brakes"],
                 "episodes": s["episodes"],
                 "controller": entry["controller"],
-                "code_hash": entry["fingerprint"],
+                "fingerprint": entry["fingerprint"],
                 "package_version": entry["package_version"],
                 "sumo_version": entry["sumo_version"],
                 "date": entry["date"],
@@ -217,7 +217,9 @@ def submit(
                 "controller": manifest["controller"],
                 "label": manifest["label"],
                 "fingerprint": manifest["fingerprint"],
+                "identity": manifest["identity"],
                 "package_version": manifest["package_version"],
+                "commit": manifest["commit"],
                 "sumo_version": manifest["sumo_version"],
                 "date": dt.date.today().isoformat(),
                 "evidence_sha256": _checksum(staging / "episodes.jsonl.gz"),

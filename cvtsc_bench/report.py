@@ -102,7 +102,7 @@ def write_html(rows: list[dict[str, Any]], out: Path) -> Path:
         ("cav_rate", "CAV rate"), ("score", "score: mean TT all (s)"),
         ("throughput", "throughput"), ("travel_time_std", "TT std (s)"),
         ("side_travel_time_median", "side median (s)"), ("main_hv_throughput", "main HV thr."),
-        ("collisions", "collisions"), ("episodes", "episodes"), ("code_hash", "code hash"),
+        ("collisions", "collisions"), ("episodes", "episodes"), ("fingerprint", "fingerprint"),
     ]  # fmt: skip
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>cvtsc-bench leaderboard</title>",

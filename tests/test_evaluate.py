@@ -135,3 +135,19 @@ def test_controllers_that_see_cavs_simulate_every_rate(tmp_path: Path) -> None:
     evaluation = Evaluation(TINY, "courteous", tmp_path / "ev")
     assert not evaluation.cav_blind
     assert [len(u) for u in evaluation.units(evaluation.pending())] == [1, 1, 1, 1]
+
+
+def test_identity_is_what_decides_behaviour_not_the_package_source(tmp_path: Path) -> None:
+    from cvtsc_bench.evaluate import controller_fingerprint, controller_identity
+
+    identity = controller_identity("cvtsc", "t3")
+    assert identity["target"] == "cvtsc_bench.baselines.cvtsc:CvtscAgent"
+    assert "a5.pt" in identity["weights"] and "source_sha256" not in identity
+    assert controller_fingerprint("cvtsc-a5", "t3") != controller_fingerprint("cvtsc", "t3")
+    # a one-file submission is its own behaviour: an edit to it changes the identity
+    mine = tmp_path / "mine.py"
+    mine.write_text("class Mine:\n    def act(self, observations, infos):\n"
+                    "        return dict.fromkeys(observations, 0)\n")  # fmt: skip
+    before = controller_fingerprint(f"{mine}:Mine", "t3")
+    mine.write_text(mine.read_text() + "# an edit\n")
+    assert controller_fingerprint(f"{mine}:Mine", "t3") != before
