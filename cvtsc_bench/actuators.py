@@ -8,6 +8,7 @@ Lights that run by themselves (``actuated``, ``static``) need none.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 from cvtsc_bench.agent import AgentState
@@ -82,6 +83,11 @@ class SignalPhases:
     def __init__(self, api: Any) -> None:
         self._api = api
 
+    def start(self, agents: Iterable[AgentState]) -> None:
+        """At an episode's start every light shows its first green phase."""
+        for agent in agents:
+            self._api.trafficlight.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[0])
+
     def apply(self, agent: AgentState) -> None:
         """Signalized variant: the action is the wanted green phase; a change passes through
         AMBER s of amber and ALL_RED s of clearance, during which actions are ignored."""
@@ -97,3 +103,12 @@ class SignalPhases:
             agent.target = agent.action
             agent.amber_left = AMBER + ALL_RED
             tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
+
+
+def make_actuator(control: str, api: Any) -> CourtesyStops | SignalPhases | None:
+    """The actuator of a control kind; None where the lights run their own programs."""
+    if control == "cav":
+        return CourtesyStops(api)
+    if control == "signals":
+        return SignalPhases(api)
+    return None

@@ -6,6 +6,7 @@ The env keeps one :class:`AgentState` per intersection; the actuators read and u
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -88,6 +89,20 @@ class AgentState:
         """All-red clearance: links losing green are red, new greens not yet given."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
         return "".join(c if c in "Gg" and n in "Gg" else "r" for c, n in zip(now, nxt, strict=True))
+
+    def info(self, released: list[tuple[str, float]], now: float) -> dict[str, Any]:
+        """The agent's infos after a step (the env's idle agents get the same shape inline)."""
+        return {
+            "needs_action": (
+                self.has_cav
+                if not self.lights
+                else self.signals and bool(self.zone) and self.amber_left == 0
+            ),
+            "released": released,
+            "time": now,
+            "halted": len(self.commanded),
+            "vehicles": len(self.zone),
+        }
 
     def reset(self) -> None:
         self.tracked: dict[str, tuple[float, bool, int]] = {}

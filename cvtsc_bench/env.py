@@ -8,9 +8,6 @@ stay with SUMO's driver models. The env knows nothing about which scenario it ru
 
 from __future__ import annotations
 
-import shutil
-import tempfile
-import weakref
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,16 +23,15 @@ from cvtsc_bench.actuators import (  # noqa: F401  (re-exported)
     STOP_MARGIN,
     CourtesyStops,
     SignalPhases,
+    make_actuator,
 )
 from cvtsc_bench.agent import AgentState, check_actions
 from cvtsc_bench.demand import (
     DemandEpisode,
     DemandSpec,
-    episode_demand,
-    is_cav_in_route_file,
     read_route_file,
-    write_route_file,
 )
+from cvtsc_bench.episode import SumoEpisode
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
 from cvtsc_bench.observation import FEATURES, TIME_SCALE  # noqa: F401  (re-exported)
@@ -44,8 +40,7 @@ from cvtsc_bench.records import (
     ZoneVehicle,
 )
 from cvtsc_bench.scenario import Scenario, get_scenario
-from cvtsc_bench.sim import SumoSession, collision_action, read_collisions, read_statistics
-from cvtsc_bench.vehicle_log import VehicleLog
+from cvtsc_bench.sim import SumoSession
 from cvtsc_bench.zone_tracking import observe_zone
 from cvtsc_bench.zones import ZoneReader, agents_by_lane, make_zone_reader
 
@@ -63,6 +58,12 @@ class RewardConfig:
 
     eta_a: float = 0.0027
     eta_b: float = 0.946
+
+    def of(self, released: list[tuple[str, float]]) -> float:
+        """The reward for this step's released (vehicle, travel time) pairs."""
+        if not released:
+            return 0.0
+        return float(self.eta_a * sum(tau for _, tau in released) + self.eta_b * len(released))
 
 
 class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
@@ -106,36 +107,20 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         observation: str = "slots",
     ) -> None:
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
-        if cav_rate is None and self.scenario.route_file is None:
-            raise CvtscError("cav_rate is required unless the scenario has its own route file")
-        if cav_rate is not None and not (
-            isinstance(cav_rate, int | float) and 0.0 <= float(cav_rate) <= 1.0
-        ):
-            raise CvtscError(f"CAV rate must be in [0, 1], got {cav_rate!r}")
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise CvtscError(
-                f"render_mode must be None or one of {self.metadata['render_modes']}, "
-                f"got {render_mode!r}"
-            )
+        _check_arguments(self.scenario, cav_rate, render_mode, control, observation)
         self.cav_rate = None if cav_rate is None else float(cav_rate)
         self.render_mode = render_mode
         self.reward_config = reward or RewardConfig()
-        if control not in CONTROLS:
-            raise CvtscError(f"unknown control {control!r}; valid: {', '.join(CONTROLS)}")
-        if observation not in OBSERVATIONS:
-            raise CvtscError(
-                f"unknown observation {observation!r}; valid: {', '.join(OBSERVATIONS)}"
-            )
         self.control = control
         self.network: Network = (
             self.scenario.network() if control == "cav" else self.scenario.signals_network(control)
         )
         self.demand_spec: DemandSpec = self.scenario.parse_demand(demand)
+        fixed_routes = None
         if self.scenario.route_file is not None:
-            self._fixed_routes = read_route_file(self.scenario.route_file, self.network)
+            fixed_routes = read_route_file(self.scenario.route_file, self.network)
             default_duration = self.scenario.test_duration
         else:
-            self._fixed_routes = None
             default_duration = self.scenario.episode_duration(self.demand_spec)
             if not self.network.routes:
                 raise CvtscError(
@@ -146,7 +131,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.duration = float(duration if duration is not None else default_duration)
         if not self.duration > 0:
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
-        self.extra_sumo_options = tuple(sumo_options)
         self._agents = {
             inter.id: AgentState(
                 inter, self.scenario.zone_range, self.duration, control, observation
@@ -163,13 +147,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             offset += state.encoder.size
         self._observation_total = offset
         self._session = SumoSession(backend=backend, gui=gui)
-        self._workdir = Path(tempfile.mkdtemp(prefix="cvtsc-"))
-        self._cleanup = weakref.finalize(self, shutil.rmtree, self._workdir, ignore_errors=True)
+        self._episode = SumoEpisode(self.scenario, self.network, self.demand_spec, self.cav_rate,
+                                    self.duration, fixed_routes, tuple(sumo_options),
+                                    self._session)  # fmt: skip
         self._next_seed = 0 if seed is None else int(seed)
         self.seed: int | None = None
-        self.route_file: Path | None = None
-        self.demand_episode: DemandEpisode | None = None
-        self._log = VehicleLog()
         self._actuator: CourtesyStops | SignalPhases | None = None
         """what the actions do in SUMO (made when a simulation starts; None: lights that run
         by themselves)"""
@@ -196,24 +178,20 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.seed = int(seed) if seed is not None else self._next_seed
         self._next_seed = self.seed + 1
         self._record = None
-        self._log = VehicleLog()
         self._positions = {}
         for agent in self._agents.values():
             agent.reset()
         self._start_simulation()
         self.agents = list(self.possible_agents)
         self._time = float(self._api.simulation.getTime())
-        for agent in self._agents.values():
-            if agent.signals:
-                self._api.trafficlight.setRedYellowGreenState(
-                    agent.inter.tls_id, agent.green_states[0]
-                )
+        if isinstance(self._actuator, SignalPhases):
+            self._actuator.start(self._agents.values())
         # No vehicle is inserted before the first step, and libsumo may still hold the last
         # episode's subscription results: every zone starts empty.
         observations = {
             a: self._agents[a].encoder.encode(self._agents[a].zone, self._time) for a in self.agents
         }
-        infos = {a: self._info(self._agents[a], []) for a in self.agents}
+        infos = {a: self._agents[a].info([], self._time) for a in self.agents}
         return observations, infos
 
     def step(
@@ -242,11 +220,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             self.agents = []
             raise CvtscError(f"SUMO stopped at t={self._time:g}s: {exc}") from None
         self._time = float(api.simulation.getTime())
-        self._track_departures_and_arrivals()
+        self._episode.track(self._time)
         self._zone_reader.refresh()
         if self.render_mode is not None:
             self._positions.clear()
-        eta_a, eta_b = self.reward_config.eta_a, self.reward_config.eta_b
+        reward = self.reward_config.of
         observations: dict[str, np.ndarray] = {}
         rewards: dict[str, float] = {}
         infos: dict[str, dict] = {}
@@ -270,40 +248,37 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 }  # fmt: skip
                 continue
             released = observe_zone(
-                state, lanes or [], self._zone_reader, self._log, now, self._api
+                state, lanes or [], self._zone_reader, self._episode.log, now, self._api
             )
             if self.render_mode is not None:
                 for item in state.zone:
                     self._positions[item[2]] = self._api.vehicle.getPosition(item[2])
             observations[agent_id] = state.encoder.encode(state.zone, now)
-            rewards[agent_id] = (
-                float(eta_a * sum(tau for _, tau in released) + eta_b * len(released))
-                if released
-                else 0.0
-            )
-            infos[agent_id] = self._info(state, released)
+            rewards[agent_id] = reward(released)
+            infos[agent_id] = state.info(released, now)
         done = self._time >= self.duration - 1e-9
         terminations = dict.fromkeys(self.agents, False)
         truncations = dict.fromkeys(self.agents, done)
         if done:
-            self._finish_episode()
+            self._record = self._episode.finish(
+                self._time, (a.inter for a in self._agents.values())
+            )
             self.agents = []
         return observations, rewards, terminations, truncations, infos
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
             return None
-        from cvtsc_bench.render import render_zones
+        from cvtsc_bench.render import Snapshot, render_zones
 
-        return render_zones(self)
+        return render_zones(Snapshot.of(self))
 
     def close(self) -> None:
         if self._closed:
             return
         self._closed = True
-        self._session.close()
+        self._episode.close()
         self.agents = []
-        self._cleanup()
 
     # ------------------------------------------------------------------ extras
 
@@ -319,20 +294,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def zone_vehicles(self, agent: str) -> list[ZoneVehicle]:
         """Vehicles in an agent's zone after the last step, by segment and distance."""
         state = self._agent(agent)
-        return [
-            ZoneVehicle(
-                id=vid,
-                segment=seg,
-                lane=lane,
-                distance=distance,
-                speed=speed,
-                entered=entered,
-                is_cav=is_cav,
-                movement=movement,
-                on_approach=state.lanes[lane][3] >= 0,
-            )
-            for seg, distance, vid, speed, entered, is_cav, movement, lane in state.zone
-        ]
+        return [ZoneVehicle.of(row, on_approach=state.lanes[row[7]][3] >= 0) for row in state.zone]
 
     def halted_vehicles(self, agent: str) -> list[str]:
         """CAVs currently holding a courtesy stop from this agent."""
@@ -373,54 +335,29 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         """Raise ValueError, saying what is wrong, unless ``actions`` is a valid step input."""
         check_actions(actions, self._agents, self.agents)
 
+    @property
+    def route_file(self) -> Path | None:
+        """The current episode's route file."""
+        return self._episode.route_file
+
+    @property
+    def demand_episode(self) -> DemandEpisode | None:
+        """The current episode's drawn demand (None for a user route file)."""
+        return self._episode.demand_episode
+
     def sumo_arguments(self) -> list[str]:
         """The SUMO command-line arguments of the current episode (without the binary)."""
-        assert self.route_file is not None and self.seed is not None
-        outputs = ["--statistic-output", str(self._workdir / "statistics.xml"),
-                   "--collision-output", str(self._workdir / "collisions.xml")]  # fmt: skip
-        return [
-            "-n", str(self.network.path), "-r", str(self.route_file),
-            *self.scenario.sumo_options, *self.extra_sumo_options,
-            "--seed", str(self.seed % 2**31), "--end", str(self.duration), *outputs,
-            "--no-step-log", "true", "--no-warnings", "true",
-        ]  # fmt: skip
+        return self._episode.sumo_arguments()
 
     @property
     def sumo_options(self) -> tuple[str, ...]:
         """The SUMO options of the current episode (recorded with results)."""
-        return (*self.scenario.sumo_options, *self.extra_sumo_options, "--seed", str(self.seed))
+        return self._episode.sumo_options
 
     def _start_simulation(self) -> None:
         assert self.seed is not None
-        if self._fixed_routes is not None:
-            self.route_file = self.scenario.route_file
-            self.demand_episode = None
-            for vid, (depart, vtype, edges) in self._fixed_routes.items():
-                if depart <= self.duration:
-                    self._log.add(vid, depart, self._is_cav_custom(vid, vtype), edges)
-        else:
-            self.demand_episode = episode_demand(
-                self.network.routes,
-                self.demand_spec,
-                self.scenario.counts,
-                self.duration,
-                self.seed,
-            )
-            routes = {r.name: r.edges for r in self.network.routes}
-            self.route_file = self._workdir / f"episode-{self.seed}.rou.xml"
-            rate = self.cav_rate if self.cav_rate is not None else 0.0
-            write_route_file(self.route_file, self.demand_episode, self.network.routes, rate)
-            for v in self.demand_episode.vehicles:
-                self._log.add(v.id, v.depart, v.is_cav(rate), routes[v.route])
-        for output in ("statistics.xml", "collisions.xml"):
-            (self._workdir / output).unlink(missing_ok=True)
-        self._session.start(self.sumo_arguments())
-        if self.control == "cav":
-            self._actuator = CourtesyStops(self._api)
-        elif self.control == "signals":
-            self._actuator = SignalPhases(self._api)
-        else:
-            self._actuator = None  # the lights run their own programs
+        self._episode.start(self.seed)
+        self._actuator = make_actuator(self.control, self._api)
         self._zone_reader = make_zone_reader(
             self._api,
             self._session.backend,
@@ -429,71 +366,24 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             self.scenario.zone_range + 1.0,
         )
 
-    def _is_cav_custom(self, vid: str, vtype: str) -> bool:
-        return is_cav_in_route_file(
-            vid, vtype, int(self.seed or 0), self.cav_rate, self.scenario.cav_types
-        )
 
-    def _track_departures_and_arrivals(self) -> None:
-        api = self._api
-        for vid in api.simulation.getDepartedIDList():
-            if vid not in self._log:  # e.g. from a <flow> of a user route file
-                scheduled = api.vehicle.getDeparture(vid) - api.vehicle.getDepartDelay(vid)
-                vtype = api.vehicle.getTypeID(vid)
-                self._log.add(
-                    vid, scheduled, self._is_cav_custom(vid, vtype), api.vehicle.getRoute(vid)
-                )
-        for vid in api.simulation.getArrivedIDList():
-            self._log.arrived(vid, self._time)
-
-    def _info(self, agent: AgentState, released: list[tuple[str, float]]) -> dict[str, Any]:
-        return {
-            "needs_action": (
-                agent.has_cav
-                if not agent.lights
-                else agent.signals and bool(agent.zone) and agent.amber_left == 0
-            ),
-            "released": released,
-            "time": self._time,
-            "halted": len(agent.commanded),
-            "vehicles": len(agent.zone),
-        }
-
-    def _finish_episode(self) -> None:
-        """Close SUMO (flushing its statistics) and assemble the episode record."""
-        api = self._api
-        for vid in api.simulation.getPendingVehicles():
-            if vid not in self._log:
-                scheduled = self._time - api.vehicle.getDepartDelay(vid)
-                self._log.add(
-                    vid,
-                    scheduled,
-                    self._is_cav_custom(vid, api.vehicle.getTypeID(vid)),
-                    tuple(api.vehicle.getRoute(vid)),
-                )
-        self._session.close()
-        safety = read_statistics(self._workdir / "statistics.xml")
-        collisions = read_collisions(
-            self._workdir / "collisions.xml", self.network.junction_of_lane
-        )
-        if collision_action(self.sumo_options) == "remove":
-            self._log.mark_collided(collisions)
-        vehicles = self._log.close(a.inter for a in self._agents.values())
-        self._record = EpisodeRecord(
-            scenario=self.scenario.id,
-            duration=self.duration,
-            seed=int(self.seed or 0),
-            cav_rate=self.cav_rate,
-            demand=self.demand_spec.label if self._fixed_routes is None else "route-file",
-            vehicles=vehicles,
-            movements={
-                a.inter.id: tuple((m.name, m.main_road) for m in a.inter.movements)
-                for a in self._agents.values()
-            },
-            safety=safety,
-            sumo_options=self.sumo_options,
-            collisions=collisions,
-        )
+def _check_arguments(
+    scenario: Scenario, cav_rate: Any, render_mode: Any, control: str, observation: str
+) -> None:
+    """One clear error for a bad constructor argument."""
+    if cav_rate is None and scenario.route_file is None:
+        raise CvtscError("cav_rate is required unless the scenario has its own route file")
+    if cav_rate is not None and not (
+        isinstance(cav_rate, int | float) and 0.0 <= float(cav_rate) <= 1.0
+    ):
+        raise CvtscError(f"CAV rate must be in [0, 1], got {cav_rate!r}")
+    modes = CvtscParallelEnv.metadata["render_modes"]
+    if render_mode not in (None, *modes):
+        raise CvtscError(f"render_mode must be None or one of {modes}, got {render_mode!r}")
+    if control not in CONTROLS:
+        raise CvtscError(f"unknown control {control!r}; valid: {', '.join(CONTROLS)}")
+    if observation not in OBSERVATIONS:
+        raise CvtscError(f"unknown observation {observation!r}; valid: {', '.join(OBSERVATIONS)}")
 
 
 def parallel_env(scenario: Scenario | str, **kwargs: Any) -> CvtscParallelEnv:

@@ -51,6 +51,13 @@ class ZoneVehicle:
     on_approach: bool
     """True on a lane that ends at this junction's stop line (where a stop can be set)."""
 
+    @classmethod
+    def of(cls, row: tuple, on_approach: bool) -> ZoneVehicle:
+        """From a zone snapshot row ``(segment, distance, id, speed, entered, is CAV,
+        movement, lane)``."""
+        seg, distance, vid, speed, entered, is_cav, movement, lane = row
+        return cls(vid, seg, lane, distance, speed, entered, is_cav, movement, on_approach)
+
 
 @dataclass(frozen=True)
 class Collision:

@@ -5,13 +5,11 @@ Lanes in grey, HVs blue, CAVs green, CAVs holding a courtesy stop red with a whi
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from PIL import Image, ImageDraw
-
-if TYPE_CHECKING:
-    from cvtsc_bench.env import CvtscParallelEnv
 
 SIZE = 480
 BACKGROUND = (245, 245, 240)
@@ -21,42 +19,82 @@ CAV = (30, 170, 60)
 HALTED = (220, 40, 40)
 
 
-def render_zones(env: CvtscParallelEnv) -> np.ndarray:
+@dataclass(frozen=True)
+class PanelVehicle:
+    x: float
+    y: float
+    is_cav: bool
+    halted: bool
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One intersection's zone: its centre and the vehicles in it."""
+
+    agent: str
+    x: float
+    y: float
+    vehicles: tuple[PanelVehicle, ...]
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """What a picture shows: the lanes, the zones and their vehicles, at one time."""
+
+    time: float
+    zone_range: float
+    lane_shapes: dict[str, list[tuple[float, float]]]
+    lane_widths: dict[str, float]
+    panels: tuple[Panel, ...]
+
+    @classmethod
+    def of(cls, env: Any) -> Snapshot:
+        """From an env's public API (zones, positions, halted CAVs) after a step."""
+        panels = []
+        for agent in env.possible_agents:
+            inter = env.intersection(agent)
+            halted = set(env.halted_vehicles(agent)) if env.agents else set()
+            vehicles = []
+            for zv in env.zone_vehicles(agent):
+                position = env.vehicle_position(zv.id)
+                if position is not None:
+                    vehicles.append(PanelVehicle(*position, zv.is_cav, zv.id in halted))
+            panels.append(Panel(agent, inter.x, inter.y, tuple(vehicles)))
+        net = env.network
+        return cls(env.time, env.scenario.zone_range, net.lane_shapes, net.lane_widths,
+                   tuple(panels))  # fmt: skip
+
+
+def render_zones(snapshot: Snapshot) -> np.ndarray:
     """An RGB ``(SIZE, SIZE * n_agents, 3)`` uint8 image, one panel per intersection."""
-    panels = [_panel(env, agent) for agent in env.possible_agents]
+    panels = [_panel(snapshot, panel) for panel in snapshot.panels]
     out = Image.new("RGB", (SIZE * len(panels), SIZE), BACKGROUND)
     for k, panel in enumerate(panels):
         out.paste(panel, (k * SIZE, 0))
     return np.asarray(out, dtype=np.uint8).copy()
 
 
-def _panel(env: CvtscParallelEnv, agent: str) -> Image.Image:
-    inter = env.intersection(agent)
-    r = env.scenario.zone_range
+def _panel(snapshot: Snapshot, panel: Panel) -> Image.Image:
+    r = snapshot.zone_range
     scale = SIZE / (2.0 * r)
 
     def to_px(x: float, y: float) -> tuple[float, float]:
-        return ((x - inter.x + r) * scale, (inter.y + r - y) * scale)
+        return ((x - panel.x + r) * scale, (panel.y + r - y) * scale)
 
     img = Image.new("RGB", (SIZE, SIZE), BACKGROUND)
     draw = ImageDraw.Draw(img)
-    net = env.network
-    for lane, shape in net.lane_shapes.items():
-        if all(abs(x - inter.x) > r or abs(y - inter.y) > r for x, y in shape):
+    for lane, shape in snapshot.lane_shapes.items():
+        if all(abs(x - panel.x) > r or abs(y - panel.y) > r for x, y in shape):
             continue
-        width = max(1, round(net.lane_widths.get(lane, 3.2) * scale))
+        width = max(1, round(snapshot.lane_widths.get(lane, 3.2) * scale))
         draw.line([to_px(x, y) for x, y in shape], fill=ROAD, width=width)
-    halted = set(env.halted_vehicles(agent)) if env.agents else set()
     radius = max(2.0, 2.5 * scale)
-    for zv in env.zone_vehicles(agent):
-        position = env.vehicle_position(zv.id)
-        if position is None:
-            continue
-        px, py = to_px(*position)
-        color = HALTED if zv.id in halted else (CAV if zv.is_cav else HV)
+    for vehicle in panel.vehicles:
+        px, py = to_px(vehicle.x, vehicle.y)
+        color = HALTED if vehicle.halted else (CAV if vehicle.is_cav else HV)
         box = (px - radius, py - radius, px + radius, py + radius)
-        draw.ellipse(box, fill=color, outline=(255, 255, 255) if zv.id in halted else None)
-    draw.text((6, 6), f"{agent}  t={env.time:.0f}s", fill=(0, 0, 0))
+        draw.ellipse(box, fill=color, outline=(255, 255, 255) if vehicle.halted else None)
+    draw.text((6, 6), f"{panel.agent}  t={snapshot.time:.0f}s", fill=(0, 0, 0))
     for k, (label, color) in enumerate((("HV", HV), ("CAV", CAV), ("halted CAV", HALTED))):
         y = SIZE - 16 * (3 - k)
         draw.ellipse((6, y, 16, y + 10), fill=color)

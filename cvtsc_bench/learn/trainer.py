@@ -22,8 +22,9 @@ import torch
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.inference import Actor, Observation, concatenate
+from cvtsc_bench.learn.inference import Actor, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
+from cvtsc_bench.learn.ppo import ppo_update
 from cvtsc_bench.learn.rollout import (
     TOKENS,
     collect_episode,
@@ -32,7 +33,7 @@ from cvtsc_bench.learn.rollout import (
     make_env,
     summarize_eval,
 )
-from cvtsc_bench.learn.token_policy import TokenActorCritic, trim
+from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.sumo_home import sumo_version
 from cvtsc_bench.workers import process_pool
 
@@ -59,19 +60,6 @@ def build_policies(config: TrainConfig) -> dict[str, ActorCritic | TokenActorCri
 def frozen_policies(policies: dict[str, ActorCritic | TokenActorCritic]) -> dict[str, Actor]:
     """What the trainer sends its rollout workers: the numpy copy of each layout's policy."""
     return {key: policy.frozen() for key, policy in policies.items()}
-
-
-def _tensors(obs: Observation) -> torch.Tensor | dict[str, torch.Tensor]:
-    if isinstance(obs, dict):
-        return {k: torch.as_tensor(v) for k, v in obs.items()}
-    return torch.as_tensor(obs, dtype=torch.float32)
-
-
-def _take(obs: torch.Tensor | dict[str, torch.Tensor], idx: torch.Tensor) -> Any:
-    """A minibatch; token observations lose the padding none of its rows uses."""
-    if isinstance(obs, dict):
-        return trim({k: v[idx] for k, v in obs.items()})
-    return obs[idx]
 
 
 class _InlineExecutor(Executor):
@@ -338,51 +326,10 @@ class Trainer:
         return stats
 
     def _update(
-        self, policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dict[str, np.ndarray]
+        self, policy: Any, optimizer: torch.optim.Optimizer, batch: dict[str, Any]
     ) -> dict[str, float]:
-        cfg = self.config
-        obs = _tensors(batch["obs"])
-        actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
-        old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
-        returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
-        adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
-        adv = (adv - adv.mean()) / (adv.std() + 1e-8)
-        n = len(actions)
-        totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0}
-        updates = 0
-        critic_only = self.iteration < cfg.value_warmup
-        for _ in range(cfg.epochs):
-            order = self.rng.permutation(n)
-            for start in range(0, n, cfg.minibatch):
-                idx = torch.as_tensor(order[start : start + cfg.minibatch])
-                part = _take(obs, idx)
-                dist = policy.distribution(part)
-                logp = dist.log_prob(actions[idx])
-                ratio = torch.exp(logp - old_logp[idx])
-                a = adv[idx]
-                policy_loss = -torch.min(
-                    ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a
-                ).mean()
-                value = policy.value(part).squeeze(-1)
-                value_loss = ((value - returns[idx]) ** 2).mean()
-                entropy = dist.entropy().mean()
-                loss = cfg.value_coef * value_loss
-                if not critic_only:
-                    loss = loss + policy_loss - cfg.entropy_coef * entropy
-                optimizer.zero_grad()
-                loss.backward()
-                torch.nn.utils.clip_grad_norm_(policy.parameters(), cfg.max_grad_norm)
-                optimizer.step()
-                with torch.no_grad():
-                    kl = (old_logp[idx] - logp).mean()
-                totals["policy_loss"] += policy_loss.item()
-                totals["value_loss"] += value_loss.item()
-                totals["entropy"] += entropy.item()
-                totals["approx_kl"] += kl.item()
-                updates += 1
-        stats = {k: v / max(updates, 1) for k, v in totals.items()}
-        stats["batch_size"] = float(n)
-        return stats
+        critic_only = self.iteration < self.config.value_warmup
+        return ppo_update(policy, optimizer, batch, self.config, self.rng, critic_only)
 
     def _evaluate(self, executor: Executor, road_signs: bool = False) -> dict[str, float]:
         """Greedy episodes at the five density levels (``road_signs``: the RS reference)."""

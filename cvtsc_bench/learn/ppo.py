@@ -1,0 +1,81 @@
+"""One PPO update on a collected batch: the clipped objective, the value loss, the entropy
+bonus, minibatch passes in a seeded order (the paper's Sec. III-C; adaptive discounting and
+return scaling are already in the batch's advantages and returns)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch
+
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.inference import Observation
+from cvtsc_bench.learn.token_policy import trim
+
+
+def _tensors(obs: Observation) -> torch.Tensor | dict[str, torch.Tensor]:
+    if isinstance(obs, dict):
+        return {k: torch.as_tensor(v) for k, v in obs.items()}
+    return torch.as_tensor(obs, dtype=torch.float32)
+
+
+def _take(obs: torch.Tensor | dict[str, torch.Tensor], idx: torch.Tensor) -> Any:
+    """A minibatch; token observations lose the padding none of its rows uses."""
+    if isinstance(obs, dict):
+        return trim({k: v[idx] for k, v in obs.items()})
+    return obs[idx]
+
+
+def ppo_update(
+    policy: Any,
+    optimizer: torch.optim.Optimizer,
+    batch: dict[str, Any],
+    cfg: TrainConfig,
+    rng: np.random.Generator,
+    critic_only: bool = False,
+) -> dict[str, float]:
+    """``cfg.epochs`` passes of minibatches over ``batch`` (obs, actions, logps, advantages,
+    returns); ``critic_only`` trains the value alone (a warm start's first iterations).
+    Returns the mean losses, entropy and approximate KL."""
+    obs = _tensors(batch["obs"])
+    actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
+    old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
+    returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
+    adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
+    adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    n = len(actions)
+    totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0}
+    updates = 0
+    for _ in range(cfg.epochs):
+        order = rng.permutation(n)
+        for start in range(0, n, cfg.minibatch):
+            idx = torch.as_tensor(order[start : start + cfg.minibatch])
+            part = _take(obs, idx)
+            dist = policy.distribution(part)
+            logp = dist.log_prob(actions[idx])
+            ratio = torch.exp(logp - old_logp[idx])
+            a = adv[idx]
+            policy_loss = -torch.min(
+                ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a
+            ).mean()
+            value = policy.value(part).squeeze(-1)
+            value_loss = ((value - returns[idx]) ** 2).mean()
+            entropy = dist.entropy().mean()
+            loss = cfg.value_coef * value_loss
+            if not critic_only:
+                loss = loss + policy_loss - cfg.entropy_coef * entropy
+            optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(policy.parameters(), cfg.max_grad_norm)
+            optimizer.step()
+            with torch.no_grad():
+                kl = (old_logp[idx] - logp).mean()
+            totals["policy_loss"] += policy_loss.item()
+            totals["value_loss"] += value_loss.item()
+            totals["entropy"] += entropy.item()
+            totals["approx_kl"] += kl.item()
+            updates += 1
+    stats = {k: v / max(updates, 1) for k, v in totals.items()}
+    stats["batch_size"] = float(n)
+    return stats
