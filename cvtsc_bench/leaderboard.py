@@ -31,7 +31,7 @@ from cvtsc_bench import shipped
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.evaluate import Evaluation
 from cvtsc_bench.metrics import GROUPS, pool
-from cvtsc_bench.suite import get_suite
+from cvtsc_bench.suite import Setting, get_suite
 
 COLUMNS = (
     "rank", "suite", "scenario", "cav_rate", "demand", "name", "score", "throughput",
@@ -103,7 +103,7 @@ def build_rows(root: Path) -> list[dict[str, Any]]:
         settings: dict[str, dict[str, Any]] = {}
         for episode in _read_episodes(folder / "episodes.jsonl.gz"):
             job = episode["job"]
-            key = f"{job['cav_rate']:g}|{job['demand']}"
+            key = Setting(job["cav_rate"], job["demand"]).key
             by_setting.setdefault(key, []).append(episode["evidence"])
             settings[key] = job
         for key, evidence in by_setting.items():

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv, RewardConfig
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, Observation, concatenate, stack
@@ -60,6 +61,11 @@ def episode_cav_rate(config: TrainConfig, seed: int) -> float:
     return float(np.random.default_rng([seed, 2]).uniform(low, high))
 
 
+def controls_of(config: TrainConfig) -> str:
+    """What the trained controller acts on, as the controller itself declares it."""
+    return str(load_controller(config.controller).controls)
+
+
 def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> CvtscParallelEnv:
     return CvtscParallelEnv(
         episode_scenario(config, seed),
@@ -68,7 +74,7 @@ def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> Cv
         duration=duration,
         seed=seed,
         reward=RewardConfig(eta_a=config.eta_a, eta_b=config.eta_b),
-        control="signals" if config.controller == "tl" else "cav",
+        control=controls_of(config),
         observation=config.observation,
     )
 

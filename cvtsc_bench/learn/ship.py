@@ -15,6 +15,7 @@ import shutil
 from pathlib import Path
 
 from cvtsc_bench import shipped
+from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.learn.curves import plot_curves
 from cvtsc_bench.learn.policy import AgentFile
 
@@ -24,7 +25,8 @@ AGENTS = shipped.agents_folder()
 def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Path:
     agent = AgentFile.load(run / f"{which}.pt")
     config = agent.meta["config"]
-    folder = AGENTS / config["scenario"]
+    layout_free = config.get("observation") == "tokens"
+    folder = AGENTS / ("universal" if layout_free else config["scenario"])
     folder.mkdir(parents=True, exist_ok=True)
     shutil.copy(run / f"{which}.pt", folder / f"{name}.pt")
     meta = {"name": name, "selected": which, **agent.meta}
@@ -32,6 +34,8 @@ def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Pat
     shutil.copy(run / "config.toml", folder / f"{name}.toml")
     plot_curves(run, folder / f"{name}.png", f"{config['scenario']} {name}")
     shutil.copy(run / "progress.csv", folder / f"{name}.progress.csv")
+    if layout_free:  # cvtsc-universal finds its file by name; no per-scenario index
+        return folder / f"{name}.pt"
     index_path = folder / "index.toml"
     entries = {}
     if index_path.exists():
@@ -41,7 +45,7 @@ def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Pat
     entries[name] = {
         "file": f"{name}.pt",
         "cav_rate": float(config["cav_rate"]),
-        "controls": "signals" if config["controller"] == "tl" else "cav",
+        "controls": str(load_controller(config["controller"]).controls),
         "nearest": bool(nearest and config["controller"] == "cvtsc"),
     }
     lines = ["# Shipped agents of this scenario (written by cvtsc_bench.learn.ship)"]
