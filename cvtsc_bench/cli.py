@@ -132,6 +132,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--out", type=Path, help="run folder (default runs/SCENARIO-...)")
     train.add_argument("--resume", type=Path, help="continue the run in this folder")
     train.add_argument(
+        "--ray", metavar="ADDRESS", help="rollouts on a Ray cluster ('local': start one)"
+    )
+    train.add_argument(
         "--no-return-scaling", action="store_true", help="ablation: train without eq. 4"
     )
     train.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -300,7 +303,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if (out / "checkpoint.pt").exists():
             raise CvtscError(f"{out} already holds a run: use --resume {out} or another --out")
         trainer = Trainer(config, out)
-    final = trainer.train(progress=not args.no_progress)
+    final = trainer.train(progress=not args.no_progress, ray_address=args.ray)
     print(f"trained {trainer.config.scenario} {trainer.config.controller}: {final}")
     return 0
 

@@ -31,7 +31,7 @@ from cvtsc_bench.runner import RunConfig, run_episode
 from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.suite import Suite, Task
 from cvtsc_bench.sumo_home import sumo_version
-from cvtsc_bench.workers import process_pool
+from cvtsc_bench.workers import connect_ray, process_pool
 
 
 def package_version() -> str:
@@ -306,19 +306,9 @@ class Evaluation:
             executor.shutdown(wait=True, cancel_futures=True)
 
     def _run_ray(self, todo: list[Task], address: str, workers: int, bar: Any) -> None:
-        try:
-            import ray
-        except ImportError:
-            raise CvtscError("--ray needs Ray: pip install 'cvtsc-bench[ray]'") from None
-        started_here = not ray.is_initialized()
-        if started_here:
-            if address == "local":
-                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-            else:
-                try:
-                    ray.init(address=address, log_to_driver=False)
-                except Exception as exc:
-                    raise CvtscError(f"cannot reach the Ray cluster at {address}: {exc}") from None
+        started_here = connect_ray(address, workers)
+        import ray
+
         try:
             remote = ray.remote(num_cpus=1)(_ray_job)
             pending = {remote.remote(*self._unit_job(u)): u for u in self.units(todo)}

@@ -179,3 +179,11 @@ def test_a_resumed_overlapping_run_matches_an_uninterrupted_one(tmp_path: Path) 
     resumed = Trainer.resume(tmp_path / "part")
     assert resumed.iteration == 1 and resumed._rollout_policies is not None
     assert _same(_final_weights(whole), _final_weights(resumed.train(progress=False)))
+
+
+def test_training_on_local_ray_matches_the_local_pool(tmp_path: Path) -> None:
+    pytest.importorskip("ray")
+    cfg = TrainConfig(**{**TINY, "total_steps": 600, "workers": 2})
+    pool = Trainer(cfg, tmp_path / "pool").train(progress=False)
+    ray = Trainer(cfg, tmp_path / "ray").train(progress=False, ray_address="local")
+    assert _same(_final_weights(pool), _final_weights(ray))

@@ -35,7 +35,7 @@ from cvtsc_bench.learn.rollout import (
 )
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.sumo_home import sumo_version
-from cvtsc_bench.workers import process_pool
+from cvtsc_bench.workers import RayExecutor, process_pool
 
 EVAL_SEED = 900_000
 """Evaluation episodes use seeds from here on: never the leaderboard's test seeds."""
@@ -207,7 +207,9 @@ class Trainer:
 
     # ------------------------------------------------------------------ the loop
 
-    def train(self, progress: bool = True) -> Path:
+    def train(self, progress: bool = True, ray_address: str | None = None) -> Path:
+        """Train to ``total_steps``; ``ray_address``: rollouts and evaluations as tasks on a
+        Ray cluster (``"local"`` starts one), with the same result as the local pool."""
         cfg = self.config
         self.out.mkdir(parents=True, exist_ok=True)
         (self.out / "config.toml").write_text(cfg.to_toml())
@@ -220,7 +222,9 @@ class Trainer:
                        desc=f"train {cfg.scenario} {cfg.controller} p={cfg.cav_rate:g}",
                        dynamic_ncols=True)  # fmt: skip
         executor: Executor
-        if cfg.workers > 1:
+        if ray_address is not None:
+            executor = RayExecutor(ray_address, cfg.workers)
+        elif cfg.workers > 1:
             executor = process_pool(cfg.workers)
             if cfg.overlap_update:
                 # the update shares the cores with the workers: more threads only spin
