@@ -31,7 +31,7 @@ def test_readme_paper_comparison_matches_the_leaderboard() -> None:
     import subprocess
     import sys
 
-    script = README.parent / "docs" / "paper_comparison.py"
+    script = README.parent / "experiments" / "paper_comparison.py"
     done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
 
@@ -40,6 +40,6 @@ def test_readme_safety_block_matches_the_leaderboard() -> None:
     import subprocess
     import sys
 
-    script = README.parent / "docs" / "safety_table.py"
+    script = README.parent / "experiments" / "safety_table.py"
     done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr

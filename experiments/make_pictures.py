@@ -1,6 +1,6 @@
 """Render the README's pictures from real runs (rerun to regenerate them).
 
-python docs/make_pictures.py
+python experiments/make_pictures.py
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from PIL import Image
 
 from cvtsc_bench.env import CvtscParallelEnv
 
-HERE = Path(__file__).parent
+PICTURES = Path(__file__).resolve().parents[1] / "docs"
 
 
 def snapshot(scenario: str, action: int, steps: int, out: str, seed: int = 3) -> None:
@@ -23,7 +23,7 @@ def snapshot(scenario: str, action: int, steps: int, out: str, seed: int = 3) ->
         env.reset(seed=seed)
         for t in range(steps):
             env.step({a: action if (t // 20) % 2 else 0 for a in env.agents})
-        Image.fromarray(env.render()).save(HERE / out)
+        Image.fromarray(env.render()).save(PICTURES / out)
     finally:
         env.close()
 

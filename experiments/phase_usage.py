@@ -1,7 +1,8 @@
 """How a light controller uses its phases: phase changes and seconds of green per phase, per
 junction, over one episode (a diagnostic for learned or rule-based signal controllers).
 
-python docs/phase_usage.py --scenario corridor --controller tl --demand 500-1500 --seed 300000
+python experiments/phase_usage.py --scenario corridor --controller tl --demand 500-1500 \
+    --seed 300000
 """
 
 from __future__ import annotations

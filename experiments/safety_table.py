@@ -1,8 +1,8 @@
 """The README's safety block: collisions, teleports and emergency brakes of every leaderboard
 controller on every suite, summed from the committed rows (never written by hand).
 
-    python docs/safety_table.py            # rewrite the block in README.md
-    python docs/safety_table.py --check    # exit 1 if the README block is stale
+    python experiments/safety_table.py            # rewrite the block in README.md
+    python experiments/safety_table.py --check    # exit 1 if the README block is stale
 
 A ``cav_blind`` controller's rows at the five CAV rates are one simulation relabelled, so its
 counts are taken at one rate (the lowest) rather than summed five times.
@@ -20,7 +20,7 @@ from readme_block import update_block
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
-BEGIN = "<!-- safety:begin (python docs/safety_table.py) -->"
+BEGIN = "<!-- safety:begin (python experiments/safety_table.py) -->"
 END = "<!-- safety:end -->"
 KEYS = ("collisions", "teleports", "emergency_brakes")
 

@@ -1,19 +1,19 @@
 """The README's side-by-side with the paper (Table II and IV, Fig. 4 and 6, the findings that
 must hold), computed from the committed paper-t3-v0 leaderboard rows.
 
-python docs/paper_comparison.py                    # rewrite the README block
-python docs/paper_comparison.py --check            # exit 1 if the README block is stale
-python docs/paper_comparison.py --measure ablation # rerun a group -> docs/paper-t3-extra.json
+python experiments/paper_comparison.py                    # rewrite the README block
+python experiments/paper_comparison.py --check            # exit 1 if the README block is stale
+python experiments/paper_comparison.py --measure ablation # rerun a group -> paper-t3-extra.json
 
 Our figures come from ``leaderboard/leaderboard.csv`` (itself a pure function of the evidence in
 ``leaderboard/results/``); the paper's are quoted from its tables and figure data. Leaderboard
 names used: ``rs``, ``tl`` and ``cvtsc`` (at each CAV rate the shipped agent trained nearest it:
 a1 at 10 %, ..., a9 at 90 %). Two groups of settings are measured outside the leaderboard on
 the suite's own episodes (same seeds), and their pooled figures stored in
-``docs/paper-t3-extra.json``: ``ablation`` (a5 trained without return scaling, 50 % CAVs,
+``experiments/paper-t3-extra.json``: ``ablation`` (a5 trained without return scaling, 50 % CAVs,
 0-1000 v/h, all 50 episodes) and ``table4`` (every agent at every other CAV rate, the first
 20 episodes of each setting: Table IV's off-diagonal cells). The return-scaling ablation over
-several seeds comes from ``docs/return_scaling_ablation.py`` (its own JSON file).
+several seeds comes from ``experiments/return_scaling_ablation.py`` (its own JSON file).
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ from readme_block import update_block
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
-EXTRA = ROOT / "docs" / "paper-t3-extra.json"
-BEGIN = "<!-- paper-comparison:begin (python docs/paper_comparison.py) -->"
+EXTRA = ROOT / "experiments" / "paper-t3-extra.json"
+BEGIN = "<!-- paper-comparison:begin (python experiments/paper_comparison.py) -->"
 END = "<!-- paper-comparison:end -->"
 SUITE = "paper-t3-v0"
 LEVELS = PAPER_LEVELS
@@ -325,7 +325,7 @@ def findings(rows: Rows) -> list[tuple[str, bool | None, str]]:
     out.append(
         (
             f"the same, {len(off)}/{len(on)} seeds per arm at an equal "
-            f"{ablation.BUDGET / 1e6:g} M simulated s (`docs/return_scaling_ablation.py`)",
+            f"{ablation.BUDGET / 1e6:g} M simulated s (`experiments/return_scaling_ablation.py`)",
             seeded,
             f"without {_seed_list(off)} vs with {_seed_list(on)} s (mean over seeds, then each)",
         )
@@ -370,7 +370,7 @@ def ablation_table() -> list[str]:
     runs = ablation.load()
     if not runs:
         return ["**Return scaling on and off, several seeds**: not measured yet "
-                "(`python docs/return_scaling_ablation.py`)."]  # fmt: skip
+                "(`python experiments/return_scaling_ablation.py`)."]  # fmt: skip
     seeds = ", ".join(map(str, sorted({r["seed"] for r in runs})))
     return [f"**Return scaling on and off, a5's config with seeds {seeds}, {ablation.BUDGET:,} "
             "simulated s each, best.pt as selected in training** — mean travel time over all "

@@ -7,10 +7,10 @@ with only the seed, the budget and ``return_scaling`` changed, then evaluates ea
 ``best.pt`` (chosen by the trainer, as for the shipped agents) greedily on paper-t3-v0's own
 test episodes at 50 % CAVs.
 
-python docs/return_scaling_ablation.py train --arm on    # seeds 16-19; resumable
-python docs/return_scaling_ablation.py train --arm off
-python docs/return_scaling_ablation.py measure        # -> docs/return-scaling-ablation.json
-python docs/return_scaling_ablation.py                # print the table
+python experiments/return_scaling_ablation.py train --arm on    # seeds 16-19; resumable
+python experiments/return_scaling_ablation.py train --arm off
+python experiments/return_scaling_ablation.py measure        # -> return-scaling-ablation.json
+python experiments/return_scaling_ablation.py                # print the table
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 BASE_CONFIG = ROOT / "baselines" / "agents" / "t3" / "a5.toml"
 RUNS = ROOT / "runs" / "ablation"
-OUT = ROOT / "docs" / "return-scaling-ablation.json"
+OUT = ROOT / "experiments" / "return-scaling-ablation.json"
 SUITE = "paper-t3-v0"
 CAV_RATE = 0.5
 BUDGET = 768_000

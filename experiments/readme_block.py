@@ -1,4 +1,4 @@
-"""Regenerate one marked block of README.md (shared by the docs/ scripts that write one)."""
+"""Regenerate one marked block of README.md (shared by the experiments/ scripts that write one)."""
 
 from __future__ import annotations
 
@@ -20,7 +20,8 @@ def update_block(begin: str, end: str, content: str, check: bool, script: str) -
     new = head + content + tail
     if check:
         if new != text:
-            print(f"{script}: README block is stale; run python docs/{script}.py", file=sys.stderr)
+            stale = f"{script}: README block is stale; run python experiments/{script}.py"
+            print(stale, file=sys.stderr)
             return 1
         return 0
     README.write_text(new)
