@@ -1,0 +1,75 @@
+"""Zero-shot results of a layout-free agent on nets no training or tuning saw (issue 14).
+
+The held-out nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999)
+and the hand-made nets in ``experiments/nets/`` (a four-way with a two-lane main road; a
+four-way and a skewed T 260 m apart). Each net runs road signs, the ``courteous`` rule and the
+agent on the same one-hour episodes (50 % CAVs, 1000-2000 v/h, seeds 700000+), and the table
+gives mean travel time over all vehicles, throughput and collisions, with the agent's ratios
+to the rule and to road signs (the issue's targets: <= 0.8x and <= 0.4x).
+
+    python experiments/universal_zero_shot.py --agent runs/universal-s0/best.pt
+    python experiments/universal_zero_shot.py --agent A.pt --generated 3 --episodes 2 \
+        --duration 1200
+
+Results go to ``experiments/universal-zero-shot.json`` (``--out``), one entry per net and
+controller, with the command's settings.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from cvtsc_bench.generator import HELD_OUT_SEEDS
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import custom_scenario, get_scenario
+
+HERE = Path(__file__).resolve().parent
+HAND_MADE = ("four-way-2lane", "pair-skewed")
+SEED = 700_000
+
+
+def held_out_scenarios(generated: int) -> list:
+    nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    return nets + [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agent", required=True, help="a layout-free agent file (.pt)")
+    parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
+    parser.add_argument("--episodes", type=int, default=5)
+    parser.add_argument("--duration", type=float, default=3600.0)
+    parser.add_argument("--demand", default="1000-2000")
+    parser.add_argument("--cav-rate", type=float, default=0.5)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=HERE / "universal-zero-shot.json")
+    args = parser.parse_args()
+    controllers = {
+        "rs": (),
+        "courteous": (),
+        "cvtsc-universal": (("agent_file", args.agent),),
+    }
+    results = []
+    for scenario in held_out_scenarios(args.generated):
+        row = {"net": scenario.id}
+        for name, options in controllers.items():
+            config = RunConfig(scenario=scenario, controller=name, cav_rate=args.cav_rate,
+                               demand=args.demand, episodes=args.episodes,
+                               duration=args.duration, seed=SEED, workers=args.workers,
+                               controller_options=options)  # fmt: skip
+            summary = run(config, progress=False).summary
+            row[name] = {k: summary[k] for k in ("travel_time_mean", "throughput", "collisions")}
+        agent, rule, signs = (row[c]["travel_time_mean"] for c in controllers)
+        row["vs_courteous"], row["vs_rs"] = agent / rule, agent / signs
+        results.append(row)
+        print(f"{scenario.id:28s} rs {signs:7.1f}  courteous {rule:7.1f}  agent {agent:7.1f}  "
+              f"x{row['vs_courteous']:.2f} of the rule, x{row['vs_rs']:.2f} of road signs  "
+              f"collisions {row['cvtsc-universal']['collisions']}", flush=True)  # fmt: skip
+    payload = {"settings": {k: str(v) for k, v in vars(args).items()}, "results": results}
+    args.out.write_text(json.dumps(payload, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
