@@ -45,6 +45,10 @@ class ActorCritic(nn.Module):
     def distribution(self, obs: torch.Tensor) -> torch.distributions.Categorical:
         return torch.distributions.Categorical(logits=self.policy(obs))
 
+    def evaluate(self, obs: torch.Tensor) -> tuple[torch.distributions.Categorical, torch.Tensor]:
+        """(action distribution, values (B,)): the two networks on one batch."""
+        return self.distribution(obs), self.value(obs).squeeze(-1)
+
     def frozen(self) -> FrozenPolicy:
         """A numpy copy for acting (rollouts, evaluation, the shipped controller)."""
         return FrozenPolicy.from_layers(_layers(self.policy), _layers(self.value))

@@ -52,14 +52,13 @@ def ppo_update(
         for start in range(0, n, cfg.minibatch):
             idx = torch.as_tensor(order[start : start + cfg.minibatch])
             part = _take(obs, idx)
-            dist = policy.distribution(part)
+            dist, value = policy.evaluate(part)
             logp = dist.log_prob(actions[idx])
             ratio = torch.exp(logp - old_logp[idx])
             a = adv[idx]
             policy_loss = -torch.min(
                 ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a
             ).mean()
-            value = policy.value(part).squeeze(-1)
             value_loss = ((value - returns[idx]) ** 2).mean()
             entropy = dist.entropy().mean()
             loss = cfg.value_coef * value_loss

@@ -73,12 +73,12 @@ class _RelationAttention(nn.Module):
 
     def forward(self, h: torch.Tensor, mask: torch.Tensor, yields: torch.Tensor) -> torch.Tensor:
         b, m, _ = h.shape
-        q, k, v = self.qkv(self.norm1(h)).view(b, m, 3, self.heads, -1).unbind(2)
-        scores = torch.einsum("bihd,bjhd->bhij", q, k) / (q.shape[-1] ** 0.5)
+        q, k, v = self.qkv(self.norm1(h)).view(b, m, 3, self.heads, -1).permute(2, 0, 3, 1, 4)
+        scores = (q @ k.transpose(-1, -2)) / (q.shape[-1] ** 0.5)  # (B, H, M, M)
         to, by = (w.view(1, -1, 1, 1) for w in self.relation_bias)
         scores = scores + yields.unsqueeze(1) * to + yields.transpose(1, 2).unsqueeze(1) * by
         scores = scores.masked_fill(~mask.view(b, 1, 1, m), -1e9)
-        attended = torch.einsum("bhij,bjhd->bihd", scores.softmax(-1), v).reshape(b, m, -1)
+        attended = (scores.softmax(-1) @ v).transpose(1, 2).reshape(b, m, -1)
         h = h + self.out(attended)
         return h + self.feed(self.norm2(h))
 
@@ -107,7 +107,7 @@ class TokenActorCritic(nn.Module):
         n_mov = obs["movements"].shape[1]
         onto = nn.functional.one_hot(obs["vehicle_movement"].long(), n_mov).float() * vmask
         counts = onto.sum(1).unsqueeze(-1)  # (B, M, 1)
-        pooled = torch.einsum("bvm,bvw->bmw", onto, vehicles) / counts.clamp(min=1.0)
+        pooled = (onto.transpose(1, 2) @ vehicles) / counts.clamp(min=1.0)
         h = self.movement(torch.cat([obs["movements"], pooled, torch.log1p(counts)], -1))
         mmask = obs["movement_mask"] > 0
         for layer in self.relations:
@@ -119,7 +119,7 @@ class TokenActorCritic(nn.Module):
 
         def over(relation: torch.Tensor) -> torch.Tensor:
             share = relation / relation.sum(-1, keepdim=True).clamp(min=1.0)
-            return torch.einsum("bam,bmw->baw", share, h)
+            return share @ h
 
         features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
         actions = self.action(torch.cat(features, -1))
@@ -135,6 +135,13 @@ class TokenActorCritic(nn.Module):
 
     def distribution(self, obs: dict[str, torch.Tensor]) -> torch.distributions.Categorical:
         return torch.distributions.Categorical(logits=self(obs)[0])
+
+    def evaluate(
+        self, obs: dict[str, torch.Tensor]
+    ) -> tuple[torch.distributions.Categorical, torch.Tensor]:
+        """(action distribution, values (B,)) from one pass of the shared encoder."""
+        logits, values = self(obs)
+        return torch.distributions.Categorical(logits=logits), values
 
     def value(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         return self(obs)[1].unsqueeze(-1)
