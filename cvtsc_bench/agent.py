@@ -6,13 +6,16 @@ The env keeps one :class:`AgentState` per intersection; the actuators read and u
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from gymnasium import spaces
 
 from cvtsc_bench.network import Intersection
 from cvtsc_bench.observation import ObservationEncoder, SlotObservation, ZoneRow
+
+if TYPE_CHECKING:
+    from cvtsc_bench.tokens import TokenLimits
 
 
 class AgentState:
@@ -25,6 +28,7 @@ class AgentState:
         duration: float,
         control: str,
         observation: str = "slots",
+        token_limits: TokenLimits | None = None,
     ) -> None:
         self.inter = inter
         self.zone_range = zone_range
@@ -57,7 +61,7 @@ class AgentState:
 
             self.encoder = TokenObservation(
                 inter, zone_range, duration, not self.lights, n_actions[control],
-                phases=self.phases if self.signals else None,
+                limits=token_limits, phases=self.phases if self.signals else None,
             )  # fmt: skip
         else:
             self.encoder = SlotObservation(inter, zone_range, duration, cav_flag=not self.lights)

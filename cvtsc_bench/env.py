@@ -41,6 +41,7 @@ from cvtsc_bench.records import (
 )
 from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession
+from cvtsc_bench.tokens import TokenLimits
 from cvtsc_bench.zone_tracking import observe_zone
 from cvtsc_bench.zones import ZoneReader, agents_by_lane, make_zone_reader
 
@@ -48,6 +49,13 @@ CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
 nothing (SUMO's actuated lights, or the lights' own fixed programs, run by themselves; one
 no-op action)."""
+METADATA = {
+    "name": "cvtsc_v0",
+    "render_modes": ["rgb_array"],
+    "is_parallelizable": True,
+    "render_fps": 1,
+}
+"""PettingZoo's ``metadata`` of the env class."""
 OBSERVATIONS = ("slots", "tokens")
 """Observation encoders: the paper's slot vector, or the layout-free tokens."""
 
@@ -82,14 +90,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         control: see :data:`CONTROLS`.
         observation: ``"slots"`` (the paper's vector, a ``Box``) or ``"tokens"`` (layout-free
             vehicle, movement and action tokens, a ``Dict``: :mod:`cvtsc_bench.tokens`).
+        token_limits: the token arrays' padding (default: this net's largest junction).
     """
 
-    metadata = {  # noqa: RUF012 - PettingZoo reads this class attribute
-        "name": "cvtsc_v0",
-        "render_modes": ["rgb_array"],
-        "is_parallelizable": True,
-        "render_fps": 1,
-    }
+    metadata = METADATA
 
     def __init__(
         self,
@@ -105,6 +109,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         sumo_options: tuple[str, ...] = (),
         control: str = "cav",
         observation: str = "slots",
+        token_limits: TokenLimits | None = None,
     ) -> None:
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
         _check_arguments(self.scenario, cav_rate, render_mode, control, observation)
@@ -131,9 +136,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.duration = float(duration if duration is not None else default_duration)
         if not self.duration > 0:
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
+        limits = token_limits or TokenLimits.for_network(self.network.intersections)
         self._agents = {
             inter.id: AgentState(
-                inter, self.scenario.zone_range, self.duration, control, observation
+                inter, self.scenario.zone_range, self.duration, control, observation, limits
             )
             for inter in self.network.intersections
         }

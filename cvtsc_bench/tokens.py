@@ -67,6 +67,16 @@ class TokenLimits:
     movements: int = 24
     actions: int = 24
 
+    @classmethod
+    def for_network(cls, intersections: tuple[Intersection, ...]) -> TokenLimits:
+        """An env's own maxima: room for its largest junction (a training run that mixes
+        nets passes one fixed size instead, so that batches stack)."""
+        return cls(
+            movements=max((len(i.movements) for i in intersections), default=1),
+            actions=max((max(len(i.actions), len(i.signal_phases)) for i in intersections),
+                        default=1),
+        )  # fmt: skip
+
 
 def _angle(a: float, b: float) -> float:
     """Unsigned difference of two headings, degrees in [0, 180]."""

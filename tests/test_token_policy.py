@@ -17,6 +17,7 @@ from cvtsc_bench.learn.inference import stack
 from cvtsc_bench.learn.policy import AgentFile
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer
+from cvtsc_bench.tokens import TokenLimits
 
 
 @pytest.fixture(autouse=True)
@@ -26,7 +27,7 @@ def _cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
 
 def _busy_observation(scenario: str, steps: int = 90) -> dict[str, np.ndarray]:
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1500-2500", duration=steps + 10,
-                           seed=4, observation="tokens")  # fmt: skip
+                           seed=4, observation="tokens", token_limits=TokenLimits())  # fmt: skip
     try:
         observations, _ = env.reset()
         for _ in range(steps):

@@ -136,3 +136,20 @@ def test_mirroring_a_junction_leaves_its_movement_and_action_tokens_unchanged(
         return _signature(encoder.empty(np.empty(0), 0), vehicles=False)
 
     assert _same_tokens(static(nets["plain"]), static(nets["mirrored"]))
+
+
+def test_the_padding_fits_the_env_s_largest_junction() -> None:
+    from cvtsc_bench.tokens import TokenLimits
+
+    env = CvtscParallelEnv("t3", cav_rate=0.5, duration=5, seed=0, observation="tokens")
+    try:
+        space = env.observation_space("C")
+        assert space["movements"].shape[0] == 6 and space["actions"].shape[0] == 4
+    finally:
+        env.close()
+    fixed = CvtscParallelEnv("t3", cav_rate=0.5, duration=5, seed=0, observation="tokens",
+                             token_limits=TokenLimits())  # fmt: skip
+    try:
+        assert fixed.observation_space("C")["movements"].shape[0] == TokenLimits().movements
+    finally:
+        fixed.close()

@@ -19,6 +19,7 @@ from cvtsc_bench.learn.inference import Actor, Observation, concatenate, stack
 from cvtsc_bench.learn.returns import adaptive_gae, return_scale
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario
+from cvtsc_bench.tokens import TokenLimits
 
 TOKENS = "tokens"
 """The layout key of the token observation: one policy for every junction of every net."""
@@ -76,6 +77,7 @@ def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> Cv
         reward=RewardConfig(eta_a=config.eta_a, eta_b=config.eta_b),
         control=controls_of(config),
         observation=config.observation,
+        token_limits=TokenLimits(),  # one padding for every net: batches of a mixture stack
     )
 
 
