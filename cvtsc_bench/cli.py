@@ -138,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-return-scaling", action="store_true", help="ablation: train without eq. 4"
     )
     train.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    _config_flags(train)
     train.set_defaults(func=_cmd_train)
 
     ev = sub.add_parser("evaluate", help="evaluate a controller on a fixed, versioned suite")
@@ -261,6 +262,35 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+HAND_WRITTEN_FLAGS = ("scenario", "controller", "cav_rate", "total_steps", "workers", "seed",
+                      "return_scaling")  # fmt: skip
+"""TrainConfig fields with a flag of their own above; every other field gets ``--FIELD``."""
+
+
+def _config_flags(train: argparse.ArgumentParser) -> None:
+    """A ``--field-name`` flag per TrainConfig field, documented by the field's docstring."""
+    from dataclasses import fields
+
+    from cvtsc_bench.learn.config import TrainConfig, field_docs
+
+    docs = field_docs()
+    group = train.add_argument_group("training settings (TrainConfig fields; override --config)")
+    for f in fields(TrainConfig):
+        if f.name in HAND_WRITTEN_FLAGS:
+            continue
+        flag, default = "--" + f.name.replace("_", "-"), f.default
+        kwargs: dict[str, Any] = {
+            "dest": f"config_{f.name}", "help": docs.get(f.name, ""), "metavar": f.name.upper(),
+        }  # fmt: skip
+        if isinstance(default, bool):
+            kwargs["action"] = argparse.BooleanOptionalAction
+        elif isinstance(default, tuple):
+            kwargs.update(nargs="+", type=int if f.name == "hidden" else float)
+        else:
+            kwargs["type"] = type(default)
+        group.add_argument(flag, **kwargs)
+
+
 def _cmd_train(args: argparse.Namespace) -> int:
     from cvtsc_bench.learn.config import TrainConfig
     from cvtsc_bench.learn.rollout import episode_scenario
@@ -280,6 +310,11 @@ def _cmd_train(args: argparse.Namespace) -> int:
         "workers": args.workers,
         "seed": args.seed,
         "return_scaling": False if args.no_return_scaling else None,
+        **{
+            key.removeprefix("config_"): tuple(v) if isinstance(v, list) else v
+            for key, v in vars(args).items()
+            if key.startswith("config_") and v is not None
+        },
     }
     if args.resume is not None:
         trainer = Trainer.resume(args.resume, total_steps=args.steps, workers=args.workers)

@@ -187,3 +187,23 @@ def test_training_on_local_ray_matches_the_local_pool(tmp_path: Path) -> None:
     pool = Trainer(cfg, tmp_path / "pool").train(progress=False)
     ray = Trainer(cfg, tmp_path / "ray").train(progress=False, ray_address="local")
     assert _same(_final_weights(pool), _final_weights(ray))
+
+
+def test_every_config_field_is_a_documented_train_flag(tmp_path: Path) -> None:
+    from dataclasses import fields
+
+    from cvtsc_bench.cli import HAND_WRITTEN_FLAGS
+
+    shown = run_cli("train", "--help").stdout
+    for f in fields(TrainConfig):
+        if f.name not in HAND_WRITTEN_FLAGS:
+            assert "--" + f.name.replace("_", "-") in shown, f.name
+    config = tmp_path / "tiny.toml"
+    config.write_text(TrainConfig(**TINY).to_toml())
+    out = tmp_path / "run"
+    done = run_cli("train", "--config", str(config), "--out", str(out), "--no-progress",
+                   "--learning-rate", "0.001", "--hidden", "16", "16",
+                   "--no-overlap-update")  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    written = TrainConfig.from_toml(out / "config.toml")
+    assert written.learning_rate == 0.001 and written.hidden == (16, 16)
