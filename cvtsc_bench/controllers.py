@@ -3,8 +3,9 @@
 A controller is a class with ``act(observations, infos) -> {agent: action}`` and an optional
 ``reset(env)`` called at each episode start. It loads by
 
-* a registered name (``rs``), from :data:`BUILTIN` or the ``cvtsc_bench.controllers``
-  entry-point group; ``NAME-VARIANT`` (``cvtsc-a5``) passes ``variant=VARIANT`` to NAME,
+* a registered name (``rs``): the shipped ones in :data:`BUILTIN` (the one list of them),
+  other packages' under the ``cvtsc_bench.controllers`` entry-point group;
+  ``NAME-VARIANT`` (``cvtsc-a5``) passes ``variant=VARIANT`` to a NAME that takes one,
 * ``module:Class`` (an importable module), or
 * ``path/to/file.py:Class`` (one file, the usual way to submit).
 """
@@ -110,8 +111,10 @@ def load_controller(spec: str, **kwargs: Any) -> Any:
     target = names.get(spec)
     base, _, variant = spec.partition("-")
     if target is None and variant and base in names and ":" not in spec:
-        target = names[base]  # e.g. cvtsc-a5: the cvtsc controller, variant a5
-        kwargs = {**kwargs, "variant": variant}
+        takes = inspect.signature(_import_target(names[base])).parameters
+        if "variant" in takes:  # e.g. cvtsc-a5: the cvtsc controller, variant a5
+            target = names[base]
+            kwargs = {**kwargs, "variant": variant}
     if target is None:
         if ":" not in spec:
             raise CvtscError(

@@ -198,6 +198,8 @@ def test_unknown_controller_lists_valid_ones(capsys) -> None:
         "valid names: actuated, courteous, cvtsc, cvtsc-universal, fixed-time, max-pressure, "
         "rs, tl",
     )
+    # NAME-VARIANT only for a controller that takes a variant (rs has none)
+    _bad(capsys, ["run", "--scenario", "t3", "--controller", "rs-x"], "unknown controller 'rs-x'")
 
 
 @pytest.mark.parametrize("rate", ["1.5", "-0.1", "half"])
