@@ -32,6 +32,16 @@ def make(env_id: str, **kwargs: Any) -> Any:
     return factory(**kwargs)
 
 
+VARIANTS: dict[str, dict[str, Any]] = {
+    "": {},
+    "signals": {"control": "signals"},
+    "actuated": {"control": "actuated"},
+    "tokens": {"observation": "tokens"},
+}
+"""Each shipped scenario's rows: ``t3-v0``, ``t3-signals-v0`` (the env drives lights),
+``t3-actuated-v0`` (SUMO's actuated lights), ``t3-tokens-v0`` (the layout-free observation);
+a variant is the same env with other keyword arguments, which a caller's own override."""
+
 _shipped_done = False
 
 
@@ -44,9 +54,11 @@ def _ensure_shipped() -> None:
     from cvtsc_bench.env import CvtscParallelEnv
     from cvtsc_bench.scenario import shipped_scenarios
 
-    for scenario_id, scenario in shipped_scenarios().items():
+    for scenario in shipped_scenarios().values():
+        for variant, defaults in VARIANTS.items():
+            name = f"{scenario.name}-{variant}" if variant else scenario.name
 
-        def factory(_scenario=scenario, **kwargs: Any) -> Any:
-            return CvtscParallelEnv(_scenario, **kwargs)
+            def factory(_scenario=scenario, _defaults=defaults, **kwargs: Any) -> Any:
+                return CvtscParallelEnv(_scenario, **{**_defaults, **kwargs})
 
-        _REGISTRY[scenario_id] = factory
+            _REGISTRY[f"{name}-v{scenario.version}"] = factory

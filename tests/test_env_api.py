@@ -136,8 +136,24 @@ def test_bad_constructor_arguments() -> None:
 def test_registry_refuses_overwrite_and_lists_ids() -> None:
     with pytest.raises(CvtscError, match="already registered"):
         cvtsc_bench.register("t3-v0", lambda **kw: None)
-    with pytest.raises(CvtscError, match="valid: corridor-v0, t3-v0, tulla-v0"):
+    with pytest.raises(CvtscError, match="valid: corridor-actuated-v0, corridor-signals-v0"):
         cvtsc_bench.make("t4-v0")
+    assert {"t3-v0", "t3-signals-v0", "t3-actuated-v0", "t3-tokens-v0"} <= set(
+        cvtsc_bench.registered_ids()
+    )
+
+
+def test_a_variant_is_a_registry_row_with_other_arguments() -> None:
+    env = cvtsc_bench.make("t3-signals-v0", cav_rate=0.5, duration=5)
+    try:
+        assert env.control == "signals" and env.action_space("C").n == 3  # t3's green phases
+    finally:
+        env.close()
+    env = cvtsc_bench.make("t3-tokens-v0", cav_rate=0.5, duration=5, control="signals")
+    try:
+        assert env.control == "signals" and "movements" in env.observation_space("C").spaces
+    finally:
+        env.close()
 
 
 def test_gym_single_agent_view_passes_check_env() -> None:
