@@ -169,7 +169,7 @@ class TokenObservation:
                     lim.vehicles,
                     len(VEHICLE_FEATURES),
                     low=-1.0,
-                    high=max(2.0, duration / TIME_SCALE),
+                    high=max(COUNT_SCALE, duration / TIME_SCALE),
                 ),
                 "vehicle_mask": box(lim.vehicles),
                 "vehicle_movement": spaces.Box(0, lim.movements - 1, (lim.vehicles,), np.int64),
