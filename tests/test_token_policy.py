@@ -123,3 +123,17 @@ def test_workers_act_with_numpy_maths_equal_to_the_network() -> None:
     assert used == 9 and (logits.numpy()[:, used:] < -1e8).all()
     assert np.allclose(mine, logits.numpy()[:, :used], atol=1e-4, rtol=1e-4)
     assert np.allclose(my_values, values.numpy(), atol=1e-4, rtol=1e-4)
+
+
+def test_the_value_loss_cannot_reach_the_policy() -> None:
+    obs = stack([_busy_observation("t3"), _busy_observation("random-junction:9")])
+    torch.manual_seed(2)
+    net = TokenActorCritic()
+    logits, values = net({k: torch.as_tensor(v) for k, v in obs.items()})
+    (values**2).mean().backward()
+    assert all(p.grad is None or not p.grad.any() for p in net.actor.parameters())
+    assert all(p.grad is None or not p.grad.any() for p in net.pointer.parameters())
+    net.zero_grad()
+    logits, _ = net({k: torch.as_tensor(v) for k, v in obs.items()})
+    torch.log_softmax(logits, -1)[:, 1].sum().backward()  # a policy loss reaches the actor
+    assert sum(float(p.grad.abs().sum()) for p in net.actor.parameters() if p.grad is not None) > 0

@@ -1,6 +1,7 @@
 """The layout-free policy: reads the env's token observation (``cvtsc_bench.tokens``) of any
 junction and scores each of its actions, however many there are.
 
+* policy and value each have such an encoder (separate networks, as in the paper):
 * vehicle tokens are embedded and pooled onto the movement they are on (mean, and their count);
 * movement tokens, with their vehicles' pool, are embedded and pass through self-attention
   layers whose scores carry a learned bias for the foe relation (who yields to whom);
@@ -83,25 +84,20 @@ class _RelationAttention(nn.Module):
         return h + self.feed(self.norm2(h))
 
 
-class TokenActorCritic(nn.Module):
-    """Pointer policy and value over the token observation (see the module docstring)."""
+class TokenEncoder(nn.Module):
+    """Vehicles pooled onto movements, relation attention over movements; with
+    ``actions``, each action token embedded with the movements it halts and frees."""
 
-    def __init__(self, width: int = 64, layers: int = 2, heads: int = 4) -> None:
+    def __init__(self, width: int, layers: int, heads: int, actions: bool = True) -> None:
         super().__init__()
-        self.width, self.layers, self.heads = width, layers, heads
-        self.shape = (width, layers, heads)
         self.vehicle = _mlp(len(VEHICLE_FEATURES), width, width)
         n_movement = len(MOVEMENT_DESCRIPTOR) + len(MOVEMENT_STATE)
         self.movement = _mlp(n_movement + width + 1, width, width)
         self.relations = nn.ModuleList(_RelationAttention(width, heads) for _ in range(layers))
-        self.action = _mlp(len(ACTION_FEATURES) + 2 * width, width, width)
-        self.pointer = _mlp(2 * width, width, 1)
-        self.value_head = _mlp(2 * width, width, 1)
-        nn.init.orthogonal_(self.pointer[-1].weight, gain=0.01)
-        nn.init.zeros_(self.pointer[-1].bias)
+        self.action = _mlp(len(ACTION_FEATURES) + 2 * width, width, width) if actions else None
 
-    def encode(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-        """(action embeddings (B, A, W), junction summary (B, 2W))."""
+    def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor | None, torch.Tensor]:
+        """(action embeddings (B, A, W) or None, junction summary (B, 2W))."""
         vmask = obs["vehicle_mask"].unsqueeze(-1)
         vehicles = self.vehicle(obs["vehicles"]) * vmask
         n_mov = obs["movements"].shape[1]
@@ -116,22 +112,45 @@ class TokenActorCritic(nn.Module):
         mean = h.sum(1) / mmask.sum(1, keepdim=True).clamp(min=1)
         peak = h.masked_fill(~mmask.unsqueeze(-1), -1e9).amax(1)
         summary = torch.cat([mean, peak], -1)
+        if self.action is None:
+            return None, summary
 
         def over(relation: torch.Tensor) -> torch.Tensor:
             share = relation / relation.sum(-1, keepdim=True).clamp(min=1.0)
             return share @ h
 
         features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
-        actions = self.action(torch.cat(features, -1))
-        return actions, summary
+        return self.action(torch.cat(features, -1)), summary
+
+
+class TokenActorCritic(nn.Module):
+    """Pointer policy and value over the token observation (see the module docstring).
+
+    Policy and value have encoders of their own, as the paper's networks are separate: with
+    one shared encoder the value loss's gradients (about 10^11 times the policy's in a first
+    run) left the pointer's hidden units dead and the policy uniform. The pointer's hidden
+    layer is tanh, which cannot die that way."""
+
+    def __init__(self, width: int = 64, layers: int = 2, heads: int = 4) -> None:
+        super().__init__()
+        self.width, self.layers, self.heads = width, layers, heads
+        self.shape = (width, layers, heads)
+        self.actor = TokenEncoder(width, layers, heads)
+        self.critic = TokenEncoder(width, layers, heads, actions=False)
+        self.pointer = nn.Sequential(nn.Linear(2 * width, width), nn.Tanh(), nn.Linear(width, 1))
+        self.value_head = _mlp(2 * width, width, 1)
+        nn.init.orthogonal_(self.pointer[-1].weight, gain=0.01)
+        nn.init.zeros_(self.pointer[-1].bias)
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         """(logits (B, A) with absent actions at -1e9, values (B,))."""
-        actions, summary = self.encode(obs)
+        actions, summary = self.actor(obs)
+        assert actions is not None
         context = summary[:, : self.width].unsqueeze(1).expand_as(actions)
         logits = self.pointer(torch.cat([actions, context], -1)).squeeze(-1)
         logits = logits.masked_fill(obs["action_mask"] <= 0, -1e9)
-        return logits, self.value_head(summary).squeeze(-1)
+        _, critic_summary = self.critic(obs)
+        return logits, self.value_head(critic_summary).squeeze(-1)
 
     def distribution(self, obs: dict[str, torch.Tensor]) -> torch.distributions.Categorical:
         return torch.distributions.Categorical(logits=self(obs)[0])
@@ -164,25 +183,23 @@ def _norm(state: dict[str, np.ndarray], name: str, x: np.ndarray) -> np.ndarray:
     return (x - mean) / np.sqrt(var + 1e-5) * state[f"{name}.weight"] + state[f"{name}.bias"]
 
 
-def numpy_forward(
-    state: dict[str, np.ndarray], shape: tuple[int, int, int], obs: dict[str, np.ndarray]
-) -> tuple[np.ndarray, np.ndarray]:
-    """:meth:`TokenActorCritic.forward` in numpy (the same maths, tested equal): a rollout
-    worker's decision without torch's per-call overhead. ``state``: the module's state dict
-    as arrays plus each linear weight transposed (``NAME.weight_t``), as :class:`TokenActor`
-    holds it."""
-    width, layers, heads = shape
+def _encode_np(
+    state: dict[str, np.ndarray], prefix: str, heads: int, obs: dict[str, np.ndarray], actions: bool
+) -> tuple[np.ndarray | None, np.ndarray]:
+    """:class:`TokenEncoder` in numpy (its weights under ``prefix``)."""
     vmask = obs["vehicle_mask"][..., None]
-    vehicles = _mlp_np(state, "vehicle", obs["vehicles"]) * vmask
+    vehicles = _mlp_np(state, f"{prefix}.vehicle", obs["vehicles"]) * vmask
     b, n_mov = obs["movements"].shape[:2]
     onto = (obs["vehicle_movement"][..., None] == np.arange(n_mov)) * vmask.astype(np.float32)
     counts = onto.sum(1)[..., None]
     pooled = (onto.transpose(0, 2, 1) @ vehicles) / np.maximum(counts, 1.0)
-    h = _mlp_np(state, "movement", np.concatenate([obs["movements"], pooled, np.log1p(counts)], -1))
+    movement_in = np.concatenate([obs["movements"], pooled, np.log1p(counts)], -1)
+    h = _mlp_np(state, f"{prefix}.movement", movement_in)
     mmask = obs["movement_mask"] > 0
     yields = obs["yields"]
-    for k in range(layers):
-        name = f"relations.{k}"
+    k = 0
+    while f"{prefix}.relations.{k}.qkv.bias" in state:
+        name = f"{prefix}.relations.{k}"
         qkv = _linear(state, f"{name}.qkv", _norm(state, f"{name}.norm1", h))
         q, kk, v = qkv.reshape(b, n_mov, 3, heads, -1).transpose(2, 0, 3, 1, 4)  # (B, H, M, D)
         scores = (q @ kk.transpose(0, 1, 3, 2)) / np.sqrt(q.shape[-1])
@@ -195,21 +212,38 @@ def numpy_forward(
         attended = (scores @ v).transpose(0, 2, 1, 3).reshape(b, n_mov, -1)
         h = h + _linear(state, f"{name}.out", attended)
         h = h + _mlp_np(state, f"{name}.feed", _norm(state, f"{name}.norm2", h))
+        k += 1
     h = h * mmask[..., None]
     mean = h.sum(1) / np.maximum(mmask.sum(1, keepdims=True), 1)
     peak = np.where(mmask[..., None], h, -1e9).max(1)
     summary = np.concatenate([mean, peak], -1)
+    if not actions:
+        return None, summary
 
     def over(relation: np.ndarray) -> np.ndarray:
         share = relation / np.maximum(relation.sum(-1, keepdims=True), 1.0)
         return share @ h
 
     features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
-    actions = _mlp_np(state, "action", np.concatenate(features, -1))
+    return _mlp_np(state, f"{prefix}.action", np.concatenate(features, -1)), summary
+
+
+def numpy_forward(
+    state: dict[str, np.ndarray], shape: tuple[int, int, int], obs: dict[str, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`TokenActorCritic.forward` in numpy (the same maths, tested equal): a rollout
+    worker's decision without torch's per-call overhead. ``state``: the module's state dict
+    as arrays plus each linear weight transposed (``NAME.weight_t``), as :class:`TokenActor`
+    holds it."""
+    width, _layers, heads = shape
+    actions, summary = _encode_np(state, "actor", heads, obs, actions=True)
+    assert actions is not None
     context = np.broadcast_to(summary[:, None, :width], actions.shape)
-    logits = _mlp_np(state, "pointer", np.concatenate([actions, context], -1))[..., 0]
+    hidden = np.tanh(_linear(state, "pointer.0", np.concatenate([actions, context], -1)))
+    logits = _linear(state, "pointer.2", hidden)[..., 0]
     logits = np.where(obs["action_mask"] > 0, logits, -1e9)
-    return logits, _mlp_np(state, "value_head", summary)[:, 0]
+    _, critic = _encode_np(state, "critic", heads, obs, actions=False)
+    return logits, _mlp_np(state, "value_head", critic)[:, 0]
 
 
 class TokenActor:
