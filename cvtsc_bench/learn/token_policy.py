@@ -126,10 +126,11 @@ class TokenEncoder(nn.Module):
 class TokenActorCritic(nn.Module):
     """Pointer policy and value over the token observation (see the module docstring).
 
-    Policy and value have encoders of their own, as the paper's networks are separate: with
-    one shared encoder the value loss's gradients (about 10^11 times the policy's in a first
-    run) left the pointer's hidden units dead and the policy uniform. The pointer's hidden
-    layer is tanh, which cannot die that way."""
+    Policy and value have encoders of their own, as the paper's networks are separate. A
+    first run shared one encoder: after 660 000 simulated s the value loss's gradient norm was
+    about 10^11 times the policy loss's, clipping the global norm left the policy's steps
+    negligible, and its logits differed by about 1e-5 between actions (uniform). The
+    pointer's hidden layer is tanh."""
 
     def __init__(self, width: int = 64, layers: int = 2, heads: int = 4) -> None:
         super().__init__()
