@@ -76,7 +76,7 @@ def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
     import sys
     from pathlib import Path
 
-    script = Path(__file__).resolve().parents[1] / "docs" / "phase_usage.py"
+    script = Path(__file__).resolve().parents[1] / "experiments" / "phase_usage.py"
     args = ["--scenario", "t3", "--controller", "fixed-time", "--duration", "200"]
     done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
