@@ -153,18 +153,12 @@ class TokenActorCritic(nn.Module):
         _, critic_summary = self.critic(obs)
         return logits, self.value_head(critic_summary).squeeze(-1)
 
-    def distribution(self, obs: dict[str, torch.Tensor]) -> torch.distributions.Categorical:
-        return torch.distributions.Categorical(logits=self(obs)[0])
-
     def evaluate(
         self, obs: dict[str, torch.Tensor]
     ) -> tuple[torch.distributions.Categorical, torch.Tensor]:
         """(action distribution, values (B,)) from one pass of the shared encoder."""
         logits, values = self(obs)
         return torch.distributions.Categorical(logits=logits), values
-
-    def value(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        return self(obs)[1].unsqueeze(-1)
 
     def frozen(self) -> TokenActor:
         return TokenActor(self)
