@@ -297,11 +297,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
     from cvtsc_bench.learn.trainer import Trainer
 
     universal = args.controller == "cvtsc-universal"
-    if args.net is not None:
-        if args.scenario:
-            raise CvtscError("give --scenario or --net, not both")
-        if not args.net.is_file():
-            raise CvtscError(f"net file not found: {args.net}")
+    if args.net is not None and args.scenario:
+        raise CvtscError("give --scenario or --net, not both")
     overrides = {
         "scenario": str(args.net) if args.net is not None else args.scenario,
         "controller": None if universal else args.controller,

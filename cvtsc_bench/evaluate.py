@@ -62,8 +62,12 @@ def controller_identity(spec: str, scenario_name: str) -> dict[str, Any]:
 
 def controller_fingerprint(spec: str, scenario_name: str) -> str:
     """A short sha256 of :func:`controller_identity`: the key of evaluations and rows."""
-    text = json.dumps(controller_identity(spec, scenario_name), sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    return fingerprint_of(controller_identity(spec, scenario_name))
+
+
+def fingerprint_of(identity: dict[str, Any]) -> str:
+    """The short sha256 of an identity record."""
+    return hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def _sha256(path: Path) -> str:
@@ -171,7 +175,7 @@ class Evaluation:
         self.label = controller_label(controller, probe)
         self.cav_blind = bool(getattr(probe, "cav_blind", False))
         self.identity = controller_identity(controller, self.scenario.name)
-        self.fingerprint = controller_fingerprint(controller, self.scenario.name)
+        self.fingerprint = fingerprint_of(self.identity)
 
     def manifest(self) -> dict[str, Any]:
         return {
