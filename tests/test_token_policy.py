@@ -15,6 +15,7 @@ from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import stack
 from cvtsc_bench.learn.policy import AgentFile
+from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer
 from cvtsc_bench.tokens import TokenLimits
@@ -137,3 +138,30 @@ def test_the_value_loss_cannot_reach_the_policy() -> None:
     logits, _ = net({k: torch.as_tensor(v) for k, v in obs.items()})
     torch.log_softmax(logits, -1)[:, 1].sum().backward()  # a policy loss reaches the actor
     assert sum(float(p.grad.abs().sum()) for p in net.actor.parameters() if p.grad is not None) > 0
+
+
+def _update_once(obs: dict[str, np.ndarray], advantages: float, returns: float) -> TokenActorCritic:
+    torch.manual_seed(3)
+    net = TokenActorCritic(width=16)
+    cfg = TrainConfig(observation="tokens", epochs=5, minibatch=8, entropy_coef=0.0)
+    n = len(obs["action_mask"])
+    batch = {
+        "obs": obs, "actions": np.arange(n) % 4, "logps": np.full(n, -np.log(4.0)),
+        "advantages": np.linspace(-advantages, advantages, n), "returns": np.full(n, returns),
+    }  # fmt: skip
+    ppo_update(net, make_optimizer(net, cfg), batch, cfg, np.random.default_rng(0))
+    return net
+
+
+def test_a_large_value_loss_neither_shrinks_nor_decays_the_policy() -> None:
+    """Regression: one global gradient clip let the value's gradient scale the policy's to
+    nothing, and Adam's L2 decay then drove every actor weight to ~0 (``TokenActorCritic``)."""
+    obs = stack([_busy_observation("t3")] * 16)
+    calm, stormy = _update_once(obs, 1.0, 0.0), _update_once(obs, 1.0, 1e4)
+    for mine, theirs in zip(calm.actor.parameters(), stormy.actor.parameters(), strict=True):
+        assert torch.equal(mine, theirs)  # the policy's step ignores the value loss
+    torch.manual_seed(3)
+    start = TokenActorCritic(width=16)
+    idle = _update_once(obs, 0.0, 1e4)  # no policy gradient at all: the actor must stay put
+    for before, after in zip(start.actor.parameters(), idle.actor.parameters(), strict=True):
+        assert torch.allclose(before, after, rtol=1e-5, atol=1e-7)

@@ -27,6 +27,16 @@ def _take(obs: torch.Tensor | dict[str, torch.Tensor], idx: torch.Tensor) -> Any
     return obs[idx]
 
 
+def make_optimizer(policy: Any, cfg: TrainConfig) -> torch.optim.Optimizer:
+    """Adam for the slot policies (as their shipped agents were trained); AdamW for the token
+    policy, whose decay must not act like a gradient when the policy's own is small (see
+    ``TokenActorCritic``)."""
+    decoupled = len(policy.parameter_groups()) > 1
+    kind = torch.optim.AdamW if decoupled else torch.optim.Adam
+    return kind(policy.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay,
+                fused=True)  # fmt: skip
+
+
 def ppo_update(
     policy: Any,
     optimizer: torch.optim.Optimizer,
@@ -66,7 +76,8 @@ def ppo_update(
                 loss = loss + policy_loss - cfg.entropy_coef * entropy
             optimizer.zero_grad()
             loss.backward()
-            torch.nn.utils.clip_grad_norm_(policy.parameters(), cfg.max_grad_norm)
+            for group in policy.parameter_groups():
+                torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm)
             optimizer.step()
             with torch.no_grad():
                 kl = (old_logp[idx] - logp).mean()

@@ -126,10 +126,13 @@ class TokenEncoder(nn.Module):
 class TokenActorCritic(nn.Module):
     """Pointer policy and value over the token observation (see the module docstring).
 
-    Policy and value have encoders of their own, as the paper's networks are separate. A
-    first run shared one encoder: after 660 000 simulated s the value loss's gradient norm was
-    about 10^11 times the policy loss's, clipping the global norm left the policy's steps
-    negligible, and its logits differed by about 1e-5 between actions (uniform). The
+    Policy and value have encoders of their own, as the paper's networks are separate, and
+    :meth:`parameter_groups` lets the update clip each network's gradient on its own. Two
+    runs without that stalled at road signs: the value loss's gradient (~500) set the global
+    clipping factor, the policy's clipped gradient vanished (~1e-9), and Adam's L2 weight
+    decay, normalised like a gradient, shrank every actor weight by the learning rate per
+    step, to ~1e-18 within 3 000 steps (uniform logits; denormal floats slowed the update
+    tenfold). Hence separate clipping and decoupled decay (``ppo.make_optimizer``). The
     pointer's hidden layer is tanh."""
 
     def __init__(self, width: int = 64, layers: int = 2, heads: int = 4) -> None:
@@ -159,6 +162,12 @@ class TokenActorCritic(nn.Module):
         """(action distribution, values (B,)) from one pass of the shared encoder."""
         logits, values = self(obs)
         return torch.distributions.Categorical(logits=logits), values
+
+    def parameter_groups(self) -> list[list[nn.Parameter]]:
+        """Policy and value parameters, clipped separately by the update."""
+        actor = [*self.actor.parameters(), *self.pointer.parameters()]
+        critic = [*self.critic.parameters(), *self.value_head.parameters()]
+        return [actor, critic]
 
     def frozen(self) -> TokenActor:
         return TokenActor(self)

@@ -24,7 +24,7 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
-from cvtsc_bench.learn.ppo import ppo_update
+from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
 from cvtsc_bench.learn.rollout import (
     TOKENS,
     collect_episode,
@@ -81,18 +81,11 @@ class Trainer:
         self.config = config
         self.out = Path(out)
         torch.manual_seed(config.seed)
+        torch.set_flush_denormal(True)  # a tiny weight must not make the update crawl
         self.policies = build_policies(config)
         if config.init_policy:
             self._warm_start(config.init_policy)
-        self.optimizers = {
-            k: torch.optim.Adam(
-                p.parameters(),
-                lr=config.learning_rate,
-                weight_decay=config.weight_decay,
-                fused=True,
-            )
-            for k, p in self.policies.items()
-        }
+        self.optimizers = {k: make_optimizer(p, config) for k, p in self.policies.items()}
         self.iteration = 0
         self.sim_seconds = 0.0
         self.decisions = 0
