@@ -41,10 +41,11 @@ class CourtesyStops:
             return  # road signs rule: nothing to do
         api = self._api
         keep: set[str] = set()
-        for _seg, distance, vid, speed, _entered, is_cav, movement, lane in agent.zone:
-            if not is_cav or movement not in halted:
+        for row in agent.zone:
+            if not row.is_cav or row.movement not in halted:
                 continue
-            stop_at = agent.lanes[lane][3]
+            vid, lane, distance, speed = row.id, row.lane, row.distance, row.speed
+            stop_at = agent.lanes[lane].stop_at
             if stop_at < 0:
                 continue  # inside the junction, or upstream of the stop-line lane
             if vid in agent.commanded:

@@ -12,7 +12,8 @@ import numpy as np
 from gymnasium import spaces
 
 from cvtsc_bench.network import Intersection
-from cvtsc_bench.observation import ObservationEncoder, SlotObservation, ZoneRow
+from cvtsc_bench.observation import ObservationEncoder, SlotObservation
+from cvtsc_bench.records import Tracked, ZoneLane, ZoneRow
 
 if TYPE_CHECKING:
     from cvtsc_bench.tokens import TokenLimits
@@ -41,16 +42,15 @@ class AgentState:
         self.green_states = list(inter.program_states) if self.signals else []
         if not self.green_states:
             self.green_states = [self._green(phase) for phase in self.phases]
-        # lane -> (segment, base, limit, stop position): the distance to the stop line is
-        # base - lane position; in the zone iff distance <= limit; a stop can be set at the
-        # stop position (the lane's end) only on lanes that end at this junction's stop line.
-        self.lanes: dict[str, tuple[int, float, float, float]] = {}
+        self.lanes: dict[str, ZoneLane] = {}
+        """Each zone lane's place (a stop can be set only on lanes ending at the stop line)."""
         for k, seg in enumerate(inter.segments):
             if seg.kind == "approach":
                 stop_at = seg.length if seg.offset == 0.0 and not seg.lane.startswith(":") else -1.0
-                entry = (k, seg.offset + seg.length, zone_range - seg.centre_offset, stop_at)
+                entry = ZoneLane(k, seg.offset + seg.length, zone_range - seg.centre_offset,
+                                 stop_at)  # fmt: skip
             else:
-                entry = (k, -seg.offset, math.inf, -1.0)
+                entry = ZoneLane(k, -seg.offset, math.inf, -1.0)
             self.lanes[seg.lane] = entry
         n_actions = {
             "cav": len(inter.actions), "signals": len(self.phases), "actuated": 1, "static": 1
@@ -109,7 +109,7 @@ class AgentState:
         }
 
     def reset(self) -> None:
-        self.tracked: dict[str, tuple[float, bool, int]] = {}
+        self.tracked: dict[str, Tracked] = {}
         """vehicle in the zone -> (time it entered, is CAV, movement index or -1)"""
         self.commanded: dict[str, tuple[str, float, int]] = {}
         self.zone: list[ZoneRow] = []

@@ -257,8 +257,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                 state, lanes or [], self._zone_reader, self._episode.log, now, self._api
             )
             if self.render_mode is not None:
-                for item in state.zone:
-                    self._positions[item[2]] = self._api.vehicle.getPosition(item[2])
+                for row in state.zone:
+                    self._positions[row.id] = self._api.vehicle.getPosition(row.id)
             observations[agent_id] = state.encoder.encode(state.zone, now)
             rewards[agent_id] = reward(released)
             infos[agent_id] = state.info(released, now)
@@ -300,7 +300,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def zone_vehicles(self, agent: str) -> list[ZoneVehicle]:
         """Vehicles in an agent's zone after the last step, by segment and distance."""
         state = self._agent(agent)
-        return [ZoneVehicle.of(row, on_approach=state.lanes[row[7]][3] >= 0) for row in state.zone]
+        lanes = state.lanes
+        return [ZoneVehicle.of(row, on_approach=lanes[row.lane].stop_at >= 0) for row in state.zone]
 
     def halted_vehicles(self, agent: str) -> list[str]:
         """CAVs currently holding a courtesy stop from this agent."""

@@ -15,6 +15,7 @@ import numpy as np
 from gymnasium import spaces
 
 from cvtsc_bench.network import Intersection
+from cvtsc_bench.records import ZoneRow
 
 TIME_SCALE = 100.0
 """s: time in zone is observed in units of 100 s."""
@@ -22,9 +23,6 @@ REFERENCE_SPEED = 13.89
 """m/s (50 km/h): speeds are observed relative to this."""
 FEATURES = ("present", "distance", "speed", "time_in_zone", "is_cav")
 """Per-vehicle features of one observation slot, followed by a one-hot of its movement."""
-
-ZoneRow = tuple[int, float, str, float, float, bool, int, str]
-"""(segment, distance, id, speed, entered, is CAV, movement, lane): one zone vehicle."""
 
 
 class ObservationEncoder(Protocol):
@@ -92,7 +90,8 @@ class SlotObservation:
         inv_time = 1.0 / TIME_SCALE
         cav_flag = self.cav_flag
         first_movement = len(FEATURES)
-        for seg, distance, _vid, speed, entered, is_cav, movement, _lane in zone:
+        for row in zone:
+            seg, distance, speed, movement = row.segment, row.distance, row.speed, row.movement
             k = filled[seg]
             if k >= capacity[seg]:
                 continue  # more vehicles than a jam holds (short vehicles): drop the farthest
@@ -102,8 +101,8 @@ class SlotObservation:
             flat[i + 1] = distance * inv_range
             speed_ratio = speed * inv_speed
             flat[i + 2] = speed_ratio if speed_ratio < 2.0 else 2.0
-            flat[i + 3] = (now - entered) * inv_time
-            if is_cav and cav_flag:
+            flat[i + 3] = (now - row.entered) * inv_time
+            if row.is_cav and cav_flag:
                 flat[i + 4] = 1.0
             if movement >= 0:
                 flat[i + first_movement + movement] = 1.0

@@ -6,6 +6,43 @@ The env fills these in; :mod:`cvtsc_bench.metrics` turns them into the episode's
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
+
+
+class ZoneLane(NamedTuple):
+    """Where one lane of an agent's zone lies: the distance to the stop line is ``base`` minus
+    the lane position; a vehicle is in the zone iff that distance is at most ``limit``."""
+
+    segment: int
+    base: float
+    limit: float
+    stop_at: float
+    """Where a stop-line stop can be set (the lane's end); -1 on lanes that do not end at
+    this junction's stop line (upstream lanes, the junction's inside)."""
+
+
+class Tracked(NamedTuple):
+    """What the env keeps of a vehicle while it is in a zone."""
+
+    entered: float
+    is_cav: bool
+    movement: int
+    """Index in the junction's movements; -1 if its route does not pass the junction."""
+
+
+class ZoneRow(NamedTuple):
+    """One vehicle of an agent's zone snapshot this step (built per vehicle per step, so a
+    tuple with names rather than a dataclass)."""
+
+    segment: int
+    distance: float
+    """Along the road to the stop line (m); negative once past it, inside the junction."""
+    id: str
+    speed: float
+    entered: float
+    is_cav: bool
+    movement: int
+    lane: str
 
 
 @dataclass
@@ -52,11 +89,10 @@ class ZoneVehicle:
     """True on a lane that ends at this junction's stop line (where a stop can be set)."""
 
     @classmethod
-    def of(cls, row: tuple, on_approach: bool) -> ZoneVehicle:
-        """From a zone snapshot row ``(segment, distance, id, speed, entered, is CAV,
-        movement, lane)``."""
-        seg, distance, vid, speed, entered, is_cav, movement, lane = row
-        return cls(vid, seg, lane, distance, speed, entered, is_cav, movement, on_approach)
+    def of(cls, row: ZoneRow, on_approach: bool) -> ZoneVehicle:
+        """From a zone snapshot row."""
+        return cls(row.id, row.segment, row.lane, row.distance, row.speed, row.entered,
+                   row.is_cav, row.movement, on_approach)  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,8 @@ from gymnasium import spaces
 
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Movement
-from cvtsc_bench.observation import REFERENCE_SPEED, TIME_SCALE, ZoneRow
+from cvtsc_bench.observation import REFERENCE_SPEED, TIME_SCALE
+from cvtsc_bench.records import ZoneRow
 
 TURN_CLASSES = ("far", "straight", "near", "uturn")
 """Turns as the traffic side sees them: ``far`` crosses the oncoming lanes (left where traffic
@@ -239,11 +240,12 @@ class TokenObservation:
         state = n_desc  # first column of the movement state
         inv_range, inv_speed, inv_time = self.inv_range, 1.0 / REFERENCE_SPEED, 1.0 / TIME_SCALE
         nearest = state + MOVEMENT_STATE.index("nearest_distance")
-        rows = sorted(zone, key=lambda r: r[1])
-        for k, (seg, distance, _vid, speed, entered, is_cav, movement, _lane) in enumerate(rows):
-            inside = self.internal[seg]
-            cav = bool(is_cav and self.cav_flag)
-            in_zone = (now - entered) * inv_time
+        rows = sorted(zone, key=lambda r: r.distance)
+        for k, row in enumerate(rows):
+            distance, speed, movement = row.distance, row.speed, row.movement
+            inside = self.internal[row.segment]
+            cav = bool(row.is_cav and self.cav_flag)
+            in_zone = (now - row.entered) * inv_time
             if movement >= 0:
                 token = self.token_of[movement]
                 mrow = movements[token]

@@ -11,7 +11,7 @@ import itertools
 from typing import Any
 
 from cvtsc_bench.agent import AgentState
-from cvtsc_bench.records import Passage
+from cvtsc_bench.records import Passage, Tracked, ZoneRow
 from cvtsc_bench.vehicle_log import VehicleLog
 from cvtsc_bench.zones import ZoneReader
 
@@ -44,15 +44,17 @@ def observe_zone(
     """Refresh the zone snapshot from the zone's ``busy_lanes`` (those holding vehicles);
     return the vehicles released this step with τ.
 
-    This runs every second for every agent with vehicles near, so it works on plain
-    tuples. Lanes are read in segment order and each lane's vehicles come nearest to the
-    stop line first, so the snapshot comes out sorted by (segment, distance), and reading
-    a lane stops at the first vehicle beyond the zone.
+    This runs every second for every agent with vehicles near, so rows are made with
+    ``tuple.__new__`` (a third of a named tuple's constructor call). Lanes are read in
+    segment order and each lane's vehicles come nearest to the stop line first, so the
+    snapshot comes out sorted by (segment, distance), and reading a lane stops at the first
+    vehicle beyond the zone.
     """
     on_lane = reader.on_lane
     position, speed = reader.position, reader.speed
     tracked = agent.tracked
-    zone: list[Any] = []
+    zone: list[ZoneRow] = []
+    row = tuple.__new__
     new: list[tuple[str, str, int]] = []
     """vehicles that entered this step: (id, lane, place in the zone)"""
     has_cav = False
@@ -70,25 +72,23 @@ def observe_zone(
                 new.append((vid, lane, len(zone)))
                 zone.append((seg, distance, vid, speed(vid)))
                 continue
-            has_cav = has_cav or static[1]
-            zone.append((seg, distance, vid, speed(vid), static[0], static[1], static[2], lane))
+            has_cav = has_cav or static.is_cav
+            zone.append(row(ZoneRow, (seg, distance, vid, speed(vid), *static, lane)))
     # by id: the order earlier versions tracked them in (releases, and so rewards, sum alike)
     for vid, lane, place in sorted(new):
         record = log.get(vid)
-        static = tracked[vid] = (
-            now,
-            bool(record and record.is_cav),
-            movement_for(agent, vid, lane, log, api),
+        static = tracked[vid] = Tracked(
+            now, bool(record and record.is_cav), movement_for(agent, vid, lane, log, api)
         )
-        has_cav = has_cav or static[1]
-        zone[place] = (*zone[place], *static, lane)
+        has_cav = has_cav or static.is_cav
+        zone[place] = row(ZoneRow, (*zone[place], *static, lane))
     agent.zone = zone
     agent.has_cav = has_cav
     released: list[tuple[str, float]] = []
     if len(tracked) > len(zone):
-        inside = {z[2] for z in zone}
+        inside = {z.id for z in zone}
         for vid in [v for v in tracked if v not in inside]:
-            movement = tracked.pop(vid)[2]
+            movement = tracked.pop(vid).movement
             record = log.get(vid)
             if record is None or record.arrival is not None:
                 continue
