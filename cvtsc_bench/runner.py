@@ -22,6 +22,7 @@ from typing import Any
 from cvtsc_bench.controllers import controller_label, load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import PASSAGE_FIELDS, TRIP_FIELDS, passage_rows, summarize, trip_rows
 from cvtsc_bench.network import read_text
 from cvtsc_bench.scenario import Scenario
@@ -99,15 +100,19 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         control=control_of(controller, config.scenario),
         observation=getattr(controller, "observation", "slots"),
     )
-    try:
-        observations, infos = env.reset(seed=seed)
-        reset = getattr(controller, "reset", None)
+    reset = getattr(controller, "reset", None)
+
+    def start() -> None:
         if callable(reset):
             _call_controller(label, index, env, reset, env)
-        while env.agents:
-            actions = _call_controller(label, index, env, controller.act, observations, infos)
-            _validate_actions(label, index, env, actions)
-            observations, _rewards, _terms, _truncs, infos = env.step(actions)
+
+    def decide(observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        actions = _call_controller(label, index, env, controller.act, observations, infos)
+        _validate_actions(label, index, env, actions)
+        return actions
+
+    try:
+        play_episode(env, seed, decide, on_reset=start)
         record = env.episode_record()
         route_xml = read_text(Path(env.route_file)) if env.route_file else ""
         drawn = env.demand_episode.vehicles if env.demand_episode is not None else ()

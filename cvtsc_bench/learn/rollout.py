@@ -17,6 +17,7 @@ from cvtsc_bench.env import CvtscParallelEnv, RewardConfig
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, Observation, concatenate, stack
 from cvtsc_bench.learn.returns import adaptive_gae, return_scale
+from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario
 from cvtsc_bench.tokens import TokenLimits
@@ -122,45 +123,51 @@ def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) 
     rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
     gamma = config.gamma
+    layout = {a: layout_key(env, a) for a in env.possible_agents}
+    capacity = {
+        a: sum(s.capacity for s in env.intersection(a).segments) for a in env.possible_agents
+    }
+    pending: dict[str, _Pending | None] = dict.fromkeys(env.possible_agents)
+    trajectories = {a: Trajectory() for a in env.possible_agents}
+    total_reward = 0.0
+
+    def decide(observations: dict[str, Observation], infos: dict[str, dict]) -> dict[str, int]:
+        """Sample for the agents that need a decision; road signs (0) for the rest."""
+        actions = dict.fromkeys(env.agents, 0)
+        deciding: dict[str, list[str]] = {}
+        for agent in env.agents:
+            if infos[agent]["needs_action"]:
+                deciding.setdefault(layout[agent], []).append(agent)
+        for key, agents in deciding.items():
+            batch = stack([observations[a] for a in agents])
+            chosen, logps, values = policies[key].sample(batch, rng)
+            for i, agent in enumerate(agents):
+                scale = (
+                    return_scale(infos[agent]["vehicles"], capacity[agent], config.scaling_power)
+                    if config.return_scaling
+                    else 1.0
+                )
+                previous = pending[agent]
+                if previous is not None:
+                    trajectories[agent].add(previous)
+                action = int(chosen[i])
+                pending[agent] = _Pending(observations[agent], action, float(logps[i]),
+                                          float(values[i]), scale)  # fmt: skip
+                actions[agent] = action
+        return actions
+
+    def credit(rewards: dict[str, float]) -> None:
+        """Each pending decision earns the rewards until the next one, discounted per s."""
+        nonlocal total_reward
+        for agent, reward in rewards.items():
+            total_reward += reward
+            p = pending[agent]
+            if p is not None:
+                p.reward += gamma**p.seconds * reward
+                p.seconds += 1
+
     try:
-        observations, infos = env.reset(seed=seed)
-        layout = {a: layout_key(env, a) for a in env.possible_agents}
-        capacity = {
-            a: sum(s.capacity for s in env.intersection(a).segments) for a in env.possible_agents
-        }
-        pending: dict[str, _Pending | None] = dict.fromkeys(env.possible_agents)
-        trajectories = {a: Trajectory() for a in env.possible_agents}
-        total_reward = 0.0
-        while env.agents:
-            actions = dict.fromkeys(env.agents, 0)
-            deciding: dict[str, list[str]] = {}
-            for agent in env.agents:
-                if infos[agent]["needs_action"]:
-                    deciding.setdefault(layout[agent], []).append(agent)
-            for key, agents in deciding.items():
-                batch = stack([observations[a] for a in agents])
-                chosen, logps, values = policies[key].sample(batch, rng)
-                for i, agent in enumerate(agents):
-                    scale = (
-                        return_scale(infos[agent]["vehicles"], capacity[agent],
-                                     config.scaling_power)
-                        if config.return_scaling
-                        else 1.0
-                    )  # fmt: skip
-                    previous = pending[agent]
-                    if previous is not None:
-                        trajectories[agent].add(previous)
-                    action = int(chosen[i])
-                    pending[agent] = _Pending(observations[agent], action, float(logps[i]),
-                                              float(values[i]), scale)  # fmt: skip
-                    actions[agent] = action
-            observations, rewards, _, _, infos = env.step(actions)
-            for agent, reward in rewards.items():
-                total_reward += reward
-                p = pending[agent]
-                if p is not None:
-                    p.reward += gamma**p.seconds * reward
-                    p.seconds += 1
+        observations, infos = play_episode(env, seed, decide, on_step=credit)
         batches = _finish(config, policies, layout, trajectories, pending, observations, infos,
                           capacity)  # fmt: skip
     finally:
@@ -231,17 +238,18 @@ def evaluate_episode(
 ) -> dict[str, Any]:
     """One greedy evaluation episode (``policies=None``: road signs); the paper's figures."""
     env = make_env(config, config.eval_duration, demand, seed)
+    layout = {a: layout_key(env, a) for a in env.possible_agents}
+
+    def decide(observations: dict[str, Observation], infos: dict[str, dict]) -> dict[str, int]:
+        return {
+            a: policies[layout[a]].greedy(observations[a])
+            if policies is not None and infos[a]["needs_action"]
+            else 0
+            for a in env.agents
+        }
+
     try:
-        observations, infos = env.reset(seed=seed)
-        layout = {a: layout_key(env, a) for a in env.possible_agents}
-        while env.agents:
-            actions = {
-                a: policies[layout[a]].greedy(observations[a])
-                if policies is not None and infos[a]["needs_action"]
-                else 0
-                for a in env.agents
-            }
-            observations, _, _, _, infos = env.step(actions)
+        play_episode(env, seed, decide)
         record = env.episode_record()
     finally:
         env.close()
