@@ -43,3 +43,13 @@ def test_readme_safety_block_matches_the_leaderboard() -> None:
     script = README.parent / "experiments" / "safety_table.py"
     done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_readme_layout_names_every_module() -> None:
+    text = README.read_text()
+    block = text[text.index("## Layout") :].split("```")[1]
+    named = set(re.findall(r"[a-z_]+", block))
+    package = README.parent / "cvtsc_bench"
+    missing = [str(p.relative_to(README.parent)) for p in sorted(package.rglob("*.py"))
+               if p.stem != "__init__" and p.stem not in named]  # fmt: skip
+    assert not missing, f"README's Layout does not name {missing}"
