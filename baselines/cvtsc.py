@@ -1,9 +1,11 @@
 """CVTSC: the paper's learned courteous controller (PPO agents shipped in baselines/agents/).
 
 ``cvtsc`` picks, for the env's scenario, the agent trained nearest the env's CAV rate (as the
-paper did for tulla); ``cvtsc-a5`` (or any agent name in the scenario's ``index.toml``) picks
-one explicitly; ``agent_file=PATH`` (a controller option) loads any agent file, e.g. a
-training run's ``best.pt``. Agents act greedily, and only where a CAV is in the zone.
+paper did for tulla), and where no specialist ships (a user's net, a generated junction) the
+layout-free ``cvtsc-universal``, once its weights ship (saying so on stderr). ``cvtsc-a5``
+(or any agent name in the scenario's ``index.toml``) picks one explicitly; ``agent_file=PATH``
+(a controller option) loads any agent file, e.g. a training run's ``best.pt``. Agents act
+greedily, and only where a CAV is in the zone.
 """
 
 from __future__ import annotations
@@ -70,6 +72,16 @@ def choose_agent(
     return min(candidates, key=lambda k: (abs(candidates[k]["cav_rate"] - rate), k))
 
 
+UNIVERSAL = "universal/cvtsc-universal"
+"""The layout-free agent's place under the shipped agents (``.pt`` weights, ``.toml`` recipe)."""
+
+
+def universal_weights() -> Path | None:
+    """The shipped cvtsc-universal weights, or None while none ship."""
+    path = shipped.agents_folder() / f"{UNIVERSAL}.pt"
+    return path if path.is_file() else None
+
+
 class CvtscAgent(Controller):
     """Greedy shipped PPO policy per intersection."""
 
@@ -81,6 +93,27 @@ class CvtscAgent(Controller):
         self.agent_file = Path(agent_file) if agent_file is not None else None
         self.policies: dict[str, Any] = {}
         self.agent_name = ""
+        self.universal: UniversalCvtsc | None = None
+        """Acts instead where no specialist ships (see :meth:`falls_back_on`)."""
+
+    def falls_back_on(self, scenario: Any) -> bool:
+        """True where no specialist ships for ``scenario`` and cvtsc-universal does (plain
+        ``cvtsc`` only: a named variant or ``agent_file`` never falls back)."""
+        return (
+            self.controls == "cav" and self.variant is None and self.agent_file is None
+            and not agent_index(scenario.name) and universal_weights() is not None
+        )  # fmt: skip
+
+    def observation_on(self, scenario: Any) -> str:
+        """The observation the env must give on ``scenario``: tokens where it falls back."""
+        return "tokens" if self.falls_back_on(scenario) else "slots"
+
+    def notes_on(self, scenario: Any) -> list[str]:
+        """What a run on ``scenario`` should tell its user."""
+        if not self.falls_back_on(scenario):
+            return []
+        return [f"{self.name}: no specialist ships for {scenario.id}; acting with "
+                "cvtsc-universal (zero-shot)"]  # fmt: skip
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
         """The agent files this controller may load on a scenario (part of its leaderboard
@@ -89,6 +122,9 @@ class CvtscAgent(Controller):
         if self.agent_file is not None:
             return [self.agent_file]
         index = agent_index(scenario_name)
+        fallback = universal_weights()
+        if not index and self.variant is None and self.controls == "cav" and fallback:
+            return [fallback]
         if self.variant is not None:
             names = [self.variant] if self.variant in index else []
         else:
@@ -97,6 +133,12 @@ class CvtscAgent(Controller):
         return [folder / index[name]["file"] for name in names]
 
     def reset(self, env: Any) -> None:
+        if self.falls_back_on(env.scenario):
+            self.universal = self.universal or UniversalCvtsc()
+            self.universal.reset(env)
+            self.agent_name = UniversalCvtsc.name
+            return
+        self.universal = None
         scenario = env.scenario.name
         if self.agent_file is not None:
             self.agent_name = str(self.agent_file)
@@ -116,6 +158,8 @@ class CvtscAgent(Controller):
             self.policies[a] = agent.policy.frozen()
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        if self.universal is not None:
+            return self.universal.act(observations, infos)
         return {
             a: self.policies[a].greedy(obs) if infos[a]["needs_action"] else 0
             for a, obs in observations.items()
@@ -134,10 +178,6 @@ class LearnedTrafficLights(CvtscAgent):
         super().__init__(variant or "tl")
 
 
-UNIVERSAL = "universal/cvtsc-universal"
-"""The layout-free agent's place under the shipped agents (``.pt`` weights, ``.toml`` recipe)."""
-
-
 class UniversalCvtsc(Controller):
     """cvtsc-universal: one layout-free PPO policy (token observation, attention over
     movements, a pointer over actions) for any junction and any CAV rate, zero-shot.
@@ -154,8 +194,8 @@ class UniversalCvtsc(Controller):
     def weights(self) -> Path:
         if self.agent_file is not None:
             return resolve_agent_path(str(self.agent_file))
-        path = shipped.agents_folder() / f"{UNIVERSAL}.pt"
-        if not path.is_file():
+        path = universal_weights()
+        if path is None:
             raise CvtscError(
                 "no trained cvtsc-universal ships yet: train one with `cvtsc-bench train "
                 "--controller cvtsc-universal`, then pass --controller-option agent_file=PATH"

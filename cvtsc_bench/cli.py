@@ -251,6 +251,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         controller_options=tuple(args.controller_option),
     )
     result = run(config, progress=not (args.no_progress or args.json))
+    for note in result.notes:
+        print(note, file=sys.stderr)
     if args.out is not None:
         write_outputs(result, args.out)
     if args.json:
@@ -313,6 +315,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
             if key.startswith("config_") and v is not None
         },
     }
+    if args.net is not None and args.config is None:
+        _fine_tune_universal_by_default(args, overrides)
     if args.resume is not None:
         trainer = Trainer.resume(args.resume, total_steps=args.steps, workers=args.workers)
     else:
@@ -338,6 +342,23 @@ def _cmd_train(args: argparse.Namespace) -> int:
     final = trainer.train(progress=not args.no_progress, ray_address=args.ray)
     print(f"trained {trainer.config.scenario} {trainer.config.controller}: {final}")
     return 0
+
+
+def _fine_tune_universal_by_default(args: argparse.Namespace, overrides: dict) -> None:
+    """``train --net FILE`` for courtesy starts from the shipped cvtsc-universal policy (token
+    observation, its width) unless the user picked an observation or a warm start."""
+    from cvtsc_bench.baselines.cvtsc import universal_weights
+    from cvtsc_bench.learn.policy import AgentFile
+
+    weights = universal_weights()
+    if args.controller not in (None, "cvtsc", "cvtsc-universal") or weights is None:
+        return
+    if overrides.get("observation") is not None or overrides.get("init_policy") is not None:
+        return
+    width = AgentFile.load(weights).policy.shape[0]
+    overrides.update(observation="tokens", init_policy=str(weights), token_width=width)
+    print(f"fine-tuning cvtsc-universal on {args.net} (--observation slots trains a slot "
+          "policy from scratch)", file=sys.stderr)  # fmt: skip
 
 
 def _label(spec: str) -> str:

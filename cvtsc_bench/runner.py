@@ -74,6 +74,8 @@ class RunResult:
     summary: dict[str, Any] = field(default_factory=dict)
     sumo_version: str = ""
     sumo_options: tuple[str, ...] = ()
+    notes: list[str] = field(default_factory=list)
+    """What the controller tells the user of this run (e.g. which agent acts)."""
 
 
 def control_of(controller: Any, scenario: Scenario | None = None) -> str:
@@ -83,6 +85,15 @@ def control_of(controller: Any, scenario: Scenario | None = None) -> str:
     if scenario is not None and callable(choose):
         return str(choose(scenario))
     return str(getattr(controller, "controls", "cav"))
+
+
+def observation_of(controller: Any, scenario: Scenario) -> str:
+    """The observation a controller reads in ``scenario``: its ``observation_on(scenario)``
+    where it has one, else its ``observation`` attribute (``slots`` when absent)."""
+    choose = getattr(controller, "observation_on", None)
+    if callable(choose):
+        return str(choose(scenario))
+    return str(getattr(controller, "observation", "slots"))
 
 
 def run_episode(config: RunConfig, index: int) -> EpisodeResult:
@@ -98,7 +109,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         seed=seed,
         gui=config.gui,
         control=control_of(controller, config.scenario),
-        observation=getattr(controller, "observation", "slots"),
+        observation=observation_of(controller, config.scenario),
     )
     reset = getattr(controller, "reset", None)
 
@@ -174,12 +185,13 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
         demand=config.demand,
         duration=config.duration,
         control=control_of(probe, config.scenario),
-        observation=getattr(probe, "observation", "slots"),
+        observation=observation_of(probe, config.scenario),
     ).close()
     result = RunResult(
         config=config,
         controller_name=controller_label(config.controller, probe),
         sumo_version=sumo_version(),
+        notes=list(getattr(probe, "notes_on", lambda _s: [])(config.scenario)),
     )
     bar = _progress_bar(config, progress)
     episodes: dict[int, EpisodeResult] = {}
@@ -286,6 +298,7 @@ def _result_fields(result: RunResult) -> dict[str, Any]:
         "collisions_by_junction": collisions_by_junction(result),
         "sumo_version": result.sumo_version,
         "sumo_options": list(result.sumo_options),
+        "notes": list(result.notes),
     }
 
 

@@ -11,6 +11,8 @@ import torch
 from conftest import run_cli
 
 from cvtsc_bench import shipped
+from cvtsc_bench.baselines import cvtsc as cvtsc_baseline
+from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import stack
@@ -18,6 +20,8 @@ from cvtsc_bench.learn.policy import AgentFile
 from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.tokens import TokenLimits
 
 
@@ -76,23 +80,48 @@ def test_one_network_reads_junctions_with_different_action_counts() -> None:
     assert set(actions.tolist()) <= {0, 1, 2, 3}
 
 
-def test_a_token_policy_trains_on_a_mixture_and_ships(tmp_path: Path) -> None:
+@pytest.fixture(scope="module")
+def tiny_agent(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small token agent trained briefly on a mixture (its run folder holds final.pt)."""
+    folder = tmp_path_factory.mktemp("tiny-agent")
     cfg = TrainConfig(observation="tokens", scenario="mixture", cav_rate_range=(0.05, 0.95),
                       episode_duration=150.0, episodes_per_iteration=2, total_steps=300,
                       eval_every=1, eval_episodes=1, eval_duration=60.0, workers=1,
                       token_width=16)  # fmt: skip
-    agent = AgentFile.load(Trainer(cfg, tmp_path / "run").train(progress=False))
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("CVTSC_BENCH_CACHE", str(folder / "cache"))
+        return Trainer(cfg, folder / "run").train(progress=False)
+
+
+def test_a_token_policy_trains_on_a_mixture_and_ships(tiny_agent: Path) -> None:
+    agent = AgentFile.load(tiny_agent)
     assert isinstance(agent.policy, TokenActorCritic) and agent.policy.shape[0] == 16
     assert agent.meta["config"]["cav_rate_range"] == [0.05, 0.95]
     obs = _busy_observation("random-junction:9", steps=30)
     assert 0 <= agent.policy.frozen().greedy(obs) < obs["action_mask"].sum()
-    final = tmp_path / "run" / "final.pt"
+    final = tiny_agent.parent / "final.pt"
     done = run_cli("run", "--scenario", "random-junction:9", "--controller", "cvtsc-universal",
                    "--controller-option", f"agent_file={final}", "--duration", "120",
                    "--episodes", "1", "--no-progress", "--json")  # fmt: skip
     assert done.returncode == 0, done.stderr
     result = json.loads(done.stdout)
     assert result["controller"] == "cvtsc-universal" and result["vehicles"] > 0
+
+
+def test_cvtsc_acts_with_the_universal_policy_where_no_specialist_ships(
+    tiny_agent: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(cvtsc_baseline, "universal_weights", lambda: tiny_agent)
+    junction = get_scenario("random-junction:9")
+    result = run(RunConfig(junction, "cvtsc", episodes=1, duration=120.0), progress=False)
+    assert result.summary["vehicles"] > 0
+    assert result.notes == [f"cvtsc: no specialist ships for {junction.id}; acting with "
+                            "cvtsc-universal (zero-shot)"]  # fmt: skip
+    controller = load_controller("cvtsc")
+    assert controller.fingerprint_files(junction.name) == [tiny_agent]
+    t3 = get_scenario("t3")  # a specialist ships: the slot agents act, nothing is said
+    assert controller.observation_on(t3) == "slots" and not controller.notes_on(t3)
+    assert load_controller("cvtsc-a5").observation_on(junction) == "slots"  # named: no fallback
 
 
 def test_universal_controller_without_weights_says_how_to_get_them() -> None:
@@ -165,3 +194,21 @@ def test_a_large_value_loss_neither_shrinks_nor_decays_the_policy() -> None:
     idle = _update_once(obs, 0.0, 1e4)  # no policy gradient at all: the actor must stay put
     for before, after in zip(start.actor.parameters(), idle.actor.parameters(), strict=True):
         assert torch.allclose(before, after, rtol=1e-5, atol=1e-7)
+
+
+def test_train_on_a_net_fine_tunes_the_universal_policy_by_default(
+    tiny_agent: Path, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    from cvtsc_bench.cli import main
+
+    monkeypatch.setattr(cvtsc_baseline, "universal_weights", lambda: tiny_agent)
+    net = get_scenario("random-junction:9").net_file
+    out = tmp_path / "fine-tuned"
+    assert main(["train", "--net", str(net), "--steps", "300", "--episode-duration", "150",
+                 "--episodes-per-iteration", "2", "--eval-every", "1", "--eval-episodes", "1",
+                 "--eval-duration", "60", "--workers", "1", "--out", str(out),
+                 "--no-progress"]) == 0  # fmt: skip
+    config = TrainConfig.from_toml(out / "config.toml")
+    assert (config.observation, config.init_policy, config.token_width) == (
+        "tokens", str(tiny_agent), 16)  # fmt: skip
+    assert isinstance(AgentFile.load(out / "final.pt").policy, TokenActorCritic)
