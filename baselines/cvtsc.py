@@ -20,6 +20,7 @@ from cvtsc_bench import shipped
 from cvtsc_bench.controllers import Controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path
+from cvtsc_bench.tokens import PHASE_FEATURES, action_features, resting_action
 
 
 def agents_folder(scenario_name: str) -> Path:
@@ -72,13 +73,9 @@ def choose_agent(
     return min(candidates, key=lambda k: (abs(candidates[k]["cav_rate"] - rate), k))
 
 
-UNIVERSAL = "universal/cvtsc-universal"
-"""The layout-free agent's place under the shipped agents (``.pt`` weights, ``.toml`` recipe)."""
-
-
-def universal_weights() -> Path | None:
-    """The shipped cvtsc-universal weights, or None while none ship."""
-    path = shipped.agents_folder() / f"{UNIVERSAL}.pt"
+def universal_weights(name: str = "cvtsc-universal") -> Path | None:
+    """A shipped layout-free agent's weights (``universal/NAME.pt``), or None while none ship."""
+    path = shipped.agents_folder() / "universal" / f"{name}.pt"
     return path if path.is_file() else None
 
 
@@ -87,21 +84,30 @@ class CvtscAgent(Controller):
 
     name = "cvtsc"
     controls = "cav"
+    universal_name = "cvtsc-universal"
+    """The layout-free agent that acts where no specialist ships."""
 
     def __init__(self, variant: str | None = None, agent_file: str | Path | None = None) -> None:
         self.variant = variant
+        self.named = variant is not None or agent_file is not None
+        """A variant or file the user picked: it never falls back."""
         self.agent_file = Path(agent_file) if agent_file is not None else None
         self.policies: dict[str, Any] = {}
         self.agent_name = ""
         self.universal: UniversalCvtsc | None = None
         """Acts instead where no specialist ships (see :meth:`falls_back_on`)."""
 
+    def _specialist_ships(self, scenario_name: str) -> bool:
+        if self.variant is not None:
+            return self.variant in agent_index(scenario_name)
+        return bool(nearest_candidates(scenario_name, self.controls))
+
     def falls_back_on(self, scenario: Any) -> bool:
-        """True where no specialist ships for ``scenario`` and cvtsc-universal does (plain
-        ``cvtsc`` only: a named variant or ``agent_file`` never falls back)."""
+        """True where no specialist ships for ``scenario`` and the universal agent does
+        (plain ``cvtsc`` / ``tl`` only: a named variant or ``agent_file`` never falls back)."""
         return (
-            self.controls == "cav" and self.variant is None and self.agent_file is None
-            and not agent_index(scenario.name) and universal_weights() is not None
+            not self.named and not self._specialist_ships(scenario.name)
+            and universal_weights(self.universal_name) is not None
         )  # fmt: skip
 
     def observation_on(self, scenario: Any) -> str:
@@ -113,18 +119,18 @@ class CvtscAgent(Controller):
         if not self.falls_back_on(scenario):
             return []
         return [f"{self.name}: no specialist ships for {scenario.id}; acting with "
-                "cvtsc-universal (zero-shot)"]  # fmt: skip
+                f"{self.universal_name} (zero-shot)"]  # fmt: skip
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
         """The agent files this controller may load on a scenario (part of its leaderboard
-        hash): the named variant's, or every candidate for the nearest CAV rate. Agents it
-        never loads (another variant, the lights') leave the hash alone."""
+        hash): the named variant's, or every candidate for the nearest CAV rate, or the
+        universal agent where it falls back. Agents it never loads leave the hash alone."""
         if self.agent_file is not None:
             return [self.agent_file]
-        index = agent_index(scenario_name)
-        fallback = universal_weights()
-        if not index and self.variant is None and self.controls == "cav" and fallback:
+        fallback = universal_weights(self.universal_name)
+        if not self.named and not self._specialist_ships(scenario_name) and fallback:
             return [fallback]
+        index = agent_index(scenario_name)
         if self.variant is not None:
             names = [self.variant] if self.variant in index else []
         else:
@@ -134,9 +140,10 @@ class CvtscAgent(Controller):
 
     def reset(self, env: Any) -> None:
         if self.falls_back_on(env.scenario):
-            self.universal = self.universal or UniversalCvtsc()
+            universal = UNIVERSAL_CLASSES[self.universal_name]
+            self.universal = self.universal or universal()
             self.universal.reset(env)
-            self.agent_name = UniversalCvtsc.name
+            self.agent_name = self.universal_name
             return
         self.universal = None
         scenario = env.scenario.name
@@ -174,8 +181,11 @@ class LearnedTrafficLights(CvtscAgent):
     controls = "signals"
     cav_blind = True  # lights apply to everyone; its observation has no CAV flag
 
+    universal_name = "tl-universal"
+
     def __init__(self, variant: str | None = None) -> None:
         super().__init__(variant or "tl")
+        self.named = variant is not None
 
 
 class UniversalCvtsc(Controller):
@@ -186,6 +196,7 @@ class UniversalCvtsc(Controller):
     name = "cvtsc-universal"
     controls = "cav"
     observation = "tokens"
+    train_hint = "--controller cvtsc-universal"
 
     def __init__(self, agent_file: str | Path | None = None) -> None:
         self.agent_file = Path(agent_file) if agent_file is not None else None
@@ -194,11 +205,11 @@ class UniversalCvtsc(Controller):
     def weights(self) -> Path:
         if self.agent_file is not None:
             return resolve_agent_path(str(self.agent_file))
-        path = universal_weights()
+        path = universal_weights(self.name)
         if path is None:
             raise CvtscError(
-                "no trained cvtsc-universal ships yet: train one with `cvtsc-bench train "
-                "--controller cvtsc-universal`, then pass --controller-option agent_file=PATH"
+                f"no trained {self.name} ships yet: train one with `cvtsc-bench train "
+                f"{self.train_hint}`, then pass --controller-option agent_file=PATH"
             )
         return path
 
@@ -212,15 +223,37 @@ class UniversalCvtsc(Controller):
             policy = AgentFile.load(self.weights()).policy
             if not isinstance(policy, TokenActorCritic):
                 raise CvtscError(f"{self.weights()} is not a layout-free (token) agent")
+            want = len(action_features(self.controls == "signals"))
+            if policy.action_features != want:
+                kind = "light (phase)" if want == len(PHASE_FEATURES) else "courtesy"
+                raise CvtscError(f"{self.weights()} is not a layout-free {kind} agent")
             self.actor = policy.frozen()
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         from cvtsc_bench.learn.inference import stack
 
-        actions = dict.fromkeys(observations, 0)
+        signals = self.controls == "signals"
+        actions = {a: resting_action(obs, signals) for a, obs in observations.items()}
         deciding = [a for a in observations if infos[a]["needs_action"]]
         if deciding:
             logits, _ = self.actor.forward(stack([observations[a] for a in deciding]))
             for agent, best in zip(deciding, logits.argmax(axis=1), strict=True):
                 actions[agent] = int(best)
         return actions
+
+
+class UniversalLights(UniversalCvtsc):
+    """tl-universal: the layout-free light policy. Each green phase is an action token (the
+    movements it gives green, protected or permissive; whether it is shown now and for how
+    long), and a pointer lets the phases compete, keeping the current one included. Amber
+    and all-red as the env has them. Runs on the signalized variant of any net."""
+
+    name = "tl-universal"
+    controls = "signals"
+    cav_blind = True  # lights apply to everyone; its observation has no CAV flag
+    train_hint = "--controller tl-universal"
+
+
+UNIVERSAL_CLASSES: dict[str, type[UniversalCvtsc]] = {
+    UniversalCvtsc.name: UniversalCvtsc, UniversalLights.name: UniversalLights,
+}  # fmt: skip

@@ -98,12 +98,14 @@ class SignalPhases:
             if agent.amber_left == ALL_RED:
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
             elif agent.amber_left == 0:
-                agent.phase = agent.target
+                agent.phase, agent.green_for = agent.target, 0
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
         elif agent.action != agent.phase:
             agent.target = agent.action
             agent.amber_left = AMBER + ALL_RED
             tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
+        if agent.amber_left == 0:
+            agent.green_for += 1  # the green shows for the coming second
 
 
 def make_actuator(control: str, api: Any) -> CourtesyStops | SignalPhases | None:

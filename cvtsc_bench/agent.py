@@ -62,6 +62,7 @@ class AgentState:
             self.encoder = TokenObservation(
                 inter, zone_range, duration, not self.lights, n_actions[control],
                 limits=token_limits, phases=self.phases if self.signals else None,
+                phase_clock=self.phase_clock if self.signals else None,
             )  # fmt: skip
         else:
             self.encoder = SlotObservation(inter, zone_range, duration, cav_flag=not self.lights)
@@ -83,6 +84,10 @@ class AgentState:
             else:
                 chars.append("G")
         return "".join(chars)
+
+    def phase_clock(self) -> tuple[int, float]:
+        """The green phase shown, or being changed to, and its seconds of green so far."""
+        return (self.target if self.amber_left else self.phase), float(self.green_for)
 
     def amber_state(self, target: int) -> str:
         """Amber from the current phase towards ``target``: links losing green go yellow."""
@@ -120,6 +125,8 @@ class AgentState:
         """Signalized variant: the green phase shown (or left, during amber)."""
         self.amber_left = 0
         self.target = 0
+        self.green_for = 0
+        """Signalized variant: seconds the current green has been shown."""
 
 
 def check_actions(actions: dict[str, int], states: dict[str, AgentState], live: list[str]) -> None:

@@ -120,8 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--scenario", help="scenario id or name (default: from --config)")
     train.add_argument(
         "--controller",
-        choices=["cvtsc", "tl", "cvtsc-universal"],
-        help="what to learn (cvtsc-universal: its shipped recipe, layout-free, over a mixture)",
+        choices=["cvtsc", "tl", *UNIVERSAL_RECIPES],
+        help="what to learn (cvtsc-universal, tl-universal: their shipped recipes, "
+        "layout-free, over a mixture)",
     )
     train.add_argument("--net", type=Path, help="train on this SUMO net instead of a scenario")
     train.add_argument("--cav-rate", type=_cav_rate, help="CAV share of the training traffic")
@@ -264,6 +265,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+UNIVERSAL_RECIPES = ("cvtsc-universal", "tl-universal")
+"""Layout-free agents ``train --controller NAME`` trains by their shipped recipe."""
+
 HAND_WRITTEN_FLAGS = ("scenario", "controller", "cav_rate", "total_steps", "workers", "seed",
                       "return_scaling")  # fmt: skip
 """TrainConfig fields with a flag of their own above; every other field gets ``--FIELD``."""
@@ -298,7 +302,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     from cvtsc_bench.learn.rollout import episode_scenario
     from cvtsc_bench.learn.trainer import Trainer
 
-    universal = args.controller == "cvtsc-universal"
+    universal = args.controller in UNIVERSAL_RECIPES
     if args.net is not None and args.scenario:
         raise CvtscError("give --scenario or --net, not both")
     overrides = {
@@ -324,7 +328,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if recipe is None and universal:
             from cvtsc_bench import shipped
 
-            recipe = shipped.agents_folder() / "universal" / "cvtsc-universal.toml"
+            recipe = shipped.agents_folder() / "universal" / f"{args.controller}.toml"
         if recipe is not None:
             config = TrainConfig.from_toml(recipe, **overrides)
         else:
@@ -345,20 +349,22 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
 
 def _fine_tune_universal_by_default(args: argparse.Namespace, overrides: dict) -> None:
-    """``train --net FILE`` for courtesy starts from the shipped cvtsc-universal policy (token
-    observation, its width) unless the user picked an observation or a warm start."""
+    """``train --net FILE`` starts from the shipped layout-free policy (cvtsc-universal, or
+    tl-universal for ``--controller tl``: token observation, its width) unless the user
+    picked an observation or a warm start."""
     from cvtsc_bench.baselines.cvtsc import universal_weights
     from cvtsc_bench.learn.policy import AgentFile
 
-    weights = universal_weights()
-    if args.controller not in (None, "cvtsc", "cvtsc-universal") or weights is None:
+    name = "tl-universal" if args.controller in ("tl", "tl-universal") else "cvtsc-universal"
+    weights = universal_weights(name)
+    if weights is None:
         return
     if overrides.get("observation") is not None or overrides.get("init_policy") is not None:
         return
     width = AgentFile.load(weights).policy.shape[0]
     overrides.update(observation="tokens", init_policy=str(weights), token_width=width)
-    print(f"fine-tuning cvtsc-universal on {args.net} (--observation slots trains a slot "
-          "policy from scratch)", file=sys.stderr)  # fmt: skip
+    print(f"fine-tuning {name} on {args.net} (--observation slots trains a slot policy "
+          "from scratch)", file=sys.stderr)  # fmt: skip
 
 
 def _label(spec: str) -> str:

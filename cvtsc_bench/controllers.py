@@ -28,6 +28,7 @@ BUILTIN: dict[str, str] = {
     "rs": "cvtsc_bench.baselines.road_signs:RoadSigns",
     "cvtsc": "cvtsc_bench.baselines.cvtsc:CvtscAgent",
     "cvtsc-universal": "cvtsc_bench.baselines.cvtsc:UniversalCvtsc",
+    "tl-universal": "cvtsc_bench.baselines.cvtsc:UniversalLights",
     "tl": "cvtsc_bench.baselines.cvtsc:LearnedTrafficLights",
     "fixed-time": "cvtsc_bench.baselines.signals:FixedTime",
     "max-pressure": "cvtsc_bench.baselines.signals:MaxPressure",

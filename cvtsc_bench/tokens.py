@@ -16,7 +16,11 @@ can read any junction:
 * an **action token** per action of the env, in the env's action order (token k is action k):
   is it action 0 (road signs), how many movements it halts and frees, how many of those are on
   the main road; ``halts`` and ``frees`` say which movement tokens, ``yields`` is the foe relation
-  (row yields to column).
+  (row yields to column);
+* on the signalized variant the actions are green phases, so each action token is a **phase
+  token** (:data:`PHASE_FEATURES`): whether it is the green shown now and for how long (choosing
+  it keeps it), and the shares of movements it gives green, protected (no green foe) and
+  permissive; it frees its green movements and halts the rest.
 
 Arrays are padded to the env's :class:`TokenLimits` with masks, in a ``gymnasium.spaces.Dict``.
 Movements come in an order decided by their descriptors; where those tie (a symmetric junction),
@@ -26,6 +30,7 @@ policies over these tokens pool over sets.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,6 +59,24 @@ VEHICLE_FEATURES = (
     *MOVEMENT_DESCRIPTOR,
 )  # fmt: skip
 ACTION_FEATURES = ("road_signs", "halted_share", "freed_share", "halted_main_share")
+PHASE_FEATURES = (
+    "current", "green_time", "green_share", "protected_share", "permissive_share",
+    "green_main_share",
+)  # fmt: skip
+"""An action token's features on the signalized variant (phases as actions)."""
+
+
+def action_features(signals: bool) -> tuple[str, ...]:
+    """The features of an action token: phases on the signalized variant, else courtesy."""
+    return PHASE_FEATURES if signals else ACTION_FEATURES
+
+
+def resting_action(obs: dict[str, np.ndarray], signals: bool) -> int:
+    """The action of an agent that takes no decision this step: road signs (0), or on the
+    signalized variant the phase shown now (kept)."""
+    return int(np.argmax(obs["actions"][:, 0])) if signals else 0
+
+
 HALTED_SPEED = 0.5
 """m/s: below this a vehicle counts as halted."""
 COUNT_SCALE = 10.0
@@ -135,9 +158,11 @@ class TokenObservation:
         n_actions: int,
         limits: TokenLimits | None = None,
         phases: tuple[frozenset[int], ...] | None = None,
+        phase_clock: Callable[[], tuple[int, float]] | None = None,
     ) -> None:
         """``phases``: the actions are these green phases (the signalized variant): a phase
-        token halts the movements it gives red and frees those it gives green."""
+        token halts the movements it gives red and frees those it gives green;
+        ``phase_clock`` tells the phase shown (or being changed to) and its green seconds."""
         self.limits = limits or TokenLimits()
         n_mov = len(inter.movements)
         if n_mov > self.limits.movements or n_actions > self.limits.actions:
@@ -147,6 +172,7 @@ class TokenObservation:
                 "(raise TokenLimits)"
             )
         self.inter = inter
+        self.phases, self.phase_clock = phases, phase_clock
         self.inv_range = 1.0 / zone_range
         self.cav_flag = cav_flag
         self.internal = [seg.kind == "internal" for seg in inter.segments]
@@ -180,7 +206,11 @@ class TokenObservation:
                     high=max(COUNT_SCALE, duration / TIME_SCALE),
                 ),
                 "movement_mask": box(lim.movements),
-                "actions": box(lim.actions, len(ACTION_FEATURES)),
+                "actions": box(
+                    lim.actions,
+                    len(action_features(self.phases is not None)),
+                    high=max(1.0, duration / TIME_SCALE),
+                ),
                 "action_mask": box(lim.actions),
                 "halts": box(lim.actions, lim.movements),
                 "frees": box(lim.actions, lim.movements),
@@ -210,26 +240,35 @@ class TokenObservation:
         for k in range(n_actions):
             if phases is not None:
                 freed, halted = sorted(phases[k]), everyone - phases[k]
+                protected = [i for i in freed if not inter.movements[i].yields_to & phases[k]]
+                obs["actions"][k] = (
+                    0.0, 0.0, len(freed) / n_mov, len(protected) / n_mov,
+                    (len(freed) - len(protected)) / n_mov,
+                    sum(inter.movements[i].main_road for i in freed) / n_mov,
+                )  # fmt: skip
             else:
                 halted = inter.actions[k] if n_actions == len(inter.actions) else frozenset()
                 freed = [m.index for m in inter.movements
                          if halted and m.yields_to and m.yields_to <= halted]  # fmt: skip
+                obs["actions"][k] = (
+                    float(not halted), len(halted) / n_mov, len(freed) / n_mov,
+                    sum(inter.movements[i].main_road for i in halted) / n_mov,
+                )  # fmt: skip
             for i in halted:
                 obs["halts"][k, self.token_of[i]] = 1.0
             for i in freed:
                 obs["frees"][k, self.token_of[i]] = 1.0
-            obs["actions"][k] = (
-                float(phases is None and not halted),
-                len(halted) / n_mov,
-                len(freed) / n_mov,
-                sum(inter.movements[i].main_road for i in halted) / n_mov,
-            )
         obs["action_mask"][:n_actions] = 1.0
         return obs
 
     def empty(self, block: np.ndarray, offset: int) -> dict[str, np.ndarray]:
-        """The observation of an empty zone (``block``, ``offset``: unused here)."""
-        return {key: value.copy() for key, value in self._empty.items()}
+        """The observation of an empty zone (``block``, ``offset``: unused here); on the
+        signalized variant with the phase shown and its green time."""
+        obs = {key: value.copy() for key, value in self._empty.items()}
+        if self.phase_clock is not None:
+            shown, green = self.phase_clock()
+            obs["actions"][shown, :2] = (1.0, green / TIME_SCALE)
+        return obs
 
     def encode(self, zone: list[ZoneRow], now: float) -> dict[str, Any]:
         """Tokens from the zone snapshot."""

@@ -111,7 +111,7 @@ def test_a_token_policy_trains_on_a_mixture_and_ships(tiny_agent: Path) -> None:
 def test_cvtsc_acts_with_the_universal_policy_where_no_specialist_ships(
     tiny_agent: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(cvtsc_baseline, "universal_weights", lambda: tiny_agent)
+    monkeypatch.setattr(cvtsc_baseline, "universal_weights", {"cvtsc-universal": tiny_agent}.get)
     junction = get_scenario("random-junction:9")
     result = run(RunConfig(junction, "cvtsc", episodes=1, duration=120.0), progress=False)
     assert result.summary["vehicles"] > 0
@@ -201,7 +201,7 @@ def test_train_on_a_net_fine_tunes_the_universal_policy_by_default(
 ) -> None:
     from cvtsc_bench.cli import main
 
-    monkeypatch.setattr(cvtsc_baseline, "universal_weights", lambda: tiny_agent)
+    monkeypatch.setattr(cvtsc_baseline, "universal_weights", {"cvtsc-universal": tiny_agent}.get)
     net = get_scenario("random-junction:9").net_file
     out = tmp_path / "fine-tuned"
     assert main(["train", "--net", str(net), "--steps", "300", "--episode-duration", "150",

@@ -7,6 +7,7 @@ pending step with gamma^i. Agents of the same junction layout share one policy.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,7 +21,7 @@ from cvtsc_bench.learn.returns import adaptive_gae, return_scale
 from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario
-from cvtsc_bench.tokens import TokenLimits
+from cvtsc_bench.tokens import TokenLimits, resting_action
 
 TOKENS = "tokens"
 """The layout key of the token observation: one policy for every junction of every net."""
@@ -66,6 +67,15 @@ def episode_cav_rate(config: TrainConfig, seed: int) -> float:
 def controls_of(config: TrainConfig) -> str:
     """What the trained controller acts on, as the controller itself declares it."""
     return str(load_controller(config.controller).controls)
+
+
+def resting(config: TrainConfig) -> Callable[[Observation], int]:
+    """The action of an agent that takes no decision: road signs (0); a layout-free light
+    keeps its phase (``tokens.resting_action``), as its controller does. The paper's slot
+    TL asks for phase 0 there, as it was trained."""
+    if config.observation == TOKENS and controls_of(config) == "signals":
+        return lambda obs: resting_action(obs, signals=True)  # type: ignore[arg-type]
+    return lambda obs: 0
 
 
 def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> CvtscParallelEnv:
@@ -130,10 +140,11 @@ def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) 
     pending: dict[str, _Pending | None] = dict.fromkeys(env.possible_agents)
     trajectories = {a: Trajectory() for a in env.possible_agents}
     total_reward = 0.0
+    rest = resting(config)
 
     def decide(observations: dict[str, Observation], infos: dict[str, dict]) -> dict[str, int]:
-        """Sample for the agents that need a decision; road signs (0) for the rest."""
-        actions = dict.fromkeys(env.agents, 0)
+        """Sample for the agents that need a decision; the others rest (:func:`resting`)."""
+        actions = {a: rest(observations[a]) for a in env.agents}
         deciding: dict[str, list[str]] = {}
         for agent in env.agents:
             if infos[agent]["needs_action"]:
@@ -239,12 +250,13 @@ def evaluate_episode(
     """One greedy evaluation episode (``policies=None``: road signs); the paper's figures."""
     env = make_env(config, config.eval_duration, demand, seed)
     layout = {a: layout_key(env, a) for a in env.possible_agents}
+    rest = resting(config)
 
     def decide(observations: dict[str, Observation], infos: dict[str, dict]) -> dict[str, int]:
         return {
             a: policies[layout[a]].greedy(observations[a])
             if policies is not None and infos[a]["needs_action"]
-            else 0
+            else rest(observations[a])
             for a in env.agents
         }
 

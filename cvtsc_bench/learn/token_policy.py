@@ -88,13 +88,16 @@ class TokenEncoder(nn.Module):
     """Vehicles pooled onto movements, relation attention over movements; with
     ``actions``, each action token embedded with the movements it halts and frees."""
 
-    def __init__(self, width: int, layers: int, heads: int, actions: bool = True) -> None:
+    def __init__(
+        self, width: int, layers: int, heads: int, actions: bool = True,
+        action_features: int = len(ACTION_FEATURES),
+    ) -> None:  # fmt: skip
         super().__init__()
         self.vehicle = _mlp(len(VEHICLE_FEATURES), width, width)
         n_movement = len(MOVEMENT_DESCRIPTOR) + len(MOVEMENT_STATE)
         self.movement = _mlp(n_movement + width + 1, width, width)
         self.relations = nn.ModuleList(_RelationAttention(width, heads) for _ in range(layers))
-        self.action = _mlp(len(ACTION_FEATURES) + 2 * width, width, width) if actions else None
+        self.action = _mlp(action_features + 2 * width, width, width) if actions else None
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor | None, torch.Tensor]:
         """(action embeddings (B, A, W) or None, junction summary (B, 2W))."""
@@ -135,11 +138,17 @@ class TokenActorCritic(nn.Module):
     tenfold). Hence separate clipping and decoupled decay (``ppo.make_optimizer``). The
     pointer's hidden layer is tanh."""
 
-    def __init__(self, width: int = 64, layers: int = 2, heads: int = 4) -> None:
+    def __init__(
+        self, width: int = 64, layers: int = 2, heads: int = 4,
+        action_features: int = len(ACTION_FEATURES),
+    ) -> None:  # fmt: skip
+        """``action_features``: the action tokens' width, courtesy actions' by default; the
+        light policy's are phase tokens (``tokens.PHASE_FEATURES``)."""
         super().__init__()
         self.width, self.layers, self.heads = width, layers, heads
         self.shape = (width, layers, heads)
-        self.actor = TokenEncoder(width, layers, heads)
+        self.action_features = action_features
+        self.actor = TokenEncoder(width, layers, heads, action_features=action_features)
         self.critic = TokenEncoder(width, layers, heads, actions=False)
         self.pointer = nn.Sequential(nn.Linear(2 * width, width), nn.Tanh(), nn.Linear(width, 1))
         self.value_head = _mlp(2 * width, width, 1)

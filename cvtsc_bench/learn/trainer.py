@@ -28,6 +28,7 @@ from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
 from cvtsc_bench.learn.rollout import (
     TOKENS,
     collect_episode,
+    controls_of,
     evaluate_episode,
     layout_key,
     make_env,
@@ -35,6 +36,7 @@ from cvtsc_bench.learn.rollout import (
 )
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.sumo_home import sumo_version
+from cvtsc_bench.tokens import action_features
 from cvtsc_bench.workers import RayExecutor, process_pool
 
 EVAL_SEED = 900_000
@@ -44,7 +46,8 @@ EVAL_SEED = 900_000
 def build_policies(config: TrainConfig) -> dict[str, ActorCritic | TokenActorCritic]:
     """One fresh network per junction layout of the scenario; tokens: one for all."""
     if config.observation == TOKENS:
-        return {TOKENS: TokenActorCritic(width=config.token_width)}
+        features = action_features(controls_of(config) == "signals")
+        return {TOKENS: TokenActorCritic(width=config.token_width, action_features=len(features))}
     env = make_env(config, 10.0, "0-0", 0)
     try:
         keys = sorted({layout_key(env, a) for a in env.possible_agents})
