@@ -133,6 +133,24 @@ def _poisson_linear(
     return times[keep]
 
 
+def _even_linear(begin: float, end: float, duration: float, rng: np.random.Generator) -> np.ndarray:
+    """Arrival times evenly spaced under a rate (v/h) going linearly from begin to end: the
+    k-th vehicle comes when the expected count reaches k + u (u uniform once per route), as
+    SUMO's own ``<flow vehsPerHour>`` inserts vehicles at a steady headway."""
+    b, e = begin / 3600.0, end / 3600.0
+    total = (b + e) / 2.0 * duration
+    targets = np.arange(rng.uniform(0.0, 1.0), total, 1.0)
+    a = (e - b) / (2.0 * duration)  # expected count N(t) = a t^2 + b t
+    if abs(a) < 1e-15:
+        return targets / b if b > 0 else np.empty(0)
+    return (-b + np.sqrt(np.maximum(b * b + 4.0 * a * targets, 0.0))) / (2.0 * a)
+
+
+ARRIVALS = {"poisson": _poisson_linear, "even": _even_linear}
+"""How a route's arrivals are drawn under its flow: a Poisson process (the default) or
+evenly spaced (a scenario's ``[demand] arrivals``)."""
+
+
 def random_flows(
     spec: DemandSpec, n_routes: int, rng: np.random.Generator
 ) -> tuple[float, float, np.ndarray, np.ndarray]:
@@ -166,14 +184,20 @@ def _assemble(
 
 
 def random_demand(
-    routes: tuple[Route, ...], spec: DemandSpec, duration: float, seed: int
+    routes: tuple[Route, ...],
+    spec: DemandSpec,
+    duration: float,
+    seed: int,
+    arrivals_kind: str = "poisson",
 ) -> DemandEpisode:
-    """One episode of the paper's generator over ``routes``."""
+    """One episode of the paper's generator over ``routes`` (``arrivals_kind``: see
+    :data:`ARRIVALS`)."""
     rng, cav_rng = _rngs(seed)
     F_begin, F_end, begins, ends = random_flows(spec, len(routes), rng)
+    draw = ARRIVALS[arrivals_kind]
     arrivals: list[tuple[float, str]] = []
     for route, b, e in zip(routes, begins, ends, strict=True):
-        arrivals.extend((float(t), route.name) for t in _poisson_linear(b, e, duration, rng))
+        arrivals.extend((float(t), route.name) for t in draw(b, e, duration, rng))
     text = f"{spec.label} v/h: F_begin={F_begin:.0f}, F_end={F_end:.0f}"
     return _assemble(arrivals, cav_rng, duration, text)
 
@@ -229,11 +253,12 @@ def episode_demand(
     counts: CountTable | None,
     duration: float,
     seed: int,
+    arrivals_kind: str = "poisson",
 ) -> DemandEpisode:
     """One episode's vehicles for ``spec``: the generator's, or real counts cut to
     ``duration`` (a shorter run takes the first part of the counts)."""
     if spec.kind != "counts":
-        return random_demand(routes, spec, duration, seed)
+        return random_demand(routes, spec, duration, seed, arrivals_kind)
     if counts is None:
         raise CvtscError(f"demand {spec.label!r} needs counts and this scenario has none")
     episode = counts_demand(routes, counts, spec.period, seed)
@@ -254,16 +279,32 @@ def is_cav_in_route_file(
     return int.from_bytes(digest, "big") / 2**64 < cav_rate
 
 
+def vehicle_type_attributes(overrides: tuple[tuple[str, str], ...] = ()) -> str:
+    """The shipped vehicle types' attributes, with a scenario's ``[vehicles]`` overrides
+    (SUMO vType attributes, e.g. ``jmTimegapMinor``) replacing or adding to them."""
+    if not overrides:
+        return VEHICLE_TYPE_ATTRS
+    attrs = dict(re.findall(r'(\w+)="([^"]*)"', VEHICLE_TYPE_ATTRS))
+    attrs.update(overrides)
+    return " ".join(f"{k}={quoteattr(v)}" for k, v in attrs.items())
+
+
 def write_route_file(
-    path: Path, episode: DemandEpisode, routes: tuple[Route, ...], cav_rate: float
+    path: Path,
+    episode: DemandEpisode,
+    routes: tuple[Route, ...],
+    cav_rate: float,
+    vehicle_attributes: tuple[tuple[str, str], ...] = (),
 ) -> None:
-    """Write a SUMO route file (deterministic bytes) for ``episode`` at ``cav_rate``."""
+    """Write a SUMO route file (deterministic bytes) for ``episode`` at ``cav_rate``;
+    ``vehicle_attributes``: the scenario's vType overrides."""
+    attrs = vehicle_type_attributes(vehicle_attributes)
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f"<!-- cvtsc-bench demand: {episode.description}; CAV rate {cav_rate:g} -->",
         "<routes>",
-        f'    <vType id="{HV_TYPE}" {VEHICLE_TYPE_ATTRS} color="0.2,0.4,1"/>',
-        f'    <vType id="{CAV_TYPE}" {VEHICLE_TYPE_ATTRS} color="0.1,0.8,0.2"/>',
+        f'    <vType id="{HV_TYPE}" {attrs} color="0.2,0.4,1"/>',
+        f'    <vType id="{CAV_TYPE}" {attrs} color="0.1,0.8,0.2"/>',
     ]
     used = {v.route for v in episode.vehicles}
     for r in routes:

@@ -68,12 +68,14 @@ class SumoEpisode:
                     self.log.add(vid, depart, self.is_cav(vid, vtype), edges)
         else:
             self.demand_episode = episode_demand(
-                self.network.routes, self.demand, self.scenario.counts, self.duration, seed
-            )
+                self.network.routes, self.demand, self.scenario.counts, self.duration, seed,
+                self.scenario.arrivals,
+            )  # fmt: skip
             routes = {r.name: r.edges for r in self.network.routes}
             self.route_file = self.workdir / f"episode-{seed}.rou.xml"
             rate = self.cav_rate if self.cav_rate is not None else 0.0
-            write_route_file(self.route_file, self.demand_episode, self.network.routes, rate)
+            write_route_file(self.route_file, self.demand_episode, self.network.routes, rate,
+                             self.scenario.vehicle_attributes)  # fmt: skip
             for v in self.demand_episode.vehicles:
                 self.log.add(v.id, v.depart, v.is_cav(rate), routes[v.route])
         for output in ("statistics.xml", "collisions.xml"):

@@ -13,7 +13,14 @@ from functools import cache
 from pathlib import Path
 
 from cvtsc_bench import shipped
-from cvtsc_bench.demand import VEHICLE_SPACING, CountTable, DemandSpec, load_counts, parse_demand
+from cvtsc_bench.demand import (
+    ARRIVALS,
+    VEHICLE_SPACING,
+    CountTable,
+    DemandSpec,
+    load_counts,
+    parse_demand,
+)
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import FAMILY, HELD_OUT_SEEDS, draw_layout, generated_net, parse_instance
 from cvtsc_bench.generator import VERSION as GENERATOR_VERSION
@@ -61,6 +68,12 @@ class Scenario:
     train_duration: float = 1200.0
     test_duration: float = 3600.0
     sumo_options: tuple[str, ...] = PINNED_SUMO_OPTIONS
+    arrivals: str = "poisson"
+    """How generated demand spaces a route's vehicles: ``poisson`` or ``even``
+    (``demand.ARRIVALS``; the declaration's ``[demand] arrivals``)."""
+    vehicle_attributes: tuple[tuple[str, str], ...] = ()
+    """SUMO vType attributes replacing or adding to the shipped vehicle types' (the
+    declaration's ``[vehicles]`` table, e.g. ``jmTimegapMinor``); generated demand only."""
     route_file: Path | None = None
     cav_types: tuple[str, ...] = ("cav",)
     agents: tuple[str, ...] | None = None
@@ -222,6 +235,8 @@ def _from_declaration(directory: Path) -> Scenario:
     build = decl.get("build")
     zone = decl.get("zone", {})
     demand = decl.get("demand", {})
+    if demand.get("arrivals", "poisson") not in ARRIVALS:
+        raise CvtscError(f"{decl_path}: [demand] arrivals must be one of {', '.join(ARRIVALS)}")
     episode = decl.get("episode", {})
     sumo = decl.get("sumo", {})
     return Scenario(
@@ -242,10 +257,12 @@ def _from_declaration(directory: Path) -> Scenario:
         vehicle_spacing=float(zone.get("vehicle_spacing", VEHICLE_SPACING)),
         flow_range=tuple(demand.get("flow_range", (0.0, 3000.0))),  # type: ignore[arg-type]
         default_demand=str(demand.get("default", "1000-2000")),
+        arrivals=str(demand.get("arrivals", "poisson")),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),
         test_duration=float(episode.get("test", 3600)),
         sumo_options=PINNED_SUMO_OPTIONS + tuple(sumo.get("options", ())),
+        vehicle_attributes=tuple((str(k), str(v)) for k, v in decl.get("vehicles", {}).items()),
         notes={k: str(v) for k, v in decl.get("notes", {}).items()},
     )
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import xml.etree.ElementTree as ET
 from collections import Counter
 from pathlib import Path
 
@@ -10,7 +11,9 @@ import numpy as np
 import pytest
 
 from cvtsc_bench.demand import (
+    VEHICLE_TYPE_ATTRS,
     DemandSpec,
+    _even_linear,
     counts_demand,
     parse_demand,
     random_demand,
@@ -132,3 +135,42 @@ def test_demand_forms() -> None:
     assert parse_demand("1000-2000") == DemandSpec("range", 1000, 2000)
     assert parse_demand("train") == DemandSpec("train", 0, 3000)
     assert parse_demand("morning", ("morning", "afternoon")).period == "morning"
+
+
+def test_even_arrivals_keep_a_steady_headway_under_a_changing_flow() -> None:
+    rng = np.random.default_rng(5)
+    steady = _even_linear(900.0, 900.0, 3600.0, rng)
+    assert len(steady) == 900 and np.allclose(np.diff(steady), 4.0)
+    rising = _even_linear(600.0, 1200.0, 3600.0, rng)
+    assert len(rising) == 900  # (600 + 1200) / 2 v/h over one hour
+    gaps = np.diff(rising)
+    assert gaps[0] == pytest.approx(6.0, abs=0.05) and gaps[-1] == pytest.approx(3.0, abs=0.05)
+    assert (np.diff(gaps) < 0).all()  # the headway shrinks as the flow grows
+    spec = DemandSpec("range", 1000, 2000)
+    even = random_demand(ROUTES, spec, 3600, 8, arrivals_kind="even")
+    poisson = random_demand(ROUTES, spec, 3600, 8)
+    assert even.description == poisson.description  # the same flows, spaced otherwise
+    assert abs(len(even.vehicles) - len(poisson.vehicles)) < 0.1 * len(poisson.vehicles)
+
+
+def test_a_scenario_overrides_vehicle_type_attributes(tmp_path: Path) -> None:
+    path = tmp_path / "r.rou.xml"
+    episode = random_demand(ROUTES, DemandSpec("range", 500, 600), 300, 1)
+    write_route_file(path, episode, ROUTES, 0.5, (("sigma", "0"), ("jmTimegapMinor", "0.5")))
+    types = {t.get("id"): t.attrib for t in ET.parse(path).getroot().iter("vType")}
+    for attrs in types.values():
+        assert attrs["sigma"] == "0" and attrs["jmTimegapMinor"] == "0.5"
+        assert attrs["length"] == "5"  # the rest as shipped
+    plain = tmp_path / "p.rou.xml"
+    write_route_file(plain, episode, ROUTES, 0.5)
+    assert f'<vType id="hv" {VEHICLE_TYPE_ATTRS} ' in plain.read_text()
+
+
+def test_a_declaration_with_unknown_arrivals_is_one_clear_error(tmp_path: Path) -> None:
+    from cvtsc_bench.scenario import _from_declaration
+
+    (tmp_path / "scenario.toml").write_text(
+        'name = "x"\nversion = 0\nnet = "x.net.xml"\n[demand]\narrivals = "bursty"\n'
+    )
+    with pytest.raises(CvtscError, match="arrivals must be one of poisson, even"):
+        _from_declaration(tmp_path)

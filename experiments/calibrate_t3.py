@@ -1,0 +1,185 @@
+"""Why road signs on t3-v0 are more congested than the paper's (issue 16): each candidate
+cause measured on the same seeds against Table II's and Fig. 4's road-signs figures.
+
+Every candidate is t3-v0 with one thing changed (its geometry rebuilt with netconvert, a SUMO
+option, a vehicle-type attribute, or how arrivals are drawn); a combination is marked ``+``.
+Road signs (no controller acts) run one-hour episodes at each of the paper's five density
+levels, 50 % CAVs (road signs do not see them), seeds from 500 000 (the leaderboard's test
+seeds and the training seeds are elsewhere). The table gives throughput and mean travel time
+over all vehicles per level, beside the paper's, and whether the candidate meets the issue's
+bar at every level (throughput within 3 points, mean travel time within 25 %).
+
+    python experiments/calibrate_t3.py                      # every candidate, 4 seeds
+    python experiments/calibrate_t3.py --only v0,even-arrivals --episodes 2
+
+Results go to ``experiments/calibrate-t3.json`` (``--out``), merged by candidate, with the
+SUMO version and the settings; ``--table`` prints the table of what the file holds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import subprocess
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+from paper_comparison import PAPER_THROUGHPUT, PAPER_TRAVEL
+
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import Scenario, get_scenario
+from cvtsc_bench.sumo_home import sumo_binary, sumo_version
+
+HERE = Path(__file__).resolve().parent
+LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
+SEED = 500_000
+THROUGHPUT_POINTS, TRAVEL_SHARE = 3.0, 0.25
+"""The issue's bar: within 3 points of throughput and 25 % of mean travel time."""
+
+
+def _rebuilt(base: Scenario, folder: Path, name: str, edit: Callable[[str], str],
+             options: tuple[str, ...] = ()) -> Scenario:  # fmt: skip
+    """t3 rebuilt by netconvert from its plain sources with ``edit`` applied to the edges."""
+    assert base.build is not None and base.directory is not None
+    out = folder / name
+    out.mkdir(parents=True, exist_ok=True)
+    edges = edit((base.directory / base.build.edges).read_text())
+    (out / "t3.edg.xml").write_text(edges)
+    (out / "t3.nod.xml").write_text((base.directory / base.build.nodes).read_text())
+    cmd = [sumo_binary("netconvert"), "--node-files", "t3.nod.xml", "--edge-files", "t3.edg.xml",
+           *base.build.options, *options, "-o", "t3.net.xml"]  # fmt: skip
+    subprocess.run(cmd, cwd=out, check=True, capture_output=True)
+    return dataclasses.replace(base, net_file=out / "t3.net.xml")
+
+
+def _pocket(edge: str, length: float) -> Callable[[str], str]:
+    """A second lane on ``edge``'s last ``length`` m (a turn pocket at the stop line)."""
+
+    def edit(text: str) -> str:
+        start = text.index(f'<edge id="{edge}"')
+        end = text.index("/>", start)
+        split = f'><split pos="-{length:g}" lanes="0 1"/></edge>'
+        return text[:end] + split + text[end + 2 :]
+
+    return edit
+
+
+def _candidates(folder: Path) -> dict[str, tuple[str, Callable[[], Scenario]]]:
+    base = get_scenario("t3-v0")
+
+    def options(*extra: str) -> Callable[[], Scenario]:
+        return lambda: dataclasses.replace(base, sumo_options=(*base.sumo_options, *extra))
+
+    def vehicles(**attrs: str) -> Callable[[], Scenario]:
+        return lambda: dataclasses.replace(base, vehicle_attributes=tuple(attrs.items()))
+
+    def pockets(*edges: str) -> Callable[[], Scenario]:
+        def build() -> Scenario:
+            def edit(text: str) -> str:
+                for edge in edges:
+                    text = _pocket(edge, 60.0)(text)
+                return text
+
+            return _rebuilt(base, folder, "pocket-" + "-".join(edges), edit)
+
+        return build
+
+    return {
+        "v0": ("t3-v0 as shipped", lambda: base),
+        "even-arrivals": ("each route's vehicles evenly spaced under its flow (as SUMO's "
+                          "<flow vehsPerHour>), not a Poisson process",
+                          lambda: dataclasses.replace(base, arrivals="even")),
+        "no-impatience": ("--time-to-impatience 0: waiting drivers never grow impatient "
+                          "(SUMO's default: impatience 0 -> 1 over 180 s of waiting)",
+                          options("--time-to-impatience", "0")),
+        "impatience-1": ("vType impatience 1: minor-road drivers impede priority traffic from "
+                         "the start", vehicles(impatience="1")),
+        "timegap-0.5": ("vType jmTimegapMinor 0.5 s (default 1 s): shorter accepted gaps",
+                        vehicles(jmTimegapMinor="0.5")),
+        "sigma-0": ("vType sigma 0 (shipped 0.5): no dawdling", vehicles(sigma="0")),
+        "minor-sigma-0": ("vType jmSigmaMinor 0: no dawdling while passing a minor link",
+                          vehicles(jmSigmaMinor="0")),
+        "speeddev-0": ("--default.speeddev 0: every driver wants the speed limit exactly",
+                           options("--default.speeddev", "0")),
+        "no-internal-links": ("netconvert --no-internal-links: vehicles jump the junction "
+                              "(no waiting inside it)",
+                              lambda: _rebuilt(base, folder, "no-internal", lambda t: t,
+                                               ("--no-internal-links", "true"))),
+        "pocket-E": ("a 60 m left-turn pocket on the east approach (E-S turners wait beside "
+                     "E-W traffic)", pockets("E2C")),
+        "pocket-S": ("a second side-road lane for 60 m (S-E right turners pass S-W left "
+                     "turners)", pockets("S2C")),
+        "pocket-E+S": ("both pockets", pockets("E2C", "S2C")),
+    }  # fmt: skip
+
+
+def _fits(paper: tuple[float, float], ours: tuple[float, float]) -> bool:
+    (p_tp, p_tt), (o_tp, o_tt) = paper, ours
+    return abs(o_tp - p_tp) <= THROUGHPUT_POINTS and abs(o_tt - p_tt) <= TRAVEL_SHARE * p_tt
+
+
+def measure(scenario: Scenario, episodes: int, workers: int) -> dict[str, dict[str, float]]:
+    out = {}
+    for k, level in enumerate(LEVELS):
+        config = RunConfig(scenario, "rs", cav_rate=0.5, demand=level, episodes=episodes,
+                           duration=3600.0, seed=SEED + 1000 * k, workers=workers)  # fmt: skip
+        s = run(config, progress=False).summary
+        out[level] = {
+            "throughput": 100.0 * s["throughput"], "travel_time_mean": s["travel_time_mean"],
+            "collisions": s["collisions"], "vehicles": s["vehicles"],
+        }  # fmt: skip
+    return out
+
+
+def table(results: dict) -> str:
+    paper_tp, (paper_tt, _) = PAPER_THROUGHPUT["RS"], PAPER_TRAVEL["RS"]
+    head = "| candidate | " + " | ".join(LEVELS) + " | meets the bar |"
+    lines = [head, "|---" * (len(LEVELS) + 2) + "|"]
+    lines.append(
+        "| paper, Table II / Fig. 4 | "
+        + " | ".join(f"{tp:.1f} % / {tt:.0f} s" for tp, tt in zip(paper_tp, paper_tt, strict=True))
+        + " | |"
+    )
+    for name, entry in results["candidates"].items():
+        cells, fits = [], True
+        for k, level in enumerate(LEVELS):
+            got = entry["levels"][level]
+            cells.append(f"{got['throughput']:.1f} % / {got['travel_time_mean']:.0f} s")
+            fits &= _fits((paper_tp[k], paper_tt[k]), (got["throughput"], got["travel_time_mean"]))
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {'yes' if fits else 'no'} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", help="comma-separated candidates (default: all)")
+    parser.add_argument("--episodes", type=int, default=4, help="episodes per level")
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--out", type=Path, default=HERE / "calibrate-t3.json")
+    parser.add_argument("--table", action="store_true", help="print the stored table only")
+    args = parser.parse_args()
+    results = json.loads(args.out.read_text()) if args.out.is_file() else {"candidates": {}}
+    if not args.table:
+        with tempfile.TemporaryDirectory(prefix="cvtsc-calibrate-") as tmp:
+            candidates = _candidates(Path(tmp))
+            names = args.only.split(",") if args.only else list(candidates)
+            unknown = [n for n in names if n not in candidates]
+            if unknown:
+                parser.error(f"unknown candidate(s) {', '.join(unknown)}; "
+                             f"known: {', '.join(candidates)}")  # fmt: skip
+            for name in names:
+                what, build = candidates[name]
+                levels = measure(build(), args.episodes, args.workers)
+                results["candidates"][name] = {"what": what, "levels": levels,
+                                               "episodes": args.episodes}  # fmt: skip
+                results.update(sumo_version=sumo_version(), seed=SEED, duration=3600.0)
+                args.out.write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
+                print(name, {lv: (round(v["throughput"], 1), round(v["travel_time_mean"], 1))
+                             for lv, v in levels.items()}, flush=True)  # fmt: skip
+    print(table(results))
+
+
+if __name__ == "__main__":
+    main()
