@@ -1,5 +1,6 @@
 """The README's safety block: collisions, teleports and emergency brakes of every leaderboard
-controller on every suite, summed from the committed rows (never written by hand).
+controller on every suite, summed from the committed rows, and every episode with a collision
+read from the committed evidence (never written by hand).
 
     python experiments/safety_table.py            # rewrite the block in README.md
     python experiments/safety_table.py --check    # exit 1 if the README block is stale
@@ -12,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import gzip
+import json
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -44,6 +47,27 @@ def totals(rows: list[dict[str, str]]) -> dict[tuple[str, str], dict[str, int]]:
     return out
 
 
+def collided_episodes() -> list[dict]:
+    """Every evaluated episode with a collision: suite, controller, demand, episode, seed and
+    the CAV rates it was scored at (a cav_blind controller's one simulation, several rates)."""
+    found: dict[tuple, dict] = {}
+    for path in sorted((ROOT / "leaderboard" / "results").glob("*/*/episodes.jsonl.gz")):
+        with gzip.open(path, "rt") as fh:
+            for line in fh:
+                record = json.loads(line)
+                job, count = record["job"], record["evidence"]["safety"].get("collisions", 0)
+                if not count:
+                    continue
+                key = (job["suite_id"], path.parent.name, job["demand"], job["index"],
+                       job["seed"], count, job["scenario"], job["duration"])  # fmt: skip
+                found.setdefault(key, {"rates": []})["rates"].append(job["cav_rate"])
+    return [
+        {"suite": k[0], "controller": k[1], "demand": k[2], "episode": k[3], "seed": k[4],
+         "collisions": k[5], "scenario": k[6], "duration": k[7], "rates": sorted(v["rates"])}
+        for k, v in sorted(found.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][4]))
+    ]  # fmt: skip
+
+
 def block(rows: list[dict[str, str]]) -> str:
     found = totals(rows)
     suites = sorted({s for s, _ in found})
@@ -56,6 +80,20 @@ def block(rows: list[dict[str, str]]) -> str:
                     f"| {suite} | {name} | {sums['episodes']} | {sums['collisions']} | "
                     f"{sums['teleports']} | {sums['emergency_brakes']} |"
                 )
+    collided = collided_episodes()
+    if collided:
+        lines += ["", "Episodes with a collision, from the committed evidence:", "",
+                  "| suite | controller | demand | episode | collisions | CAV rates | rerun |",
+                  "|---|---|---|---|---|---|---|"]  # fmt: skip
+        for c in collided:
+            rates = ", ".join(f"{100 * r:.0f} %" for r in c["rates"])
+            rerun = (
+                f"`cvtsc-bench run --scenario {c['scenario']} --controller "
+                f"{c['controller']} --demand {c['demand']} --cav-rate {c['rates'][0]:g} "
+                f"--seed {c['seed']} --episodes 1 --duration {c['duration']:g}`"
+            )
+            lines.append(f"| {c['suite']} | {c['controller']} | {c['demand']} | {c['episode']} "
+                         f"| {c['collisions']} | {rates} | {rerun} |")  # fmt: skip
     return "\n".join([*lines, "", END])
 
 
