@@ -54,7 +54,8 @@ def choose_agent(
     """The agent name to use: ``variant`` if given, else the nearest CAV rate."""
     index = agent_index(scenario_name)
     if not index:
-        ships = sorted(p.name for p in shipped.agents_folder().iterdir() if p.is_dir())
+        ships = sorted(p.name for p in shipped.agents_folder().iterdir()
+                       if p.is_dir() and p.name != "universal")  # fmt: skip
         what = "learned light controller (tl)" if controls == "signals" else "CVTSC agent"
         raise CvtscError(
             f"no trained {what} ships for scenario {scenario_name!r} (they ship for "
