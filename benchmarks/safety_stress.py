@@ -73,8 +73,11 @@ def table(results: dict, controllers: list[str]) -> str:
         cells = []
         for c in controllers:
             got = results["cells"].get(f"{key} {c}", {})
-            cells.append("n/a" if "skipped" in got or not got else
-                         f"{got['collisions']} / {got['emergency_brakes']} / {got['teleports']}")
+            cells.append(
+                "n/a"
+                if "skipped" in got or not got
+                else f"{got['collisions']} / {got['emergency_brakes']} / {got['teleports']}"
+            )
         lines.append(f"| {key} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
