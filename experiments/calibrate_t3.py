@@ -11,6 +11,10 @@ bar at every level (throughput within 3 points, mean travel time within 25 %).
 
     python experiments/calibrate_t3.py                      # every candidate, 4 seeds
     python experiments/calibrate_t3.py --only v0,even-arrivals --episodes 2
+    # the same under the SUMO of the paper's time, in a venv of its own:
+    python -m venv /tmp/sumo114 && /tmp/sumo114/bin/pip install eclipse-sumo==1.14.1 \
+        libsumo==1.14.1 sumolib==1.14.1 traci==1.14.1 numpy gymnasium pettingzoo tqdm
+    PYTHONPATH=. /tmp/sumo114/bin/python experiments/calibrate_t3.py --only v0,rebuilt
 
 Results go to ``experiments/calibrate-t3.json`` (``--out``), merged by candidate, with the
 SUMO version and the settings; ``--table`` prints the table of what the file holds.
@@ -35,6 +39,9 @@ from cvtsc_bench.sumo_home import sumo_binary, sumo_version
 HERE = Path(__file__).resolve().parent
 LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
 SEED = 500_000
+PINNED_SUMO = "1.28.0"
+"""The package's SUMO: results under another (an older eclipse-sumo in its own venv, with
+this clone on PYTHONPATH) are stored under the candidate's name plus that version."""
 THROUGHPUT_POINTS, TRAVEL_SHARE = 3.0, 0.25
 """The issue's bar: within 3 points of throughput and 25 % of mean travel time."""
 
@@ -88,6 +95,9 @@ def _candidates(folder: Path) -> dict[str, tuple[str, Callable[[], Scenario]]]:
 
     return {
         "v0": ("t3-v0 as shipped", lambda: base),
+        "rebuilt": ("t3 rebuilt from its plain sources by the running SUMO's netconvert (the "
+                    "same net under the pinned SUMO; an older SUMO's own geometry otherwise)",
+                    lambda: _rebuilt(base, folder, "rebuilt", lambda t: t)),
         "even-arrivals": ("each route's vehicles evenly spaced under its flow (as SUMO's "
                           "<flow vehsPerHour>), not a Poisson process",
                           lambda: dataclasses.replace(base, arrivals="even")),
@@ -169,12 +179,15 @@ def main() -> None:
             if unknown:
                 parser.error(f"unknown candidate(s) {', '.join(unknown)}; "
                              f"known: {', '.join(candidates)}")  # fmt: skip
+            version = sumo_version()
             for name in names:
                 what, build = candidates[name]
                 levels = measure(build(), args.episodes, args.workers)
-                results["candidates"][name] = {"what": what, "levels": levels,
-                                               "episodes": args.episodes}  # fmt: skip
-                results.update(sumo_version=sumo_version(), seed=SEED, duration=3600.0)
+                key = name if version == PINNED_SUMO else f"{name} (SUMO {version})"
+                results["candidates"][key] = {"what": what, "levels": levels,
+                                              "episodes": args.episodes,
+                                              "sumo_version": version}  # fmt: skip
+                results.update(seed=SEED, duration=3600.0)
                 args.out.write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
                 print(name, {lv: (round(v["throughput"], 1), round(v["travel_time_mean"], 1))
                              for lv, v in levels.items()}, flush=True)  # fmt: skip
