@@ -133,6 +133,9 @@ def check_actions(actions: dict[str, int], states: dict[str, AgentState], live: 
     """Raise ValueError, saying what is wrong, unless ``actions`` (one per ``live`` agent)
     is a valid step input."""
     if type(actions) is dict and len(actions) == len(live):  # the common case, fast
+        values = actions.values()
+        if not any(values) and set(map(type, values)) == {int} and actions.keys() == set(live):
+            return  # every agent at action 0 (road signs, or phase 0): checked in C
         for agent, action in actions.items():
             state = states.get(agent)
             if state is None or type(action) is not int or not 0 <= action < state.n_actions:

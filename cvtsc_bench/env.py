@@ -147,11 +147,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.agents: list[str] = []
         self._lane_agents = agents_by_lane({a: s.lanes for a, s in self._agents.items()})
         """zone lane -> the agents whose zone holds it (zones may overlap)"""
-        offset = 0
-        for state in self._agents.values():  # each agent's place in one step's empty block
-            state.offset = offset
-            offset += state.encoder.size
-        self._observation_total = offset
+        self._idle = IdleOutputs(self._agents)
+        self._active: list[str] = []
+        """agents with vehicles in their zone last step"""
         self._session = SumoSession(backend=backend, gui=gui)
         self._episode = SumoEpisode(self.scenario, self.network, self.demand_spec, self.cav_rate,
                                     self.duration, fixed_routes, tuple(sumo_options),
@@ -187,6 +185,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._positions = {}
         for agent in self._agents.values():
             agent.reset()
+        self._active = []
         self._start_simulation()
         self.agents = list(self.possible_agents)
         self._time = float(self._api.simulation.getTime())
@@ -231,9 +230,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         if self.render_mode is not None:
             self._positions.clear()
         reward = self.reward_config.of
-        observations: dict[str, np.ndarray] = {}
-        rewards: dict[str, float] = {}
-        infos: dict[str, dict] = {}
         lane_agents = self._lane_agents
         busy: dict[str, list[str]] = {}
         """agent -> its zone lanes that hold vehicles now"""
@@ -241,27 +237,24 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             for agent_id in lane_agents.get(lane, ()):
                 busy.setdefault(agent_id, []).append(lane)
         now = self._time
-        empty = np.zeros(self._observation_total, dtype=np.float32)  # new data every step
-        for agent_id, state in self._agents.items():
-            lanes = busy.get(agent_id)
-            if lanes is None and not state.tracked:
-                # nothing in its zone now nor a step ago: the zone stays empty, no CAV, no stop
-                observations[agent_id] = state.encoder.empty(empty, state.offset)
-                rewards[agent_id] = 0.0
-                infos[agent_id] = {
-                    "needs_action": False, "released": [], "time": now, "halted": 0,
-                    "vehicles": 0,
-                }  # fmt: skip
-                continue
+        # agents with vehicles in their zone now or a step ago; the others (most of a large
+        # net's) get an idle entry, made in bulk
+        active = [a for a in self._active if a not in busy and self._agents[a].tracked]
+        active = self._idle.in_order(active + list(busy))
+        observations, rewards, infos = self._idle.outputs(now, set(active))
+        for agent_id in active:
+            state = self._agents[agent_id]
             released = observe_zone(
-                state, lanes or [], self._zone_reader, self._episode.log, now, self._api
-            )
+                state, busy.get(agent_id, []), self._zone_reader, self._episode.log, now,
+                self._api,
+            )  # fmt: skip
             if self.render_mode is not None:
                 for row in state.zone:
                     self._positions[row.id] = self._api.vehicle.getPosition(row.id)
             observations[agent_id] = state.encoder.encode(state.zone, now)
             rewards[agent_id] = reward(released)
             infos[agent_id] = state.info(released, now)
+        self._active = active
         done = self._time >= self.duration - 1e-9
         terminations = dict.fromkeys(self.agents, False)
         truncations = dict.fromkeys(self.agents, done)
@@ -372,6 +365,50 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             list(self._agents),
             self.scenario.zone_range + 1.0,
         )
+
+
+class IdleOutputs:
+    """One step's outputs for agents with nothing in their zone now nor a step ago (an
+    empty zone, no CAV, no stop), made in bulk; the active agents overwrite their entries,
+    so the keys keep the agents' order."""
+
+    def __init__(self, agents: dict[str, AgentState]) -> None:
+        offset = 0
+        for state in agents.values():  # each agent's place in one step's empty block
+            state.offset = offset
+            offset += state.encoder.size
+        self.total = offset
+        self.agents = agents
+        self.slices = [(a, s.offset, s.offset + s.encoder.size)
+                       for a, s in agents.items() if s.encoder.size]  # fmt: skip
+        """(agent, start, end) of each flat observation in the block"""
+        self.others = [a for a, s in agents.items() if not s.encoder.size]
+        """agents whose observation is no flat slice (tokens): each makes its empty one"""
+        self.order = {a: k for k, a in enumerate(agents)}
+
+    def in_order(self, names: list[str]) -> list[str]:
+        """``names`` in the agents' order (the order zones are read in)."""
+        return sorted(names, key=self.order.__getitem__)
+
+    def outputs(self, now: float, active: set[str]) -> tuple[dict, dict, dict]:
+        """(observations, rewards, infos) of every agent as if idle; the caller overwrites
+        the ``active`` ones (whose token observations are left as placeholders)."""
+        block = np.zeros(self.total, dtype=np.float32)  # new data every step
+        if not self.others:
+            observations: dict[str, Any] = {a: block[i:j] for a, i, j in self.slices}
+        else:  # placeholders first, so that the keys keep the agents' order
+            observations = dict.fromkeys(self.agents)
+            for a, i, j in self.slices:
+                observations[a] = block[i:j]
+            for agent in self.others:
+                if agent not in active:
+                    observations[agent] = self.agents[agent].encoder.empty(block, 0)
+        rewards = dict.fromkeys(self.agents, 0.0)
+        infos = {
+            a: {"needs_action": False, "released": [], "time": now, "halted": 0, "vehicles": 0}
+            for a in self.agents
+        }  # fmt: skip
+        return observations, rewards, infos
 
 
 def _check_arguments(
