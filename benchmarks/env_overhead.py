@@ -1,4 +1,4 @@
-"""The env's cost over plain SUMO (issue target: at most 1.5x).
+"""The env's cost over plain SUMO (issue targets: at most 1.3x; whole processes 1.5x).
 
 One 3600 s t3 episode at 2000-3000 v/h with 50 % CAVs: RS through the env with full
 observations, against the plain ``sumo`` binary on the same route file and options,
@@ -9,7 +9,7 @@ reading the zones' vehicles that was tried: the junction context subscription th
 a subscription of every vehicle, and the zone lanes' vehicle lists plus one getter call per
 vehicle and variable. It shows where the env's time goes and why it reads zones the way it does.
 
-    python benchmarks/env_overhead.py [--seed 0] [--repeats 5] [--breakdown]
+    python benchmarks/env_overhead.py [--seed 0] [--repeats 5] [--breakdown] [--whole]
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import argparse
 import shutil
 import statistics
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -95,6 +96,39 @@ def libsumo_episode(
     return elapsed
 
 
+def whole_process(seed: int, repeats: int) -> None:
+    """``cvtsc-bench run`` of three one-hour 2000-3000 v/h t3 episodes as one process
+    (imports, loading, results written), against the ``sumo`` binary run once per episode on
+    the same route files and options; interleaved, median of the repeats."""
+    cli = [sys.executable, "-m", "cvtsc_bench.cli", "run", "--scenario", "t3", "--controller",
+           "rs", "--demand", "2000-3000", "--episodes", "3", "--duration", "3600", "--seed",
+           str(seed), "--no-progress"]  # fmt: skip
+    ours, theirs = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        env = CvtscParallelEnv("t3", cav_rate=0.5, demand="2000-3000", seed=seed)
+        options = [*env.scenario.sumo_options, "--end", "3600", "--no-step-log", "true"]
+        net = str(env.network.path)
+        env.close()
+        for _ in range(repeats):
+            start = time.perf_counter()
+            subprocess.run([*cli, "--out", str(out)], check=True, capture_output=True)
+            ours.append(time.perf_counter() - start)
+            total = 0.0
+            for k, routes in enumerate(sorted((out / "routes").glob("*.rou.xml"))):
+                cmd = [sumo_binary("sumo"), "-n", net, "-r", str(routes), *options,
+                       "--seed", str(seed + k)]  # fmt: skip
+                start = time.perf_counter()
+                subprocess.run(cmd, check=True, capture_output=True)
+                total += time.perf_counter() - start
+            theirs.append(total)
+    a, b = statistics.median(ours), statistics.median(theirs)
+    print(
+        f"whole processes, 3 episodes: cvtsc-bench run {a:.2f} s, sumo binary x3 {b:.2f} s, "
+        f"ratio {a / b:.2f}x (target <= 1.5x)"
+    )
+
+
 WAYS = ("nothing", "junction context", "every vehicle subscribed", "lane lists + getters")
 
 
@@ -128,6 +162,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--breakdown", action="store_true", help="also time the ways tried")
+    parser.add_argument("--whole", action="store_true",
+                        help="also time whole processes: cvtsc-bench run of three episodes "
+                        "against the sumo binary on their route files")  # fmt: skip
     args = parser.parse_args()
     env_times: list[float] = []
     sumo_times: list[float] = []
@@ -147,7 +184,9 @@ def main() -> None:
           f"median {statistics.median(env_times):.2f} s")  # fmt: skip
     print(f"plain sumo binary:          best {min(sumo_times):.2f} s, "
           f"median {statistics.median(sumo_times):.2f} s")  # fmt: skip
-    print(f"ratio env / sumo: best {best:.2f}x, median {median:.2f}x (target <= 1.5x)")
+    print(f"ratio env / sumo: best {best:.2f}x, median {median:.2f}x (target <= 1.3x)")
+    if args.whole:
+        whole_process(args.seed, args.repeats)
     if args.breakdown:
         with tempfile.TemporaryDirectory() as tmp:
             breakdown(args.seed, args.repeats, Path(tmp))
