@@ -27,7 +27,6 @@ import dataclasses
 import json
 import subprocess
 import tempfile
-from collections.abc import Callable
 from pathlib import Path
 
 from paper_comparison import PAPER_THROUGHPUT, PAPER_TRAVEL
@@ -46,83 +45,94 @@ THROUGHPUT_POINTS, TRAVEL_SHARE = 3.0, 0.25
 """The issue's bar: within 3 points of throughput and 25 % of mean travel time."""
 
 
-def _rebuilt(base: Scenario, folder: Path, name: str, edit: Callable[[str], str],
-             options: tuple[str, ...] = ()) -> Scenario:  # fmt: skip
-    """t3 rebuilt by netconvert from its plain sources with ``edit`` applied to the edges."""
-    assert base.build is not None and base.directory is not None
-    out = folder / name
-    out.mkdir(parents=True, exist_ok=True)
-    edges = edit((base.directory / base.build.edges).read_text())
-    (out / "t3.edg.xml").write_text(edges)
-    (out / "t3.nod.xml").write_text((base.directory / base.build.nodes).read_text())
-    cmd = [sumo_binary("netconvert"), "--node-files", "t3.nod.xml", "--edge-files", "t3.edg.xml",
-           *base.build.options, *options, "-o", "t3.net.xml"]  # fmt: skip
-    subprocess.run(cmd, cwd=out, check=True, capture_output=True)
-    return dataclasses.replace(base, net_file=out / "t3.net.xml")
+@dataclasses.dataclass(frozen=True)
+class Change:
+    """One candidate cause, as what it changes in t3-v0; ``+`` combines them."""
+
+    what: str
+    pockets: tuple[str, ...] = ()
+    """approach edges that get a second lane for their last 60 m"""
+    netconvert: tuple[str, ...] = ()
+    sumo: tuple[str, ...] = ()
+    vehicles: tuple[tuple[str, str], ...] = ()
+    arrivals: str = ""
+    rebuild: bool = False
+    """rebuild the net from its plain sources even with nothing else changed there"""
+
+    def __add__(self, other: Change) -> Change:
+        return Change(
+            f"{self.what}; {other.what}", self.pockets + other.pockets,
+            self.netconvert + other.netconvert, self.sumo + other.sumo,
+            self.vehicles + other.vehicles, other.arrivals or self.arrivals,
+            self.rebuild or other.rebuild,
+        )  # fmt: skip
+
+    def scenario(self, base: Scenario, folder: Path) -> Scenario:
+        out = dataclasses.replace(
+            base, sumo_options=(*base.sumo_options, *self.sumo),
+            vehicle_attributes=self.vehicles, arrivals=self.arrivals or base.arrivals,
+        )  # fmt: skip
+        if self.pockets or self.netconvert or self.rebuild:
+            out = dataclasses.replace(out, net_file=self._build(base, folder))
+        return out
+
+    def _build(self, base: Scenario, folder: Path) -> Path:
+        """t3 rebuilt by netconvert from its plain sources, with the pockets and options."""
+        assert base.build is not None and base.directory is not None
+        out = Path(tempfile.mkdtemp(dir=folder))
+        edges = (base.directory / base.build.edges).read_text()
+        for edge in self.pockets:
+            start = edges.index(f'<edge id="{edge}"')
+            end = edges.index("/>", start)
+            edges = f'{edges[:end]}><split pos="-60" lanes="0 1"/></edge>{edges[end + 2 :]}'
+        (out / "t3.edg.xml").write_text(edges)
+        (out / "t3.nod.xml").write_text((base.directory / base.build.nodes).read_text())
+        cmd = [sumo_binary("netconvert"), "--node-files", "t3.nod.xml", "--edge-files",
+               "t3.edg.xml", *base.build.options, *self.netconvert, "-o", "t3.net.xml"]  # fmt: skip
+        subprocess.run(cmd, cwd=out, check=True, capture_output=True)
+        return out / "t3.net.xml"
 
 
-def _pocket(edge: str, length: float) -> Callable[[str], str]:
-    """A second lane on ``edge``'s last ``length`` m (a turn pocket at the stop line)."""
+CHANGES = {
+    "v0": Change("t3-v0 as shipped"),
+    "rebuilt": Change("t3 rebuilt from its plain sources by the running SUMO's netconvert (the "
+                      "same net under the pinned SUMO; an older SUMO's own geometry otherwise)",
+                      rebuild=True),
+    "even-arrivals": Change("each route's vehicles evenly spaced under its flow (as SUMO's "
+                            "<flow vehsPerHour>), not a Poisson process", arrivals="even"),
+    "no-impatience": Change("--time-to-impatience 0: waiting drivers never grow impatient "
+                            "(SUMO's default: impatience 0 -> 1 over 180 s of waiting)",
+                            sumo=("--time-to-impatience", "0")),
+    "impatience-1": Change("vType impatience 1: minor-road drivers impede priority traffic "
+                           "from the start", vehicles=(("impatience", "1"),)),
+    "timegap-0.5": Change("vType jmTimegapMinor 0.5 s (default 1 s): shorter accepted gaps",
+                          vehicles=(("jmTimegapMinor", "0.5"),)),
+    "sigma-0": Change("vType sigma 0 (shipped 0.5): no dawdling", vehicles=(("sigma", "0"),)),
+    "minor-sigma-0": Change("vType jmSigmaMinor 0: no dawdling while passing a minor link",
+                            vehicles=(("jmSigmaMinor", "0"),)),
+    "speeddev-0": Change("--default.speeddev 0: every driver wants the speed limit exactly",
+                         sumo=("--default.speeddev", "0")),
+    "no-internal-links": Change("netconvert --no-internal-links: vehicles jump the junction "
+                                "(no waiting inside it)",
+                                netconvert=("--no-internal-links", "true")),
+    "pocket-E": Change("a 60 m left-turn pocket on the east approach (E-S turners wait beside "
+                       "E-W traffic)", pockets=("E2C",)),
+    "pocket-S": Change("a second side-road lane for 60 m (S-E right turners pass S-W left "
+                       "turners)", pockets=("S2C",)),
+}  # fmt: skip
+COMBINATIONS = (
+    "pocket-E+pocket-S", "no-internal-links+pocket-E", "no-internal-links+sigma-0",
+    "no-internal-links+timegap-0.5", "no-internal-links+no-impatience",
+)  # fmt: skip
 
-    def edit(text: str) -> str:
-        start = text.index(f'<edge id="{edge}"')
-        end = text.index("/>", start)
-        split = f'><split pos="-{length:g}" lanes="0 1"/></edge>'
-        return text[:end] + split + text[end + 2 :]
 
-    return edit
-
-
-def _candidates(folder: Path) -> dict[str, tuple[str, Callable[[], Scenario]]]:
-    base = get_scenario("t3-v0")
-
-    def options(*extra: str) -> Callable[[], Scenario]:
-        return lambda: dataclasses.replace(base, sumo_options=(*base.sumo_options, *extra))
-
-    def vehicles(**attrs: str) -> Callable[[], Scenario]:
-        return lambda: dataclasses.replace(base, vehicle_attributes=tuple(attrs.items()))
-
-    def pockets(*edges: str) -> Callable[[], Scenario]:
-        def build() -> Scenario:
-            def edit(text: str) -> str:
-                for edge in edges:
-                    text = _pocket(edge, 60.0)(text)
-                return text
-
-            return _rebuilt(base, folder, "pocket-" + "-".join(edges), edit)
-
-        return build
-
-    return {
-        "v0": ("t3-v0 as shipped", lambda: base),
-        "rebuilt": ("t3 rebuilt from its plain sources by the running SUMO's netconvert (the "
-                    "same net under the pinned SUMO; an older SUMO's own geometry otherwise)",
-                    lambda: _rebuilt(base, folder, "rebuilt", lambda t: t)),
-        "even-arrivals": ("each route's vehicles evenly spaced under its flow (as SUMO's "
-                          "<flow vehsPerHour>), not a Poisson process",
-                          lambda: dataclasses.replace(base, arrivals="even")),
-        "no-impatience": ("--time-to-impatience 0: waiting drivers never grow impatient "
-                          "(SUMO's default: impatience 0 -> 1 over 180 s of waiting)",
-                          options("--time-to-impatience", "0")),
-        "impatience-1": ("vType impatience 1: minor-road drivers impede priority traffic from "
-                         "the start", vehicles(impatience="1")),
-        "timegap-0.5": ("vType jmTimegapMinor 0.5 s (default 1 s): shorter accepted gaps",
-                        vehicles(jmTimegapMinor="0.5")),
-        "sigma-0": ("vType sigma 0 (shipped 0.5): no dawdling", vehicles(sigma="0")),
-        "minor-sigma-0": ("vType jmSigmaMinor 0: no dawdling while passing a minor link",
-                          vehicles(jmSigmaMinor="0")),
-        "speeddev-0": ("--default.speeddev 0: every driver wants the speed limit exactly",
-                           options("--default.speeddev", "0")),
-        "no-internal-links": ("netconvert --no-internal-links: vehicles jump the junction "
-                              "(no waiting inside it)",
-                              lambda: _rebuilt(base, folder, "no-internal", lambda t: t,
-                                               ("--no-internal-links", "true"))),
-        "pocket-E": ("a 60 m left-turn pocket on the east approach (E-S turners wait beside "
-                     "E-W traffic)", pockets("E2C")),
-        "pocket-S": ("a second side-road lane for 60 m (S-E right turners pass S-W left "
-                     "turners)", pockets("S2C")),
-        "pocket-E+S": ("both pockets", pockets("E2C", "S2C")),
-    }  # fmt: skip
+def change(name: str) -> Change:
+    """A candidate by name; ``A+B`` combines two (or more)."""
+    parts = [CHANGES[part] for part in name.split("+")]
+    total = parts[0]
+    for part in parts[1:]:
+        total = total + part
+    return total
 
 
 def _fits(paper: tuple[float, float], ours: tuple[float, float]) -> bool:
@@ -173,16 +183,16 @@ def main() -> None:
     results = json.loads(args.out.read_text()) if args.out.is_file() else {"candidates": {}}
     if not args.table:
         with tempfile.TemporaryDirectory(prefix="cvtsc-calibrate-") as tmp:
-            candidates = _candidates(Path(tmp))
-            names = args.only.split(",") if args.only else list(candidates)
-            unknown = [n for n in names if n not in candidates]
+            names = args.only.split(",") if args.only else [*CHANGES, *COMBINATIONS]
+            unknown = [p for n in names for p in n.split("+") if p not in CHANGES]
             if unknown:
                 parser.error(f"unknown candidate(s) {', '.join(unknown)}; "
-                             f"known: {', '.join(candidates)}")  # fmt: skip
-            version = sumo_version()
+                             f"known: {', '.join(CHANGES)} (A+B combines)")  # fmt: skip
+            version, base = sumo_version(), get_scenario("t3-v0")
             for name in names:
-                what, build = candidates[name]
-                levels = measure(build(), args.episodes, args.workers)
+                what = change(name).what
+                levels = measure(change(name).scenario(base, Path(tmp)), args.episodes,
+                                 args.workers)  # fmt: skip
                 key = name if version == PINNED_SUMO else f"{name} (SUMO {version})"
                 results["candidates"][key] = {"what": what, "levels": levels,
                                               "episodes": args.episodes,
