@@ -30,6 +30,7 @@ import tempfile
 from pathlib import Path
 
 from paper_comparison import PAPER_THROUGHPUT, PAPER_TRAVEL
+from readme_block import update_block
 
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import Scenario, get_scenario
@@ -38,6 +39,8 @@ from cvtsc_bench.sumo_home import sumo_binary, sumo_version
 HERE = Path(__file__).resolve().parent
 LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
 SEED = 500_000
+BEGIN = "<!-- calibration:begin (python experiments/calibrate_t3.py --readme) -->"
+END = "<!-- calibration:end -->"
 PINNED_SUMO = "1.28.0"
 """The package's SUMO: results under another (an older eclipse-sumo in its own venv, with
 this clone on PYTHONPATH) are stored under the candidate's name plus that version."""
@@ -155,7 +158,7 @@ def measure(scenario: Scenario, episodes: int, workers: int) -> dict[str, dict[s
 
 def table(results: dict) -> str:
     paper_tp, (paper_tt, _) = PAPER_THROUGHPUT["RS"], PAPER_TRAVEL["RS"]
-    head = "| candidate | " + " | ".join(LEVELS) + " | meets the bar |"
+    head = "| candidate (episodes per level) | " + " | ".join(LEVELS) + " | meets the bar |"
     lines = [head, "|---" * (len(LEVELS) + 2) + "|"]
     lines.append(
         "| paper, Table II / Fig. 4 | "
@@ -168,7 +171,10 @@ def table(results: dict) -> str:
             got = entry["levels"][level]
             cells.append(f"{got['throughput']:.1f} % / {got['travel_time_mean']:.0f} s")
             fits &= _fits((paper_tp[k], paper_tt[k]), (got["throughput"], got["travel_time_mean"]))
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {'yes' if fits else 'no'} |")
+        label = f"{name} ({entry['episodes']})"
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {'yes' if fits else 'no'} |")
+    lines.append("")
+    lines += [f"- `{name}`: {entry['what']}" for name, entry in results["candidates"].items()]
     return "\n".join(lines)
 
 
@@ -179,8 +185,13 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--out", type=Path, default=HERE / "calibrate-t3.json")
     parser.add_argument("--table", action="store_true", help="print the stored table only")
+    parser.add_argument("--readme", action="store_true", help="write the table into README.md")
+    parser.add_argument("--check", action="store_true", help="exit 1 if README's is stale")
     args = parser.parse_args()
     results = json.loads(args.out.read_text()) if args.out.is_file() else {"candidates": {}}
+    if args.readme or args.check:
+        content = f"{BEGIN}\n\n{table(results)}\n\n{END}"
+        raise SystemExit(update_block(BEGIN, END, content, args.check, "calibrate_t3"))
     if not args.table:
         with tempfile.TemporaryDirectory(prefix="cvtsc-calibrate-") as tmp:
             names = args.only.split(",") if args.only else [*CHANGES, *COMBINATIONS]
