@@ -9,6 +9,7 @@ issue 13 sets targets for: training / env-only of the same episodes (target <= 3
 worker) and 1-worker / 2-worker training time (target >= 1.7x).
 
     python benchmarks/train_overhead.py [--steps 38400] [--scenario t3] [--overlap]
+    python benchmarks/train_overhead.py --recipe cvtsc-universal   # the layout-free policy
 """
 
 from __future__ import annotations
@@ -74,8 +75,19 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=38_400, help="simulated s to train")
     parser.add_argument("--scenario", default="t3")
     parser.add_argument("--overlap", action="store_true", help="overlap_update on")
+    parser.add_argument(
+        "--recipe",
+        help="a shipped layout-free recipe instead of the defaults "
+        "(cvtsc-universal, tl-universal): its mixture, tokens and settings",
+    )
     args = parser.parse_args()
     base = TrainConfig(scenario=args.scenario, total_steps=args.steps)
+    if args.recipe:
+        from cvtsc_bench import shipped
+
+        recipe = shipped.agents_folder() / "universal" / f"{args.recipe}.toml"
+        base = TrainConfig.from_toml(recipe, total_steps=args.steps)
+        args.scenario = f"{args.recipe} recipe ({base.scenario})"
     if args.overlap:
         base = replace(base, overlap_update=True)
     runs = {w: train(replace(base, workers=w)) for w in (1, 2)}
