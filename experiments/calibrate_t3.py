@@ -165,7 +165,12 @@ def table(results: dict) -> str:
         + " | ".join(f"{tp:.1f} % / {tt:.0f} s" for tp, tt in zip(paper_tp, paper_tt, strict=True))
         + " | |"
     )
-    for name, entry in results["candidates"].items():
+    known = [*CHANGES, *COMBINATIONS]
+    ordered = sorted(
+        results["candidates"].items(),
+        key=lambda kv: (known.index(kv[0]) if kv[0] in known else len(known), kv[0]),
+    )
+    for name, entry in ordered:
         cells, fits = [], True
         for k, level in enumerate(LEVELS):
             got = entry["levels"][level]
@@ -174,7 +179,7 @@ def table(results: dict) -> str:
         label = f"{name} ({entry['episodes']})"
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {'yes' if fits else 'no'} |")
     lines.append("")
-    lines += [f"- `{name}`: {entry['what']}" for name, entry in results["candidates"].items()]
+    lines += [f"- `{name}`: {entry['what']}" for name, entry in ordered]
     return "\n".join(lines)
 
 
