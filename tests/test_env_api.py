@@ -189,3 +189,30 @@ def test_rgb_render_shows_lanes_and_vehicles(closing: list) -> None:
     assert has(blank, ROAD) and not has(blank, HV)
     assert has(frame, HV) and has(frame, HALTED)
     assert has(frame, CAV) or has(frame, HALTED)
+
+
+@pytest.mark.parametrize("observation", ["slots", "tokens"])
+def test_every_step_answers_every_agent_in_order(observation: str, closing: list) -> None:
+    """Idle agents' entries are made in bulk: still one fresh entry per agent, in order."""
+    env = cvtsc_bench.make("corridor-v0", cav_rate=0.5, demand="0-1000", duration=120, seed=2,
+                           observation=observation)  # fmt: skip
+    closing.append(env)
+    env.reset(seed=2)
+    previous: dict = {}
+    idle_seen = busy_seen = False
+    while env.agents:
+        agents = list(env.agents)
+        observations, rewards, _, _, infos = env.step(dict.fromkeys(agents, 0))
+        for outputs in (observations, rewards, infos):
+            assert list(outputs) == agents
+        assert all(obs is not None for obs in observations.values())
+        for agent in agents:
+            obs = observations[agent]
+            first = obs if observation == "slots" else obs["vehicles"]
+            if infos[agent]["vehicles"] == 0 and not env.zone_vehicles(agent):
+                idle_seen = True
+                assert not first.any() and first is not previous.get(agent)
+            else:
+                busy_seen = True
+            previous[agent] = first
+    assert idle_seen and busy_seen
