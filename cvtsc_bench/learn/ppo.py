@@ -47,7 +47,8 @@ def ppo_update(
 ) -> dict[str, float]:
     """``cfg.epochs`` passes of minibatches over ``batch`` (obs, actions, logps, advantages,
     returns); ``critic_only`` trains the value alone (a warm start's first iterations).
-    Returns the mean losses, entropy and approximate KL."""
+    Returns the mean losses, entropy, approximate KL and each parameter group's gradient norm
+    before clipping (``grad_norm/0``: all, or the policy's; ``grad_norm/1``: the value's)."""
     obs = _tensors(batch["obs"])
     actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
     old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
@@ -55,7 +56,9 @@ def ppo_update(
     adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
     adv = (adv - adv.mean()) / (adv.std() + 1e-8)
     n = len(actions)
-    totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0}
+    groups = policy.parameter_groups()
+    totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0,
+              **{f"grad_norm/{k}": 0.0 for k in range(len(groups))}}  # fmt: skip
     updates = 0
     for _ in range(cfg.epochs):
         order = rng.permutation(n)
@@ -76,8 +79,9 @@ def ppo_update(
                 loss = loss + policy_loss - cfg.entropy_coef * entropy
             optimizer.zero_grad()
             loss.backward()
-            for group in policy.parameter_groups():
-                torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm)
+            for k, group in enumerate(groups):  # the norm before clipping, logged
+                norm = torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm)
+                totals[f"grad_norm/{k}"] += float(norm)
             optimizer.step()
             with torch.no_grad():
                 kl = (old_logp[idx] - logp).mean()
