@@ -106,10 +106,13 @@ class CvtscAgent(Controller):
     def falls_back_on(self, scenario: Any) -> bool:
         """True where no specialist ships for ``scenario`` and the universal agent does
         (plain ``cvtsc`` / ``tl`` only: a named variant or ``agent_file`` never falls back)."""
-        return (
-            not self.named and not self._specialist_ships(scenario.name)
-            and universal_weights(self.universal_name) is not None
-        )  # fmt: skip
+        return self._fallback(scenario.name) is not None
+
+    def _fallback(self, scenario_name: str) -> Path | None:
+        """The universal agent's weights where this controller falls back to them."""
+        if self.named or self._specialist_ships(scenario_name):
+            return None
+        return universal_weights(self.universal_name)
 
     def observation_on(self, scenario: Any) -> str:
         """The observation the env must give on ``scenario``: tokens where it falls back."""
@@ -128,8 +131,8 @@ class CvtscAgent(Controller):
         universal agent where it falls back. Agents it never loads leave the hash alone."""
         if self.agent_file is not None:
             return [self.agent_file]
-        fallback = universal_weights(self.universal_name)
-        if not self.named and not self._specialist_ships(scenario_name) and fallback:
+        fallback = self._fallback(scenario_name)
+        if fallback is not None:
             return [fallback]
         index = agent_index(scenario_name)
         if self.variant is not None:
