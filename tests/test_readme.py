@@ -53,3 +53,12 @@ def test_readme_layout_names_every_module() -> None:
     missing = [str(p.relative_to(README.parent)) for p in sorted(package.rglob("*.py"))
                if p.stem != "__init__" and p.stem not in named]  # fmt: skip
     assert not missing, f"README's Layout does not name {missing}"
+
+
+def test_readme_calibration_table_matches_its_results() -> None:
+    import subprocess
+    import sys
+
+    script = README.parent / "experiments" / "calibrate_t3.py"
+    done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
