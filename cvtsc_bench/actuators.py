@@ -15,6 +15,9 @@ from cvtsc_bench.agent import AgentState
 
 STOP_MARGIN = 0.5
 """m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
+ENTERING, MOVING = 10.0, 0.5
+"""m, m/s: a vehicle this close to its stop line and moving counts as entering the junction
+(courtesy clearance)."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
 AMBER = 3
@@ -27,10 +30,17 @@ junction collisions between amber runners and the next phase)."""
 
 class CourtesyStops:
     """Courtesy control: a CAV on a halted movement gets a stop at the stop line, if it can
-    still stop comfortably; the stop is cancelled once the action no longer halts it."""
+    still stop comfortably; the stop is cancelled once the action no longer halts it.
 
-    def __init__(self, api: Any) -> None:
+    With ``clearance``, a stop is cancelled only once no vehicle of a foe movement is inside
+    the junction (as lights keep all-red until the junction clears). Without it, SUMO lets a
+    CAV that resumes from a stop at the line drive into a junction where a yielding vehicle,
+    freed a moment before, is already crossing: a collision (``tests/test_safety.py`` shows
+    one on a two-lane four-way)."""
+
+    def __init__(self, api: Any, clearance: bool = False) -> None:
         self._api = api
+        self.clearance = clearance
         self._decel: dict[str, float] = {}
         """vehicle -> its comfortable deceleration (asked once per vehicle)"""
 
@@ -63,9 +73,35 @@ class CourtesyStops:
                 continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
             agent.commanded[vid] = (edge, stop_at, int(index))
             keep.add(vid)
-        for vid in [v for v in agent.commanded if v not in keep]:
+        released = [v for v in agent.commanded if v not in keep]
+        if released and self.clearance:
+            released = self._cleared(agent, released)
+        for vid in released:
             del agent.commanded[vid]
             self._cancel(vid)
+
+    @staticmethod
+    def _cleared(agent: AgentState, vehicles: list[str]) -> list[str]:
+        """Those of ``vehicles`` (stopped CAVs about to go) whose movement has no foe
+        vehicle inside the junction or entering it (moving, within ``ENTERING`` m of its
+        stop line) now."""
+        movements = agent.inter.movements
+        segments = agent.inter.segments
+        inside = {
+            row.movement for row in agent.zone
+            if row.movement >= 0 and (segments[row.segment].kind == "internal"
+                                      or (row.distance < ENTERING and row.speed > MOVING))
+        }  # fmt: skip
+        if not inside:
+            return vehicles
+        movement_of = {row.id: row.movement for row in agent.zone}
+        out = []
+        for vid in vehicles:
+            m = movement_of.get(vid, -1)
+            foes = movements[m].yields_to if m >= 0 else frozenset()
+            if m < 0 or not any(f in foes or m in movements[f].yields_to for f in inside):
+                out.append(vid)
+        return out
 
     def _cancel(self, vid: str) -> None:
         api = self._api
@@ -108,10 +144,12 @@ class SignalPhases:
             agent.green_for += 1  # the green shows for the coming second
 
 
-def make_actuator(control: str, api: Any) -> CourtesyStops | SignalPhases | None:
+def make_actuator(
+    control: str, api: Any, clearance: bool = False
+) -> CourtesyStops | SignalPhases | None:
     """The actuator of a control kind; None where the lights run their own programs."""
     if control == "cav":
-        return CourtesyStops(api)
+        return CourtesyStops(api, clearance)
     if control == "signals":
         return SignalPhases(api)
     return None

@@ -357,7 +357,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def _start_simulation(self) -> None:
         assert self.seed is not None
         self._episode.start(self.seed)
-        self._actuator = make_actuator(self.control, self._api)
+        self._actuator = make_actuator(self.control, self._api, self.scenario.courtesy_clearance)
         self._zone_reader = make_zone_reader(
             self._api,
             self._session.backend,

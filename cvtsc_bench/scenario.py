@@ -77,6 +77,11 @@ class Scenario:
     route_file: Path | None = None
     cav_types: tuple[str, ...] = ("cav",)
     agents: tuple[str, ...] | None = None
+    courtesy_clearance: bool = False
+    """Courtesy stops are cancelled only once no foe vehicle is inside or entering the junction
+    (``actuators.CourtesyStops``). On for users' nets; the v0 scenarios and
+    ``random-junction-v0`` keep their published behaviour (off; the declaration's
+    ``[control] clearance``)."""
     own_lights: bool = False
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""
@@ -258,6 +263,7 @@ def _from_declaration(directory: Path) -> Scenario:
         flow_range=tuple(demand.get("flow_range", (0.0, 3000.0))),  # type: ignore[arg-type]
         default_demand=str(demand.get("default", "1000-2000")),
         arrivals=str(demand.get("arrivals", "poisson")),
+        courtesy_clearance=bool(decl.get("control", {}).get("clearance", False)),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),
         test_duration=float(episode.get("test", 3600)),
@@ -327,6 +333,7 @@ def custom_scenario(
         route_file=Path(route_file) if route_file else None,
         cav_types=tuple(cav_types),
         own_lights=network.light_junctions > 0,
+        courtesy_clearance=True,
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

@@ -6,9 +6,10 @@ from pathlib import Path
 
 from conftest import T3_NET, route_file
 
+from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, trip_rows
-from cvtsc_bench.scenario import custom_scenario
+from cvtsc_bench.scenario import Scenario, custom_scenario, with_overrides
 
 DURATION = 80.0
 
@@ -76,3 +77,31 @@ def test_road_signs_one_corridor_collision_comes_from_sumo_impatience() -> None:
     assert (collision.time, collision.junction) == (1350.0, "J3")
     assert {collision.collider, collision.victim} == {"v00385", "v00817"}  # side S3, main E
     assert found[("--time-to-impatience", "1000000")] == ()
+
+
+def _courteous_collisions_until(scenario: Scenario, seed: int, until: float) -> int:
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="2000-3000", duration=3600, seed=seed)
+    rule = load_controller("courteous")
+    collisions = 0
+    try:
+        observations, infos = env.reset(seed=seed)
+        rule.reset(env)
+        while env.time < until:
+            observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            collisions += env.sumo.simulation.getCollidingVehiclesNumber() // 2
+    finally:
+        env.close()
+    return collisions
+
+
+def test_courtesy_clearance_keeps_a_resumed_cav_out_of_a_busy_junction() -> None:
+    """On a two-lane four-way (experiments/nets/four-way-2lane), seed 800000: the rule frees
+    the side road's S-W left turn, then a moment later lets a halted W-N CAV go; SUMO lets the
+    CAV, resuming from its stop at the line, drive into the turner already crossing (t=339).
+    With the clearance (on for users' nets) its stop holds until the junction is clear."""
+    net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "four-way-2lane.net.xml"
+    safe = custom_scenario(net)
+    assert safe.courtesy_clearance
+    unsafe = with_overrides(safe, courtesy_clearance=False)
+    assert _courteous_collisions_until(unsafe, 800000, 345.0) == 1
+    assert _courteous_collisions_until(safe, 800000, 345.0) == 0
