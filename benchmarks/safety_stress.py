@@ -31,8 +31,10 @@ SEED = 800_000
 NET = "four-way-2lane.net.xml"
 
 
-def scenarios(net: Path) -> list[Scenario]:
-    return [get_scenario(name) for name in ("t3", "tulla", "corridor")] + [custom_scenario(net)]
+def scenarios(net: Path, only: list[str]) -> list[Scenario]:
+    """The shipped scenarios and the net, or those of them named in ``only`` (``net``)."""
+    picked = [get_scenario(n) for n in ("t3", "tulla", "corridor") if not only or n in only]
+    return picked + ([custom_scenario(net)] if not only or "net" in only else [])
 
 
 def cell(scenario: Scenario, controller: str, demand: str, episodes: int) -> dict:
@@ -51,11 +53,16 @@ def main() -> None:
     parser.add_argument("--controllers", default=",".join(CONTROLLERS))
     parser.add_argument("--net", type=Path, default=ROOT / "experiments" / "nets" / NET)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "safety-stress.json")
+    parser.add_argument("--scenarios", default="", help="some of t3,tulla,corridor,net (the "
+                        "rest of --out's cells are kept)")  # fmt: skip
     args = parser.parse_args()
     controllers = args.controllers.split(",")
-    results: dict = {"sumo_version": sumo_version(), "episodes": args.episodes, "seed": SEED,
-                     "cells": {}}  # fmt: skip
-    for scenario in scenarios(args.net):
+    results: dict = {"cells": {}}
+    if args.out.is_file() and args.scenarios:
+        results = json.loads(args.out.read_text())
+    results.update(sumo_version=sumo_version(), episodes=args.episodes, seed=SEED)
+    only = [s for s in args.scenarios.split(",") if s]
+    for scenario in scenarios(args.net, only):
         for demand in DEMANDS:
             for controller in controllers:
                 got = cell(scenario, controller, demand, args.episodes)
