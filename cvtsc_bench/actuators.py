@@ -32,11 +32,12 @@ class CourtesyStops:
     """Courtesy control: a CAV on a halted movement gets a stop at the stop line, if it can
     still stop comfortably; the stop is cancelled once the action no longer halts it.
 
-    With ``clearance``, a stop is cancelled only once no vehicle of a foe movement is inside
-    the junction (as lights keep all-red until the junction clears). Without it, SUMO lets a
-    CAV that resumes from a stop at the line drive into a junction where a yielding vehicle,
-    freed a moment before, is already crossing: a collision (``tests/test_safety.py`` shows
-    one on a two-lane four-way)."""
+    With ``clearance``, the stop of a CAV on a movement that itself yields (a main-road left
+    turn) is cancelled only once no vehicle that yields to it is inside the junction or
+    entering it. Without it, SUMO lets such a CAV, resuming from its stop at the line, drive
+    into a yielding vehicle that went while it stood and is crossing now: a collision
+    (``tests/test_safety.py`` shows one on a two-lane four-way). Priority movements resume at
+    once (SUMO handles them: no collision in the suites)."""
 
     def __init__(self, api: Any, clearance: bool = False) -> None:
         self._api = api
@@ -98,8 +99,11 @@ class CourtesyStops:
         out = []
         for vid in vehicles:
             m = movement_of.get(vid, -1)
-            foes = movements[m].yields_to if m >= 0 else frozenset()
-            if m < 0 or not any(f in foes or m in movements[f].yields_to for f in inside):
+            # a minor movement (one that yields, e.g. a main-road left turn) resuming: SUMO
+            # lets it run into the vehicles that yield to it and went while it stood
+            if m < 0 or not movements[m].yields_to or not any(
+                m in movements[f].yields_to for f in inside
+            ):
                 out.append(vid)
         return out
 
