@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import re
 import subprocess
 import tempfile
 from pathlib import Path
@@ -59,6 +60,8 @@ class Change:
     sumo: tuple[str, ...] = ()
     vehicles: tuple[tuple[str, str], ...] = ()
     arrivals: str = ""
+    approach: float = 0.0
+    """approach length (m) instead of t3's 250 (the outer nodes moved out)"""
     rebuild: bool = False
     """rebuild the net from its plain sources even with nothing else changed there"""
 
@@ -67,7 +70,7 @@ class Change:
             f"{self.what}; {other.what}", self.pockets + other.pockets,
             self.netconvert + other.netconvert, self.sumo + other.sumo,
             self.vehicles + other.vehicles, other.arrivals or self.arrivals,
-            self.rebuild or other.rebuild,
+            other.approach or self.approach, self.rebuild or other.rebuild,
         )  # fmt: skip
 
     def scenario(self, base: Scenario, folder: Path) -> Scenario:
@@ -75,7 +78,7 @@ class Change:
             base, sumo_options=(*base.sumo_options, *self.sumo),
             vehicle_attributes=self.vehicles, arrivals=self.arrivals or base.arrivals,
         )  # fmt: skip
-        if self.pockets or self.netconvert or self.rebuild:
+        if self.pockets or self.netconvert or self.approach or self.rebuild:
             out = dataclasses.replace(out, net_file=self._build(base, folder))
         return out
 
@@ -89,7 +92,11 @@ class Change:
             end = edges.index("/>", start)
             edges = f'{edges[:end]}><split pos="-60" lanes="0 1"/></edge>{edges[end + 2 :]}'
         (out / "t3.edg.xml").write_text(edges)
-        (out / "t3.nod.xml").write_text((base.directory / base.build.nodes).read_text())
+        nodes = (base.directory / base.build.nodes).read_text()
+        if self.approach:
+            scale = self.approach / 250.0
+            nodes = re.sub(r'"(-?250\.0)"', lambda m: f'"{float(m.group(1)) * scale:.1f}"', nodes)
+        (out / "t3.nod.xml").write_text(nodes)
         cmd = [sumo_binary("netconvert"), "--node-files", "t3.nod.xml", "--edge-files",
                "t3.edg.xml", *base.build.options, *self.netconvert, "-o", "t3.net.xml"]  # fmt: skip
         subprocess.run(cmd, cwd=out, check=True, capture_output=True)
@@ -118,6 +125,11 @@ CHANGES = {
     "no-internal-links": Change("netconvert --no-internal-links: vehicles jump the junction "
                                 "(no waiting inside it)",
                                 netconvert=("--no-internal-links", "true")),
+    "approach-500": Change("500 m approaches instead of 250 (longer queues fit before the "
+                           "zone's end; insertion backs up later)", approach=500.0),
+    "ignore-foe": Change("vType jmIgnoreFoeProb 0.1 with jmIgnoreFoeSpeed 5 m/s: now and "
+                         "then a driver ignores a slow foe",
+                         vehicles=(("jmIgnoreFoeProb", "0.1"), ("jmIgnoreFoeSpeed", "5"))),
     "pocket-E": Change("a 60 m left-turn pocket on the east approach (E-S turners wait beside "
                        "E-W traffic)", pockets=("E2C",)),
     "pocket-S": Change("a second side-road lane for 60 m (S-E right turners pass S-W left "
