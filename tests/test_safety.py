@@ -9,7 +9,8 @@ from conftest import T3_NET, route_file
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, trip_rows
-from cvtsc_bench.scenario import Scenario, custom_scenario, with_overrides
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario, with_overrides
 
 DURATION = 80.0
 
@@ -105,3 +106,16 @@ def test_courtesy_clearance_keeps_a_resumed_cav_out_of_a_busy_junction() -> None
     unsafe = with_overrides(safe, courtesy_clearance=False)
     assert _courteous_collisions_until(unsafe, 800000, 345.0) == 1
     assert _courteous_collisions_until(safe, 800000, 345.0) == 0
+
+
+def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:
+    """The board's one cvtsc collision (corridor-v0, 500-1500 v/h, 30 % CAVs, seed 300007)
+    goes with the courtesy clearance, and the jam behind it too."""
+    found = {}
+    for clearance in (False, True):
+        scenario = with_overrides(get_scenario("corridor-v0"), courtesy_clearance=clearance)
+        config = RunConfig(scenario, "cvtsc", cav_rate=0.3, demand="500-1500", episodes=1,
+                           duration=3600.0, seed=300007)  # fmt: skip
+        found[clearance] = run(config, progress=False).summary
+    assert (found[False]["collisions"], found[True]["collisions"]) == (1, 0)
+    assert found[True]["travel_time_mean"] < found[False]["travel_time_mean"] / 5
