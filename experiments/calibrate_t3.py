@@ -208,7 +208,16 @@ def main() -> None:
     results = json.loads(args.out.read_text()) if args.out.is_file() else {"candidates": {}}
     if args.readme or args.check:
         content = f"{BEGIN}\n\n{table(results)}\n\n{END}"
-        raise SystemExit(update_block(BEGIN, END, content, args.check, "calibrate_t3"))
+        raise SystemExit(
+            update_block(
+                BEGIN,
+                END,
+                content,
+                args.check,
+                "calibrate_t3",
+                "python experiments/calibrate_t3.py --readme",
+            )
+        )
     if not args.table:
         with tempfile.TemporaryDirectory(prefix="cvtsc-calibrate-") as tmp:
             names = args.only.split(",") if args.only else [*CHANGES, *COMBINATIONS]

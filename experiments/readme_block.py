@@ -8,9 +8,12 @@ from pathlib import Path
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def update_block(begin: str, end: str, content: str, check: bool, script: str) -> int:
+def update_block(
+    begin: str, end: str, content: str, check: bool, script: str, command: str = ""
+) -> int:
     """Put ``content`` (which starts with ``begin`` and ends with ``end``) in place of the
-    README's block; with ``check``, only say whether it is stale. The exit status."""
+    README's block; with ``check``, only say whether it is stale (and that ``command``, by
+    default ``python experiments/SCRIPT.py``, rewrites it). The exit status."""
     text = README.read_text()
     if begin not in text or end not in text:
         print(f"{script}: README has no {begin} ... {end} block", file=sys.stderr)
@@ -20,7 +23,8 @@ def update_block(begin: str, end: str, content: str, check: bool, script: str) -
     new = head + content + tail
     if check:
         if new != text:
-            stale = f"{script}: README block is stale; run python experiments/{script}.py"
+            cure = command or f"python experiments/{script}.py"
+            stale = f"{script}: README block is stale; run {cure}"
             print(stale, file=sys.stderr)
             return 1
         return 0
