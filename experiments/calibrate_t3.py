@@ -170,12 +170,13 @@ def measure(scenario: Scenario, episodes: int, workers: int) -> dict[str, dict[s
 
 def table(results: dict) -> str:
     paper_tp, (paper_tt, _) = PAPER_THROUGHPUT["RS"], PAPER_TRAVEL["RS"]
-    head = "| candidate (episodes per level) | " + " | ".join(LEVELS) + " | meets the bar |"
-    lines = [head, "|---" * (len(LEVELS) + 2) + "|"]
+    head = ("| candidate (episodes per level) | " + " | ".join(LEVELS)
+            + " | collisions | meets the bar |")  # fmt: skip
+    lines = [head, "|---" * (len(LEVELS) + 3) + "|"]
     lines.append(
         "| paper, Table II / Fig. 4 | "
         + " | ".join(f"{tp:.1f} % / {tt:.0f} s" for tp, tt in zip(paper_tp, paper_tt, strict=True))
-        + " | |"
+        + " | | |"
     )
     known = [*CHANGES, *COMBINATIONS]
     ordered = sorted(
@@ -189,7 +190,9 @@ def table(results: dict) -> str:
             cells.append(f"{got['throughput']:.1f} % / {got['travel_time_mean']:.0f} s")
             fits &= _fits((paper_tp[k], paper_tt[k]), (got["throughput"], got["travel_time_mean"]))
         label = f"{name} ({entry['episodes']})"
-        lines.append(f"| {label} | " + " | ".join(cells) + f" | {'yes' if fits else 'no'} |")
+        crashes = sum(level["collisions"] for level in entry["levels"].values())
+        lines.append(f"| {label} | " + " | ".join(cells)
+                     + f" | {crashes} | {'yes' if fits else 'no'} |")  # fmt: skip
     lines.append("")
     lines += [f"- `{name}`: {entry['what']}" for name, entry in ordered]
     return "\n".join(lines)
