@@ -109,7 +109,7 @@ CHANGES = {
                       "same net under the pinned SUMO; an older SUMO's own geometry otherwise)",
                       rebuild=True),
     "even-arrivals": Change("each route's vehicles evenly spaced under its flow (as SUMO's "
-                            "<flow vehsPerHour>), not a Poisson process", arrivals="even"),
+                            "`<flow vehsPerHour>`), not a Poisson process", arrivals="even"),
     "no-impatience": Change("--time-to-impatience 0: waiting drivers never grow impatient "
                             "(SUMO's default: impatience 0 -> 1 over 180 s of waiting)",
                             sumo=("--time-to-impatience", "0")),
