@@ -101,8 +101,10 @@ class CourtesyStops:
             m = movement_of.get(vid, -1)
             # a minor movement (one that yields, e.g. a main-road left turn) resuming: SUMO
             # lets it run into the vehicles that yield to it and went while it stood
-            if m < 0 or not movements[m].yields_to or not any(
-                m in movements[f].yields_to for f in inside
+            if (
+                m < 0
+                or not movements[m].yields_to
+                or not any(m in movements[f].yields_to for f in inside)
             ):
                 out.append(vid)
         return out

@@ -295,9 +295,11 @@ def write_route_file(
     routes: tuple[Route, ...],
     cav_rate: float,
     vehicle_attributes: tuple[tuple[str, str], ...] = (),
+    depart_speed: str = "max",
 ) -> None:
     """Write a SUMO route file (deterministic bytes) for ``episode`` at ``cav_rate``;
-    ``vehicle_attributes``: the scenario's vType overrides."""
+    ``vehicle_attributes``: the scenario's vType overrides; ``depart_speed``: SUMO's
+    ``departSpeed`` of every vehicle."""
     attrs = vehicle_type_attributes(vehicle_attributes)
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -316,7 +318,7 @@ def write_route_file(
         vtype = CAV_TYPE if v.is_cav(cav_rate) else HV_TYPE
         lines.append(
             f'    <vehicle id="{v.id}" type="{vtype}" route={quoteattr(v.route)} '
-            f'depart="{v.depart:.2f}" departLane="best" departSpeed="max"/>'
+            f'depart="{v.depart:.2f}" departLane="best" departSpeed={quoteattr(depart_speed)}/>'
         )
     lines.append("</routes>")
     tmp = path.with_name(path.name + ".part")

@@ -74,8 +74,9 @@ class SumoEpisode:
             routes = {r.name: r.edges for r in self.network.routes}
             self.route_file = self.workdir / f"episode-{seed}.rou.xml"
             rate = self.cav_rate if self.cav_rate is not None else 0.0
+            scenario = self.scenario
             write_route_file(self.route_file, self.demand_episode, self.network.routes, rate,
-                             self.scenario.vehicle_attributes)  # fmt: skip
+                             scenario.vehicle_attributes, scenario.depart_speed)  # fmt: skip
             for v in self.demand_episode.vehicles:
                 self.log.add(v.id, v.depart, v.is_cav(rate), routes[v.route])
         for output in ("statistics.xml", "collisions.xml"):

@@ -71,6 +71,9 @@ class Scenario:
     arrivals: str = "poisson"
     """How generated demand spaces a route's vehicles: ``poisson`` or ``even``
     (``demand.ARRIVALS``; the declaration's ``[demand] arrivals``)."""
+    depart_speed: str = "max"
+    """SUMO's ``departSpeed`` for generated vehicles (the declaration's ``[demand]
+    depart_speed``)."""
     vehicle_attributes: tuple[tuple[str, str], ...] = ()
     """SUMO vType attributes replacing or adding to the shipped vehicle types' (the
     declaration's ``[vehicles]`` table, e.g. ``jmTimegapMinor``); generated demand only."""
@@ -263,6 +266,7 @@ def _from_declaration(directory: Path) -> Scenario:
         flow_range=tuple(demand.get("flow_range", (0.0, 3000.0))),  # type: ignore[arg-type]
         default_demand=str(demand.get("default", "1000-2000")),
         arrivals=str(demand.get("arrivals", "poisson")),
+        depart_speed=str(demand.get("depart_speed", "max")),
         courtesy_clearance=bool(decl.get("control", {}).get("clearance", False)),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),

@@ -60,6 +60,7 @@ class Change:
     sumo: tuple[str, ...] = ()
     vehicles: tuple[tuple[str, str], ...] = ()
     arrivals: str = ""
+    depart_speed: str = ""
     approach: float = 0.0
     """approach length (m) instead of t3's 250 (the outer nodes moved out)"""
     rebuild: bool = False
@@ -70,13 +71,15 @@ class Change:
             f"{self.what}; {other.what}", self.pockets + other.pockets,
             self.netconvert + other.netconvert, self.sumo + other.sumo,
             self.vehicles + other.vehicles, other.arrivals or self.arrivals,
-            other.approach or self.approach, self.rebuild or other.rebuild,
+            other.depart_speed or self.depart_speed, other.approach or self.approach,
+            self.rebuild or other.rebuild,
         )  # fmt: skip
 
     def scenario(self, base: Scenario, folder: Path) -> Scenario:
         out = dataclasses.replace(
             base, sumo_options=(*base.sumo_options, *self.sumo),
             vehicle_attributes=self.vehicles, arrivals=self.arrivals or base.arrivals,
+            depart_speed=self.depart_speed or base.depart_speed,
         )  # fmt: skip
         if self.pockets or self.netconvert or self.approach or self.rebuild:
             out = dataclasses.replace(out, net_file=self._build(base, folder))
@@ -125,6 +128,8 @@ CHANGES = {
     "no-internal-links": Change("netconvert --no-internal-links: vehicles jump the junction "
                                 "(no waiting inside it)",
                                 netconvert=("--no-internal-links", "true")),
+    "depart-speed-0": Change("vehicles inserted standing (departSpeed 0) instead of at the "
+                             "fastest safe speed", depart_speed="0"),
     "approach-500": Change("500 m approaches instead of 250 (longer queues fit before the "
                            "zone's end; insertion backs up later)", approach=500.0),
     "ignore-foe": Change("vType jmIgnoreFoeProb 0.1 with jmIgnoreFoeSpeed 5 m/s: now and "
