@@ -212,3 +212,19 @@ def test_train_on_a_net_fine_tunes_the_universal_policy_by_default(
     assert (config.observation, config.init_policy, config.token_width) == (
         "tokens", str(tiny_agent), 16)  # fmt: skip
     assert isinstance(AgentFile.load(out / "final.pt").policy, TokenActorCritic)
+
+
+def test_the_pointer_stays_out_of_saturation_however_large_the_embeddings_grow() -> None:
+    """Regression: a run kept a uniform policy because the pointer's tanh layer saturated
+    (pre-activations ~20) once the attention's residual stream had grown."""
+    obs = {k: torch.as_tensor(v) for k, v in stack([_busy_observation("t3")] * 4).items()}
+    torch.manual_seed(5)
+    net = TokenActorCritic()
+    with torch.no_grad():
+        for name, parameter in net.actor.named_parameters():
+            if "norm" not in name:
+                parameter.mul_(10.0)  # embeddings ten times as large as at the start
+        actions, summary = net.actor(obs)
+        context = summary[:, : net.width].unsqueeze(1).expand_as(actions)
+        pre = net.pointer[1](net.pointer[0](torch.cat([actions, context], -1)))
+    assert (pre.abs() > 3.0).float().mean() < 0.1

@@ -5,8 +5,10 @@ junction and scores each of its actions, however many there are.
 * vehicle tokens are embedded and pooled onto the movement they are on (mean, and their count);
 * movement tokens, with their vehicles' pool, are embedded and pass through self-attention
   layers whose scores carry a learned bias for the foe relation (who yields to whom);
+* the movement tokens leave the attention through a LayerNorm;
 * each action token is embedded with the mean of the movements it halts and of those it frees,
-  and a pointer head gives its logit (masked where the junction has no such action);
+  and a pointer head (LayerNorm, tanh layer, linear) gives its logit (masked where the
+  junction has no such action);
 * the value head reads the movements' masked mean and max.
 
 Everything pools over sets with masks, so the order and number of vehicles, movements and
@@ -97,6 +99,7 @@ class TokenEncoder(nn.Module):
         n_movement = len(MOVEMENT_DESCRIPTOR) + len(MOVEMENT_STATE)
         self.movement = _mlp(n_movement + width + 1, width, width)
         self.relations = nn.ModuleList(_RelationAttention(width, heads) for _ in range(layers))
+        self.final_norm = nn.LayerNorm(width)  # the residual stream grows; heads read it normed
         self.action = _mlp(action_features + 2 * width, width, width) if actions else None
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor | None, torch.Tensor]:
@@ -111,7 +114,7 @@ class TokenEncoder(nn.Module):
         mmask = obs["movement_mask"] > 0
         for layer in self.relations:
             h = layer(h, mmask, obs["yields"])
-        h = h * mmask.unsqueeze(-1)
+        h = self.final_norm(h) * mmask.unsqueeze(-1)
         mean = h.sum(1) / mmask.sum(1, keepdim=True).clamp(min=1)
         peak = h.masked_fill(~mmask.unsqueeze(-1), -1e9).amax(1)
         summary = torch.cat([mean, peak], -1)
@@ -135,8 +138,12 @@ class TokenActorCritic(nn.Module):
     clipping factor, the policy's clipped gradient vanished (~1e-9), and Adam's L2 weight
     decay, normalised like a gradient, shrank every actor weight by the learning rate per
     step, to ~1e-18 within 3 000 steps (uniform logits; denormal floats slowed the update
-    tenfold). Hence separate clipping and decoupled decay (``ppo.make_optimizer``). The
-    pointer's hidden layer is tanh."""
+    tenfold). Hence separate clipping and decoupled decay (``ppo.make_optimizer``).
+
+    The third run then kept an exactly uniform policy for 800 000 simulated s: the pointer's
+    tanh layer was saturated everywhere (pre-activations about 20 in size, the attention's
+    residual stream having grown), so every action got the same logit and no gradient passed.
+    Hence a final LayerNorm on the movement tokens and one on the pointer's input."""
 
     def __init__(
         self, width: int = 64, layers: int = 2, heads: int = 4,
@@ -150,7 +157,9 @@ class TokenActorCritic(nn.Module):
         self.action_features = action_features
         self.actor = TokenEncoder(width, layers, heads, action_features=action_features)
         self.critic = TokenEncoder(width, layers, heads, actions=False)
-        self.pointer = nn.Sequential(nn.Linear(2 * width, width), nn.Tanh(), nn.Linear(width, 1))
+        self.pointer = nn.Sequential(
+            nn.LayerNorm(2 * width), nn.Linear(2 * width, width), nn.Tanh(), nn.Linear(width, 1)
+        )
         self.value_head = _mlp(2 * width, width, 1)
         nn.init.orthogonal_(self.pointer[-1].weight, gain=0.01)
         nn.init.zeros_(self.pointer[-1].bias)
@@ -226,7 +235,7 @@ def _encode_np(
         h = h + _linear(state, f"{name}.out", attended)
         h = h + _mlp_np(state, f"{name}.feed", _norm(state, f"{name}.norm2", h))
         k += 1
-    h = h * mmask[..., None]
+    h = _norm(state, f"{prefix}.final_norm", h) * mmask[..., None]
     mean = h.sum(1) / np.maximum(mmask.sum(1, keepdims=True), 1)
     peak = np.where(mmask[..., None], h, -1e9).max(1)
     summary = np.concatenate([mean, peak], -1)
@@ -252,8 +261,9 @@ def numpy_forward(
     actions, summary = _encode_np(state, "actor", heads, obs, actions=True)
     assert actions is not None
     context = np.broadcast_to(summary[:, None, :width], actions.shape)
-    hidden = np.tanh(_linear(state, "pointer.0", np.concatenate([actions, context], -1)))
-    logits = _linear(state, "pointer.2", hidden)[..., 0]
+    pointer_in = _norm(state, "pointer.0", np.concatenate([actions, context], -1))
+    hidden = np.tanh(_linear(state, "pointer.1", pointer_in))
+    logits = _linear(state, "pointer.3", hidden)[..., 0]
     logits = np.where(obs["action_mask"] > 0, logits, -1e9)
     _, critic = _encode_np(state, "critic", heads, obs, actions=False)
     return logits, _mlp_np(state, "value_head", critic)[:, 0]
