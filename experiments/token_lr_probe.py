@@ -1,4 +1,5 @@
-"""How far one PPO update moves the layout-free policy, per learning rate (issue 14).
+"""How far one PPO update moves the layout-free policy, per learning rate (issue 14); and
+whether the policy is still uniform and its pointer saturated.
 
 From a training run's checkpoint, two training episodes are collected with its policy; then one
 update of the run's settings is applied at each learning rate to a copy of the policy, and the
@@ -42,6 +43,16 @@ def main() -> None:
     batch = {k: concatenate([p[k] for p in parts]) for k in parts[0]}
     obs = trim(_tensors(batch["obs"]))
     print(f"{args.run} at iteration {trainer.iteration}: {len(batch['actions'])} decisions")
+    with torch.no_grad():
+        dist, _ = policy.evaluate(obs)
+        actions, summary = policy.actor(obs)
+        context = summary[:, : policy.width].unsqueeze(1).expand_as(actions)
+        pre = policy.pointer[:-2](torch.cat([actions, context], -1))  # before the tanh
+        uniform = torch.log(obs["action_mask"].sum(-1)).mean()
+    print(
+        f"entropy {dist.entropy().mean():.3f} (uniform: {uniform:.3f}); pointer tanh "
+        f"saturated (|x| > 3) for {100 * (pre.abs() > 3).float().mean():.1f} % of units"
+    )
     print("| learning rate | KL after one update | policy grad norm | value grad norm |")
     print("|---|---|---|---|")
     for rate in (float(r) for r in args.rates.split(",")):
