@@ -174,3 +174,17 @@ def test_a_declaration_with_unknown_arrivals_is_one_clear_error(tmp_path: Path) 
     )
     with pytest.raises(CvtscError, match="arrivals must be one of poisson, even"):
         _from_declaration(tmp_path)
+
+
+def test_a_declaration_sets_vehicles_arrivals_insertion_and_clearance(tmp_path: Path) -> None:
+    from cvtsc_bench.scenario import _from_declaration
+
+    (tmp_path / "scenario.toml").write_text(
+        'name = "x"\nversion = 1\nnet = "x.net.xml"\n[demand]\narrivals = "even"\n'
+        'depart_speed = "0"\n[vehicles]\nsigma = 0\n[control]\nclearance = true\n'
+    )
+    scenario = _from_declaration(tmp_path)
+    assert (scenario.arrivals, scenario.depart_speed) == ("even", "0")
+    assert scenario.vehicle_attributes == (("sigma", "0"),)
+    assert scenario.courtesy_clearance
+    assert not get_scenario("t3-v0").courtesy_clearance  # the published v0 behaviour
