@@ -7,7 +7,7 @@ mean KL divergence between the policy before and after it (over the same batch) 
 with each parameter group's gradient norm before clipping. PPO's usual step is a KL of about
 0.01 per update.
 
-    python experiments/token_lr_probe.py training/universal-s1 [--rates 3e-4,1e-3,3e-3]
+    python experiments/token_lr_probe.py training/universal-s2 [--rates 3e-4,1e-3,3e-3]
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ agent on the same one-hour episodes (50 % CAVs, 1000-2000 v/h, seeds 700000+), a
 gives mean travel time over all vehicles, throughput and collisions, with the agent's ratios
 to the rule and to road signs (the issue's targets: <= 0.8x and <= 0.4x).
 
-    python experiments/universal_zero_shot.py --agent runs/universal-s0/best.pt
+    python experiments/universal_zero_shot.py --agent training/universal-s2/best.pt
     python experiments/universal_zero_shot.py --agent A.pt --generated 3 --episodes 2 \
         --duration 1200
 
