@@ -23,7 +23,7 @@ from pathlib import Path
 
 from cvtsc_bench.generator import HELD_OUT_SEEDS
 from cvtsc_bench.runner import RunConfig, run
-from cvtsc_bench.scenario import custom_scenario, get_scenario
+from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
 
 HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
@@ -31,8 +31,11 @@ SEED = 700_000
 
 
 def held_out_scenarios(generated: int) -> list:
+    """The held-out nets, every one with the courtesy clearance (users' nets have it; the
+    generated family's v0 does not, so it is set here: one rule for every net compared)."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
-    return nets + [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
+    nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
+    return [with_overrides(net, courtesy_clearance=True) for net in nets]
 
 
 def main() -> None:
