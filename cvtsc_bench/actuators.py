@@ -83,9 +83,9 @@ class CourtesyStops:
 
     @staticmethod
     def _cleared(agent: AgentState, vehicles: list[str]) -> list[str]:
-        """Those of ``vehicles`` (stopped CAVs about to go) whose movement has no foe
-        vehicle inside the junction or entering it (moving, within ``ENTERING`` m of its
-        stop line) now."""
+        """Those of ``vehicles`` (stopped CAVs about to go) that may go now: all but those on
+        a movement that itself yields while a vehicle of a movement yielding to it is inside
+        the junction or entering it (moving, within ``ENTERING`` m of its stop line)."""
         movements = agent.inter.movements
         segments = agent.inter.segments
         inside = {

@@ -81,10 +81,10 @@ class Scenario:
     cav_types: tuple[str, ...] = ("cav",)
     agents: tuple[str, ...] | None = None
     courtesy_clearance: bool = False
-    """Courtesy stops are cancelled only once no foe vehicle is inside or entering the junction
-    (``actuators.CourtesyStops``). On for users' nets; the v0 scenarios and
-    ``random-junction-v0`` keep their published behaviour (off; the declaration's
-    ``[control] clearance``)."""
+    """A CAV halted on a movement that itself yields resumes only once no vehicle that yields
+    to it is inside or entering the junction (``actuators.CourtesyStops``). On for users'
+    nets; the v0 scenarios and ``random-junction-v0`` keep their published behaviour (off;
+    the declaration's ``[control] clearance``)."""
     own_lights: bool = False
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""

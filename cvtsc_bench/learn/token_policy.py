@@ -140,9 +140,10 @@ class TokenActorCritic(nn.Module):
     step, to ~1e-18 within 3 000 steps (uniform logits; denormal floats slowed the update
     tenfold). Hence separate clipping and decoupled decay (``ppo.make_optimizer``).
 
-    The third run then kept an exactly uniform policy for 800 000 simulated s: the pointer's
-    tanh layer was saturated everywhere (pre-activations about 20 in size, the attention's
-    residual stream having grown), so every action got the same logit and no gradient passed.
+    The third run then kept a nearly uniform policy for 864 000 simulated s (entropy 1.360
+    against a uniform one's 1.386): the pointer's tanh layer was saturated on all its units
+    (the attention's residual stream having grown), so the logits barely differed and almost
+    no gradient passed (``experiments/token_lr_probe.py`` prints both).
     Hence a final LayerNorm on the movement tokens and one on the pointer's input."""
 
     def __init__(
