@@ -92,6 +92,16 @@ class TrainConfig:
     value_warmup: int = 0
     """First iterations that train only the value net, so a fresh critic cannot wreck a
     warm-started policy with its early, meaningless advantages."""
+    teacher: str = ""
+    """A controller (e.g. ``courteous``) that plays the first ``teacher_iterations`` iterations:
+    the policy learns its choices (cross-entropy) and the value its returns, then PPO goes on
+    from there (behaviour cloning as a warm start). Its episodes count towards
+    ``total_steps``. Empty: none."""
+    teacher_iterations: int = 0
+    """Iterations the ``teacher`` plays before PPO takes over."""
+    rule_reference: str = ""
+    """A controller evaluated once on the evaluation episodes beside road signs, the second
+    line the curves are read against (``rule_eval.json``); empty: none."""
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: Any) -> TrainConfig:

@@ -4,6 +4,7 @@ return scaling are already in the batch's advantages and returns)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -49,47 +50,93 @@ def ppo_update(
     returns); ``critic_only`` trains the value alone (a warm start's first iterations).
     Returns the mean losses, entropy, approximate KL and each parameter group's gradient norm
     before clipping (``grad_norm/0``: all, or the policy's; ``grad_norm/1``: the value's)."""
-    obs = _tensors(batch["obs"])
-    actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
     old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
-    returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
     adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
     adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+
+    def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
+                returns: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:  # fmt: skip
+        logp = dist.log_prob(actions)
+        ratio = torch.exp(logp - old_logp[idx])
+        a = adv[idx]
+        policy_loss = -torch.min(ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a)
+        policy_loss = policy_loss.mean()
+        value_loss = ((value - returns) ** 2).mean()
+        entropy = dist.entropy().mean()
+        loss = cfg.value_coef * value_loss
+        if not critic_only:
+            loss = loss + policy_loss - cfg.entropy_coef * entropy
+        with torch.no_grad():
+            kl = (old_logp[idx] - logp).mean()
+        return loss, {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
+                      "entropy": entropy.item(), "approx_kl": kl.item()}  # fmt: skip
+
+    return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of)
+
+
+def imitation_update(
+    policy: Any,
+    optimizer: torch.optim.Optimizer,
+    batch: dict[str, Any],
+    cfg: TrainConfig,
+    rng: np.random.Generator,
+) -> dict[str, float]:
+    """Behaviour cloning on a teacher's episodes (``TrainConfig.teacher``): the policy learns
+    the batch's actions (cross-entropy, logged as ``policy_loss``) and the value its returns,
+    in the same minibatch passes and gradient clipping as PPO. ``imitation/accuracy``: the
+    share of the teacher's choices the policy ranks first."""
+
+    def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
+                returns: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:  # fmt: skip
+        cross_entropy = -dist.log_prob(actions).mean()
+        value_loss = ((value - returns) ** 2).mean()
+        with torch.no_grad():
+            accuracy = (dist.logits.argmax(dim=-1) == actions).float().mean()
+        loss = cross_entropy + cfg.value_coef * value_loss
+        return loss, {"policy_loss": cross_entropy.item(), "value_loss": value_loss.item(),
+                      "entropy": dist.entropy().mean().item(),
+                      "imitation/accuracy": accuracy.item()}  # fmt: skip
+
+    return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of)
+
+
+LossOf = Callable[..., tuple[torch.Tensor, dict[str, float]]]
+"""(minibatch indices, action distribution, values, actions, returns) -> (loss, its stats)."""
+
+
+def _minibatch_passes(
+    policy: Any,
+    optimizer: torch.optim.Optimizer,
+    batch: dict[str, Any],
+    cfg: TrainConfig,
+    rng: np.random.Generator,
+    loss_of: LossOf,
+) -> dict[str, float]:
+    """``cfg.epochs`` seeded passes of minibatches, each parameter group clipped on its own;
+    returns the mean of each stat ``loss_of`` reports and of each group's gradient norm."""
+    obs = _tensors(batch["obs"])
+    actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
+    returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
     n = len(actions)
     groups = policy.parameter_groups()
-    totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0,
-              **{f"grad_norm/{k}": 0.0 for k in range(len(groups))}}  # fmt: skip
+    totals: dict[str, float] = {f"grad_norm/{k}": 0.0 for k in range(len(groups))}
     updates = 0
     for _ in range(cfg.epochs):
         order = rng.permutation(n)
         for start in range(0, n, cfg.minibatch):
             idx = torch.as_tensor(order[start : start + cfg.minibatch])
-            part = _take(obs, idx)
-            dist, value = policy.evaluate(part)
-            logp = dist.log_prob(actions[idx])
-            ratio = torch.exp(logp - old_logp[idx])
-            a = adv[idx]
-            policy_loss = -torch.min(
-                ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a
-            ).mean()
-            value_loss = ((value - returns[idx]) ** 2).mean()
-            entropy = dist.entropy().mean()
-            loss = cfg.value_coef * value_loss
-            if not critic_only:
-                loss = loss + policy_loss - cfg.entropy_coef * entropy
+            dist, value = policy.evaluate(_take(obs, idx))
+            loss, parts = loss_of(idx, dist, value, actions[idx], returns[idx])
             optimizer.zero_grad()
             loss.backward()
             for k, group in enumerate(groups):  # the norm before clipping, logged
                 norm = torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm)
                 totals[f"grad_norm/{k}"] += float(norm)
             optimizer.step()
-            with torch.no_grad():
-                kl = (old_logp[idx] - logp).mean()
-            totals["policy_loss"] += policy_loss.item()
-            totals["value_loss"] += value_loss.item()
-            totals["entropy"] += entropy.item()
-            totals["approx_kl"] += kl.item()
+            for key, value_ in parts.items():
+                totals[key] = totals.get(key, 0.0) + value_
             updates += 1
-    stats = {k: v / max(updates, 1) for k, v in totals.items()}
+    ordered = sorted(totals, key=lambda k: k.startswith("grad_norm/"))  # as logged before
+    stats = {k: totals[k] / max(updates, 1) for k in ordered}
     stats["batch_size"] = float(n)
     return stats

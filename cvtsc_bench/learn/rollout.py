@@ -125,13 +125,17 @@ class Trajectory:
         self.seconds.append(p.seconds)
 
 
-def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) -> dict[str, Any]:
+def collect_episode(
+    config: TrainConfig, policies: dict[str, Actor], seed: int, teach: bool = False
+) -> dict[str, Any]:
     """One training episode; returns per-layout batches with advantages and returns.
 
     The agents that need a decision in a step are acted for together: one batched forward
-    per layout."""
+    per layout. ``teach``: the config's ``teacher`` controller chooses the actions instead
+    (the batch's actions are its choices; values and returns are the policy's, as in PPO)."""
     rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
+    teacher = load_controller(config.teacher) if teach else None
     gamma = config.gamma
     layout = {a: layout_key(env, a) for a in env.possible_agents}
     capacity = {
@@ -149,6 +153,7 @@ def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) 
         for agent in env.agents:
             if infos[agent]["needs_action"]:
                 deciding.setdefault(layout[agent], []).append(agent)
+        taught = teacher.act(observations, infos) if teacher is not None else {}
         for key, agents in deciding.items():
             batch = stack([observations[a] for a in agents])
             chosen, logps, values = policies[key].sample(batch, rng)
@@ -161,7 +166,7 @@ def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) 
                 previous = pending[agent]
                 if previous is not None:
                     trajectories[agent].add(previous)
-                action = int(chosen[i])
+                action = int(taught[agent]) if teacher is not None else int(chosen[i])
                 pending[agent] = _Pending(observations[agent], action, float(logps[i]),
                                           float(values[i]), scale)  # fmt: skip
                 actions[agent] = action
@@ -178,7 +183,8 @@ def collect_episode(config: TrainConfig, policies: dict[str, Actor], seed: int) 
                 p.seconds += 1
 
     try:
-        observations, infos = play_episode(env, seed, decide, on_step=credit)
+        on_reset = (lambda: teacher.reset(env)) if teacher is not None else None
+        observations, infos = play_episode(env, seed, decide, on_reset, credit)
         batches = _finish(config, policies, layout, trajectories, pending, observations, infos,
                           capacity)  # fmt: skip
     finally:
@@ -245,14 +251,22 @@ def _finish(
 
 
 def evaluate_episode(
-    config: TrainConfig, policies: dict[str, Actor] | None, demand: str, seed: int
+    config: TrainConfig,
+    policies: dict[str, Actor] | None,
+    demand: str,
+    seed: int,
+    rule: str = "",
 ) -> dict[str, Any]:
-    """One greedy evaluation episode (``policies=None``: road signs); the paper's figures."""
+    """One greedy evaluation episode (``policies=None``: road signs, or the controller named
+    ``rule`` where one is given); the paper's figures."""
     env = make_env(config, config.eval_duration, demand, seed)
     layout = {a: layout_key(env, a) for a in env.possible_agents}
     rest = resting(config)
+    controller = load_controller(rule) if rule else None
 
     def decide(observations: dict[str, Observation], infos: dict[str, dict]) -> dict[str, int]:
+        if controller is not None:
+            return controller.act(observations, infos)
         return {
             a: policies[layout[a]].greedy(observations[a])
             if policies is not None and infos[a]["needs_action"]
@@ -261,7 +275,7 @@ def evaluate_episode(
         }
 
     try:
-        play_episode(env, seed, decide)
+        play_episode(env, seed, decide, (lambda: controller.reset(env)) if controller else None)
         record = env.episode_record()
     finally:
         env.close()

@@ -19,12 +19,13 @@ from typing import Any
 import numpy as np
 import torch
 
+from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
-from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
+from cvtsc_bench.learn.ppo import imitation_update, make_optimizer, ppo_update
 from cvtsc_bench.learn.rollout import (
     TOKENS,
     collect_episode,
@@ -86,6 +87,7 @@ class Trainer:
         torch.manual_seed(config.seed)
         torch.set_flush_denormal(True)  # a tiny weight must not make the update crawl
         self.policies = build_policies(config)
+        _check_teachers(config)
         if config.init_policy:
             self._warm_start(config.init_policy)
         self.optimizers = {k: make_optimizer(p, config) for k, p in self.policies.items()}
@@ -97,6 +99,8 @@ class Trainer:
         self.last_eval: dict[str, float] = {}
         self.reference_eval: dict[str, float] = {}
         """Road signs on the same evaluation episodes: the line the curves are read against."""
+        self.rule_eval: dict[str, float] = {}
+        """``rule_reference`` on the same evaluation episodes (empty: none asked for)."""
         self.rng = np.random.default_rng(config.seed)
         self._ahead: list[Future] | None = None
         """Episodes of the next iteration, submitted before this one's update (overlap)."""
@@ -143,6 +147,7 @@ class Trainer:
             "best_score": self.best_score,
             "last_eval": self.last_eval,
             "reference_eval": self.reference_eval,
+            "rule_eval": self.rule_eval,
             "policies": {k: p.state_dict() for k, p in self.policies.items()},
             "optimizers": {k: o.state_dict() for k, o in self.optimizers.items()},
             "rng": self.rng.bit_generator.state,
@@ -175,6 +180,7 @@ class Trainer:
         trainer.best_score = state["best_score"]
         trainer.last_eval = state["last_eval"]
         trainer.reference_eval = state.get("reference_eval", {})
+        trainer.rule_eval = state.get("rule_eval", {})
         trainer.rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
         trainer._rollout_policies = state.get("rollout_policies")
@@ -197,6 +203,9 @@ class Trainer:
             "reference_eval_rs": self.reference_eval,
             **(extra or {}),
         }
+        if self.rule_eval:
+            meta["reference_eval_rule"] = {"controller": self.config.rule_reference,
+                                           **self.rule_eval}  # fmt: skip
         path = self.out / name
         AgentFile(policy, meta).save(path)
         return path
@@ -234,6 +243,10 @@ class Trainer:
                     (self.out / "reference_eval.json").write_text(
                         json.dumps({"controller": "rs", **self.reference_eval}, indent=2) + "\n"
                     )
+                if cfg.rule_reference and not self.rule_eval:
+                    self.rule_eval = self._evaluate(executor, rule=cfg.rule_reference)
+                    rule_json = {"controller": cfg.rule_reference, **self.rule_eval}
+                    (self.out / "rule_eval.json").write_text(json.dumps(rule_json, indent=2) + "\n")
                 while self.sim_seconds < cfg.total_steps:
                     stats = self._step(executor)
                     logger.log(stats)
@@ -286,7 +299,8 @@ class Trainer:
         cfg = self.config
         base = cfg.seed * 1_000_000 + iteration * cfg.episodes_per_iteration
         seeds = [base + j for j in range(cfg.episodes_per_iteration)]
-        return [executor.submit(collect_episode, cfg, policies, s) for s in seeds]
+        teach = iteration < cfg.teacher_iterations
+        return [executor.submit(collect_episode, cfg, policies, s, teach) for s in seeds]
 
     def _iterate(self, executor: Executor) -> dict[str, float]:
         """Collect this iteration's episodes and update on them.
@@ -328,22 +342,44 @@ class Trainer:
     def _update(
         self, policy: Any, optimizer: torch.optim.Optimizer, batch: dict[str, Any]
     ) -> dict[str, float]:
+        if self.iteration < self.config.teacher_iterations:
+            return imitation_update(policy, optimizer, batch, self.config, self.rng)
         critic_only = self.iteration < self.config.value_warmup
         return ppo_update(policy, optimizer, batch, self.config, self.rng, critic_only)
 
-    def _evaluate(self, executor: Executor, road_signs: bool = False) -> dict[str, float]:
-        """Greedy episodes at the five density levels (``road_signs``: the RS reference)."""
+    def _evaluate(
+        self, executor: Executor, road_signs: bool = False, rule: str = ""
+    ) -> dict[str, float]:
+        """Greedy episodes at the five density levels (``road_signs``: the RS reference;
+        ``rule``: that controller instead of the policy)."""
         cfg = self.config
         if road_signs:
             cfg = replace(cfg, controller="cvtsc")  # RS: the unsignalized junction, action 0
-        frozen = None if road_signs else frozen_policies(self.policies)
+        frozen = None if road_signs or rule else frozen_policies(self.policies)
         tasks = []
         for level, (low, high) in enumerate(DENSITY_LEVELS):
             demand = f"{low:g}-{high:g}"
             for i in range(cfg.eval_episodes):
                 seed = EVAL_SEED + 1000 * level + i
-                tasks.append(executor.submit(evaluate_episode, cfg, frozen, demand, seed))
+                tasks.append(executor.submit(evaluate_episode, cfg, frozen, demand, seed, rule))
         return summarize_eval([t.result() for t in tasks])
+
+
+def _check_teachers(config: TrainConfig) -> None:
+    """The ``teacher`` and ``rule_reference`` load and act on what this run trains (one line
+    naming the mismatch otherwise)."""
+    controls = controls_of(config)
+    for field_name in ("teacher", "rule_reference"):
+        name = getattr(config, field_name)
+        if not name:
+            continue
+        other = str(load_controller(name).controls)
+        if other != controls:
+            raise CvtscError(
+                f"{field_name} {name} acts on {other}; this run trains a controller of {controls}"
+            )
+    if config.teacher_iterations and not config.teacher:
+        raise CvtscError("teacher_iterations is set but no teacher is named")
 
 
 class _Logger:

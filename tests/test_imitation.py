@@ -1,0 +1,85 @@
+"""Behaviour cloning as a warm start (``TrainConfig.teacher``) and the rule's reference line."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.policy import AgentFile
+from cvtsc_bench.learn.ppo import imitation_update, make_optimizer
+from cvtsc_bench.learn.rollout import TOKENS, collect_episode
+from cvtsc_bench.learn.token_policy import TokenActorCritic
+from cvtsc_bench.learn.trainer import Trainer, frozen_policies
+
+TEACHING = TrainConfig(observation="tokens", scenario="t3", demand="1500-2500", token_width=16,
+                       episode_duration=400.0, teacher="courteous", teacher_iterations=1,
+                       epochs=10, minibatch=64)  # fmt: skip
+
+
+def _teacher_batch(seed_of_student: int) -> dict:
+    torch.manual_seed(seed_of_student)
+    student = {TOKENS: TokenActorCritic(width=16).frozen()}
+    return collect_episode(TEACHING, student, seed=11, teach=True)["batches"][TOKENS]
+
+
+def test_the_teacher_plays_whatever_the_student_would_have_chosen() -> None:
+    one, other = _teacher_batch(0), _teacher_batch(1)
+    assert np.array_equal(one["actions"], other["actions"])  # the rule chose, not the student
+    assert (one["actions"] > 0).sum() >= 5  # the rule halted CAVs for the side road
+    assert not np.array_equal(one["returns"], other["returns"])  # returns: the student's critic
+
+
+def test_imitation_fits_the_teachers_choices() -> None:
+    batch = _teacher_batch(0)
+    torch.manual_seed(0)
+    student = TokenActorCritic(width=16)
+    optimizer = make_optimizer(student, TEACHING)
+    rng = np.random.default_rng(0)
+    first = imitation_update(student, optimizer, batch, TEACHING, rng)
+    for _ in range(12):
+        last = imitation_update(student, optimizer, batch, TEACHING, rng)
+    assert last["policy_loss"] < 0.5 * first["policy_loss"]  # the cross-entropy
+    assert last["imitation/accuracy"] > 0.75  # from 0.45 (a random policy)
+    greedy = frozen_policies({TOKENS: student})[TOKENS]
+    logits, _ = greedy.forward(batch["obs"])
+    assert (logits.argmax(axis=1) == batch["actions"]).mean() > 0.75
+
+
+def test_a_run_learns_from_its_teacher_then_goes_on_with_ppo(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
+    cfg = TrainConfig(observation="tokens", scenario="t3", token_width=16, workers=1,
+                      episode_duration=150.0, episodes_per_iteration=1, total_steps=300,
+                      teacher="courteous", teacher_iterations=1, rule_reference="courteous",
+                      eval_every=2, eval_episodes=1, eval_duration=200.0)  # fmt: skip
+    final = Trainer(cfg, tmp_path / "run").train(progress=False)
+    with open(tmp_path / "run" / "progress.csv", newline="") as fh:
+        taught, tuned = csv.DictReader(fh)
+    assert taught["imitation/accuracy"] and not tuned["imitation/accuracy"]
+    assert tuned["approx_kl"] and not taught["approx_kl"]
+    rule = json.loads((tmp_path / "run" / "rule_eval.json").read_text())
+    signs = json.loads((tmp_path / "run" / "reference_eval.json").read_text())
+    assert rule["controller"] == "courteous" and rule.keys() == signs.keys()
+    assert any(rule[k] != signs[k] for k in rule if k != "controller")
+    assert AgentFile.load(final).meta["reference_eval_rule"] == rule
+
+
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"teacher": "tl-universal"}, "teacher tl-universal acts on signals"),
+        ({"teacher_iterations": 3}, "no teacher is named"),
+        ({"rule_reference": "no-such-rule"}, "no-such-rule"),
+    ],
+)
+def test_a_teacher_that_cannot_teach_this_run_is_refused(fields: dict, message: str) -> None:
+    with pytest.raises(CvtscError, match=message):
+        Trainer(TrainConfig(observation="tokens", **fields), Path("unused"))
