@@ -119,3 +119,44 @@ def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:
         found[clearance] = run(config, progress=False).summary
     assert (found[False]["collisions"], found[True]["collisions"]) == (1, 0)
     assert found[True]["travel_time_mean"] < found[False]["travel_time_mean"] / 5
+
+
+def _actuated_corridor(seed: int, demand: str, until: float, impatience: bool) -> tuple:
+    """(collisions as (time, colliding lane, collider, victim), whether J2's side-road green
+    ever began with a main-road left turner standing inside the junction) of an actuated
+    corridor-v0 episode (one hour of demand), watched until ``until``."""
+    extra = () if impatience else ("--time-to-impatience", "1000000")
+    env = CvtscParallelEnv("corridor-v0", cav_rate=0.3, demand=demand, seed=seed,
+                           sumo_options=extra, control="actuated")  # fmt: skip
+    collisions, trapped, before = [], False, ""
+    try:
+        env.reset(seed=seed)
+        while env.time < until:
+            began = env.time  # the step in which a collision happens, as the record has it
+            env.step({a: 0 for a in env.agents})
+            api = env._api
+            collisions += [(began, c.lane, c.collider, c.victim)
+                           for c in api.simulation.getCollisions()]  # fmt: skip
+            state = api.trafficlight.getRedYellowGreenState("J2")
+            if state == "GGGrrr" and before == "rrrrrr":  # the side road's green begins
+                inside = [v for v in api.lane.getLastStepVehicleIDs(":J2_5_0")
+                          if api.vehicle.getSpeed(v) < 0.1]  # fmt: skip
+                trapped = trapped or bool(inside)
+            before = state
+        return collisions, trapped
+    finally:
+        env.close()
+
+
+def test_an_actuated_corridor_collision_is_a_left_turner_trapped_in_the_junction() -> None:
+    """Of actuated's three corridor-v0 collisions on the board, two go without SUMO's
+    impatience (as road signs' one); the third (1500-2500 v/h, episode 9, seed 302009) does
+    not: a main-road left turner (J1 -> N2, permissive) stands at its waiting point inside J2
+    through amber and all-red, and when the side road's green begins it moves off into the
+    side road's left turner entering on that green. SUMO's junction model lets both go: a
+    known limitation of permissive turns, documented rather than hidden."""
+    assert _actuated_corridor(301006, "1000-2000", 3480.0, impatience=False)[0] == []
+    collisions, trapped = _actuated_corridor(302009, "1500-2500", 2706.0, impatience=False)
+    ((time, lane, collider, victim),) = collisions
+    assert (time, lane, {collider, victim}) == (2705.0, ":J2_1_0", {"v01391", "v01320"})
+    assert trapped
