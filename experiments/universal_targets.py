@@ -1,0 +1,173 @@
+"""The layout-free agent's targets beyond the held-out junctions (issue 14, part 5; those are
+``universal_zero_shot.py``), each on seeds no training or tuning used, one-hour episodes.
+
+* ``board``: from the leaderboard's rows (``cvtsc-bench evaluate/submit --controller
+  cvtsc-universal`` on each suite first). paper-t3: within 10 % of the specialist at its own
+  rate (``cvtsc``'s row) from 1000-2000 v/h up, and at 0-1000 v/h no worse than road signs
+  + 2 %; corridor-v0 and tulla-real-v0: better than ``cvtsc`` at every setting.
+* ``between-rates``: t3-v0 at 20, 40, 60 and 80 % CAVs, where ``cvtsc`` picks the agent of the
+  nearest rate: the universal agent against that pick at every density (seeds 720000+).
+* ``real-nets``: the OpenStreetMap nets inside the installed SUMO package, with the env's own
+  demand: road signs, ``courteous`` and the agent over the whole net's trips, with collisions
+  (seeds 730000+); the agent's decision time per step for all agents of the net is printed.
+
+    python experiments/universal_targets.py board
+    python experiments/universal_targets.py between-rates --agent A.pt [--episodes 10]
+    python experiments/universal_targets.py real-nets --agent A.pt [--episodes 2]
+
+``between-rates`` and ``real-nets`` write ``experiments/universal-targets-MODE.json``
+(``--out``); every mode prints its table with whether each target holds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import time
+from collections.abc import Iterable
+from pathlib import Path
+
+from cvtsc_bench.demand import DENSITY_LEVELS
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import custom_scenario, get_scenario
+from cvtsc_bench.sumo_home import ensure_sumo_home
+
+HERE = Path(__file__).resolve().parent
+BOARD = HERE.parent / "leaderboard" / "leaderboard.csv"
+AGENT = "cvtsc-universal"
+BETWEEN_RATES = (0.2, 0.4, 0.6, 0.8)
+BETWEEN_SEED = 720_000
+REAL_NET_SEED = 730_000
+REAL_NETS = (
+    "tools/game/fokr_bs_demo/fokr_bs.net.xml.gz",
+    "tools/game/fkk_in/ingolstadt.net.xml.gz",
+    "tools/game/A10KW/osm.net.xml",
+    "tools/game/bs3d/bs.net.xml",
+    "tools/game/DRT/osm.net.xml",
+)
+"""The package's OpenStreetMap imports with priority junctions, smallest first."""
+LEVELS = tuple(f"{low:g}-{high:g}" for low, high in DENSITY_LEVELS)
+
+
+def board_rows(path: Path = BOARD) -> dict[tuple[str, float, str, str], dict[str, str]]:
+    """Leaderboard rows by (suite, CAV rate, demand, name)."""
+    with open(path, newline="") as fh:
+        return {(r["suite"], float(r["cav_rate"]), r["demand"], r["name"]): r
+                for r in csv.DictReader(fh)}  # fmt: skip
+
+
+def board_targets(rows: dict) -> list[tuple[str, str, float | None, float | None, bool | None]]:
+    """(suite setting, target, the agent's score, the bound, holds) per setting of the board;
+    the agent's score is None where it has no row yet."""
+    out = []
+
+    def order(setting: tuple[str, float, str]) -> tuple:
+        suite, rate, demand = setting
+        return suite, rate, LEVELS.index(demand) if demand in LEVELS else -1, demand
+
+    settings = sorted({k[:3] for k in rows}, key=order)
+    for suite, rate, demand in settings:
+        mine = rows.get((suite, rate, demand, AGENT))
+        score = float(mine["score"]) if mine else None
+        if suite.startswith("paper-t3"):
+            light = demand == LEVELS[0]
+            other = rows.get((suite, rate, demand, "rs" if light else "cvtsc"))
+            bound = float(other["score"]) * (1.02 if light else 1.10) if other else None
+            what = "<= rs + 2 %" if light else "<= 1.1 x specialist"
+            if demand == LEVELS[1]:
+                what, bound = "(not a target)", None
+        else:
+            other = rows.get((suite, rate, demand, "cvtsc"))
+            bound = float(other["score"]) if other else None
+            what = "< shipped cvtsc"
+        holds = None if score is None or bound is None else score <= bound
+        if mine and int(mine["collisions"]) > 0:
+            holds = False
+        out.append((f"{suite} {rate:g} {demand}", what, score, bound, holds))
+    return out
+
+
+def _summary(scenario, controller: str, options: Iterable, **settings) -> dict:
+    config = RunConfig(scenario=scenario, controller=controller, controller_options=tuple(options),
+                       duration=3600.0, **settings)  # fmt: skip
+    started = time.perf_counter()
+    summary = run(config, progress=False).summary
+    keep = ("travel_time_mean", "throughput", "collisions", "vehicles")
+    return {**{k: summary[k] for k in keep}, "wall_s": round(time.perf_counter() - started, 1)}
+
+
+def between_rates(agent: str, episodes: int, workers: int) -> list[dict]:
+    """The agent and ``cvtsc``'s nearest-rate pick on t3-v0 at the rates between agents."""
+    t3, results = get_scenario("t3-v0"), []
+    for rate in BETWEEN_RATES:
+        for level, demand in enumerate(LEVELS):
+            settings = dict(cav_rate=rate, demand=demand, episodes=episodes, workers=workers,
+                            seed=BETWEEN_SEED + 1000 * level)  # fmt: skip
+            row = {"cav_rate": rate, "demand": demand,
+                   "cvtsc": _summary(t3, "cvtsc", (), **settings),
+                   AGENT: _summary(t3, AGENT, (("agent_file", agent),), **settings)}  # fmt: skip
+            mine, pick = row[AGENT]["travel_time_mean"], row["cvtsc"]["travel_time_mean"]
+            row["holds"] = mine < pick and row[AGENT]["collisions"] == 0
+            results.append(row)
+            verdict = "holds" if row["holds"] else "does not hold"
+            print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
+                  f"{mine:7.1f} s  {verdict}", flush=True)  # fmt: skip
+    return results
+
+
+def real_nets(agent: str, episodes: int, workers: int, nets: list[str]) -> list[dict]:
+    """Road signs, the rule and the agent on the package's OSM nets (the env's demand)."""
+    home = Path(ensure_sumo_home() or "")
+    results = []
+    for where in nets:
+        scenario = custom_scenario(home / where)
+        settings = dict(cav_rate=0.5, episodes=episodes, workers=workers, seed=REAL_NET_SEED)
+        row: dict = {"net": where}
+        for name, options in (("rs", ()), ("courteous", ()), (AGENT, (("agent_file", agent),))):
+            row[name] = _summary(scenario, name, options, **settings)
+        mine = row[AGENT]["travel_time_mean"]
+        rivals = min(row["rs"]["travel_time_mean"], row["courteous"]["travel_time_mean"])
+        row["holds"] = mine < rivals and row[AGENT]["collisions"] == 0
+        results.append(row)
+        print(f"{where}: rs {row['rs']['travel_time_mean']:.1f} s  courteous "
+              f"{row['courteous']['travel_time_mean']:.1f} s  agent {mine:.1f} s "
+              f"({row[AGENT]['wall_s'] / (3600 * episodes) * 1000:.0f} ms per step)  "
+              f"collisions {row[AGENT]['collisions']}  "
+              f"{'holds' if row['holds'] else 'does not hold'}", flush=True)  # fmt: skip
+    return results
+
+
+def _fmt(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1f}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("mode", choices=("board", "between-rates", "real-nets"))
+    parser.add_argument("--agent", help="a layout-free agent file (.pt)")
+    parser.add_argument("--episodes", type=int, default=None)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--nets", nargs="+", default=list(REAL_NETS), help="real-nets: which")
+    parser.add_argument("--board", type=Path, default=BOARD)
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args()
+    if args.mode == "board":
+        print("| setting | target | cvtsc-universal | bound | holds |\n|---|---|---|---|---|")
+        for setting, what, score, bound, holds in board_targets(board_rows(args.board)):
+            verdict = {None: "no row yet", True: "holds", False: "**does not hold**"}[holds]
+            print(f"| {setting} | {what} | {_fmt(score)} | {_fmt(bound)} | {verdict} |")
+        return
+    if not args.agent:
+        parser.error(f"{args.mode} needs --agent FILE")
+    if args.mode == "between-rates":
+        results = between_rates(args.agent, args.episodes or 10, args.workers)
+    else:
+        results = real_nets(args.agent, args.episodes or 2, args.workers, args.nets)
+    out = args.out or HERE / f"universal-targets-{args.mode}.json"
+    payload = {"settings": {k: str(v) for k, v in vars(args).items()}, "results": results}
+    out.write_text(json.dumps(payload, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,40 @@
+"""The experiments/ scripts that judge targets read their inputs as documented."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
+    rows = [  # (suite, rate, demand, name, score, collisions)
+        ("paper-t3-v0", 0.5, "0-1000", "rs", 25.0, 0),
+        ("paper-t3-v0", 0.5, "0-1000", "cvtsc-universal", 25.4, 0),  # within rs + 2 %
+        ("paper-t3-v0", 0.5, "1000-2000", "cvtsc", 40.0, 0),
+        ("paper-t3-v0", 0.5, "1000-2000", "cvtsc-universal", 45.0, 0),  # over 1.1 x
+        ("corridor-v0", 0.5, "500-1500", "cvtsc", 30.0, 0),
+        ("corridor-v0", 0.5, "500-1500", "cvtsc-universal", 20.0, 1),  # better, but collides
+        ("corridor-v0", 0.7, "500-1500", "cvtsc", 30.0, 0),
+    ]
+    board = tmp_path / "board.csv"
+    with open(board, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["suite", "cav_rate", "demand", "name", "score", "collisions"])
+        writer.writerows(rows)
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "experiments" / "universal_targets.py"), "board",
+         "--board", str(board)],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    verdicts = {line.split(" | ")[0].strip("| "): line.split(" | ")[-1].strip(" |")
+                for line in done.stdout.splitlines()[2:]}  # fmt: skip
+    assert verdicts == {
+        "corridor-v0 0.5 500-1500": "**does not hold**",
+        "corridor-v0 0.7 500-1500": "no row yet",
+        "paper-t3-v0 0.5 0-1000": "holds",
+        "paper-t3-v0 0.5 1000-2000": "**does not hold**",
+    }
