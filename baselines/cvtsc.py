@@ -261,3 +261,9 @@ class UniversalLights(UniversalCvtsc):
 UNIVERSAL_CLASSES: dict[str, type[UniversalCvtsc]] = {
     UniversalCvtsc.name: UniversalCvtsc, UniversalLights.name: UniversalLights,
 }  # fmt: skip
+UNIVERSAL_OF: dict[str, str] = {
+    CvtscAgent.name: CvtscAgent.universal_name,
+    LearnedTrafficLights.name: LearnedTrafficLights.universal_name,
+    **{name: name for name in UNIVERSAL_CLASSES},
+}
+"""The layout-free agent each learned controller falls back on (a universal one: itself)."""

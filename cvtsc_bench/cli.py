@@ -352,10 +352,10 @@ def _fine_tune_universal_by_default(args: argparse.Namespace, overrides: dict) -
     """``train --net FILE`` starts from the shipped layout-free policy (cvtsc-universal, or
     tl-universal for ``--controller tl``: token observation, its width) unless the user
     picked an observation or a warm start."""
-    from cvtsc_bench.baselines.cvtsc import universal_weights
+    from cvtsc_bench.baselines.cvtsc import UNIVERSAL_OF, universal_weights
     from cvtsc_bench.learn.policy import AgentFile
 
-    name = "tl-universal" if args.controller in ("tl", "tl-universal") else "cvtsc-universal"
+    name = UNIVERSAL_OF[args.controller or "cvtsc"]  # no --controller: cvtsc, the default
     weights = universal_weights(name)
     if weights is None:
         return
