@@ -5,7 +5,8 @@ From a training run's checkpoint, two training episodes are collected with its p
 update of the run's settings is applied at each learning rate to a copy of the policy, and the
 mean KL divergence between the policy before and after it (over the same batch) is printed,
 with each parameter group's gradient norm before clipping. PPO's usual step is a KL of about
-0.01 per update.
+0.01 per update. It also prints the actor's gradient norm from the PPO objective alone
+against the entropy bonus alone.
 
     python experiments/token_lr_probe.py training/universal-s2 [--rates 3e-4,1e-3,3e-3]
 """
@@ -27,6 +28,28 @@ from cvtsc_bench.learn.token_policy import trim
 from cvtsc_bench.learn.trainer import Trainer, frozen_policies
 
 SEED = 4242
+
+
+def print_bonus_against_objective(policy, batch: dict, obs: dict, entropy_coef: float) -> None:
+    """The actor's gradient norm from PPO's objective alone (ratio 1, the batch's normalised
+    advantages) against that of the entropy bonus alone, over the whole batch. Advantages
+    that are mostly noise cancel across decisions; the bonus pushes every decision the same
+    way, so it can outweigh the objective and drive the policy towards uniform."""
+    actor = policy.parameter_groups()[0]
+    adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
+    adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
+    norms = []
+    for part in ("objective", "bonus"):
+        policy.zero_grad()
+        dist, _ = policy.evaluate(obs)
+        loss = -(dist.log_prob(actions) * adv).mean() if part == "objective" else (
+            -entropy_coef * dist.entropy().mean())  # fmt: skip
+        loss.backward()
+        norms.append(torch.sqrt(sum((p.grad**2).sum() for p in actor if p.grad is not None)))
+    policy.zero_grad()
+    print(f"actor gradient norm: PPO objective {norms[0]:.4f}, entropy bonus "
+          f"(coefficient {entropy_coef:g}) {norms[1]:.4f}")  # fmt: skip
 
 
 def main() -> None:
@@ -53,6 +76,7 @@ def main() -> None:
         f"entropy {dist.entropy().mean():.3f} (uniform: {uniform:.3f}); pointer tanh "
         f"saturated (|x| > 3) for {100 * (pre.abs() > 3).float().mean():.1f} % of units"
     )
+    print_bonus_against_objective(policy, batch, obs, trainer.config.entropy_coef)
     print("| learning rate | KL after one update | policy grad norm | value grad norm |")
     print("|---|---|---|---|")
     for rate in (float(r) for r in args.rates.split(",")):
