@@ -28,6 +28,14 @@ from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
 HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
 SEED = 700_000
+AGENT = "cvtsc-universal"
+
+
+def ratios(row: dict) -> dict[str, float]:
+    """The agent's mean travel time over the rule's and over road signs' (by name)."""
+    agent = row[AGENT]["travel_time_mean"]
+    return {"vs_courteous": agent / row["courteous"]["travel_time_mean"],
+            "vs_rs": agent / row["rs"]["travel_time_mean"]}  # fmt: skip
 
 
 def held_out_scenarios(generated: int) -> list:
@@ -52,7 +60,7 @@ def main() -> None:
     controllers = {
         "rs": (),
         "courteous": (),
-        "cvtsc-universal": (("agent_file", args.agent),),
+        AGENT: (("agent_file", args.agent),),
     }
     results = []
     for scenario in held_out_scenarios(args.generated):
@@ -64,12 +72,12 @@ def main() -> None:
                                controller_options=options)  # fmt: skip
             summary = run(config, progress=False).summary
             row[name] = {k: summary[k] for k in ("travel_time_mean", "throughput", "collisions")}
-        agent, rule, signs = (row[c]["travel_time_mean"] for c in controllers)
-        row["vs_courteous"], row["vs_rs"] = agent / rule, agent / signs
+        row.update(ratios(row))
+        signs, rule, agent = (row[c]["travel_time_mean"] for c in ("rs", "courteous", AGENT))
         results.append(row)
         print(f"{scenario.id:28s} rs {signs:7.1f}  courteous {rule:7.1f}  agent {agent:7.1f}  "
               f"x{row['vs_courteous']:.2f} of the rule, x{row['vs_rs']:.2f} of road signs  "
-              f"collisions {row['cvtsc-universal']['collisions']}", flush=True)  # fmt: skip
+              f"collisions {row[AGENT]['collisions']}", flush=True)  # fmt: skip
     payload = {"settings": {k: str(v) for k, v in vars(args).items()}, "results": results}
     args.out.write_text(json.dumps(payload, indent=2) + "\n")
 

@@ -38,3 +38,14 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
         "paper-t3-v0 0.5 0-1000": "holds",
         "paper-t3-v0 0.5 1000-2000": "**does not hold**",
     }
+
+
+def test_zero_shot_ratios_take_each_controller_by_name() -> None:
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        from universal_zero_shot import ratios
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+    row = {"rs": {"travel_time_mean": 150.0}, "courteous": {"travel_time_mean": 50.0},
+           "cvtsc-universal": {"travel_time_mean": 60.0}}  # fmt: skip
+    assert ratios(row) == {"vs_courteous": 1.2, "vs_rs": 0.4}
