@@ -240,7 +240,7 @@ class UniversalCvtsc(Controller):
         actions = {a: resting_action(obs, signals) for a, obs in observations.items()}
         deciding = [a for a in observations if infos[a]["needs_action"]]
         if deciding:
-            logits, _ = self.actor.forward(stack([observations[a] for a in deciding]))
+            logits = self.actor.logits(stack([observations[a] for a in deciding]))
             for agent, best in zip(deciding, logits.argmax(axis=1), strict=True):
                 actions[agent] = int(best)
         return actions

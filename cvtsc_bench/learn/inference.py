@@ -21,6 +21,10 @@ class Actor(Protocol):
         self, obs: Any, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 
+    def sample_actions(
+        self, obs: Any, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]: ...
+
 
 Layers = tuple[tuple[np.ndarray, np.ndarray], ...]
 """(weight as inputs x outputs, bias) per linear layer, ReLU between them."""
@@ -99,6 +103,12 @@ class FrozenPolicy:
         logits, values = self.forward(obs)
         actions, logps = draw(logits, rng)
         return actions, logps, values.astype(np.float64)
+
+    def sample_actions(
+        self, obs: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(actions, log-probabilities) alone: the values come later, batched."""
+        return draw(self.forward(obs)[0], rng)
 
 
 Observation = np.ndarray | dict[str, np.ndarray]

@@ -97,7 +97,6 @@ class _Pending:
     obs: Observation
     action: int
     logp: float
-    value: float  # the value net's (scaled) output
     scale: float
     reward: float = 0.0
     seconds: int = 0
@@ -110,7 +109,6 @@ class Trajectory:
     obs: list[Observation] = field(default_factory=list)
     actions: list[int] = field(default_factory=list)
     logps: list[float] = field(default_factory=list)
-    values: list[float] = field(default_factory=list)
     scales: list[float] = field(default_factory=list)
     rewards: list[float] = field(default_factory=list)
     seconds: list[int] = field(default_factory=list)
@@ -119,7 +117,6 @@ class Trajectory:
         self.obs.append(p.obs)
         self.actions.append(p.action)
         self.logps.append(p.logp)
-        self.values.append(p.value)
         self.scales.append(p.scale)
         self.rewards.append(p.reward)
         self.seconds.append(p.seconds)
@@ -131,8 +128,10 @@ def collect_episode(
     """One training episode; returns per-layout batches with advantages and returns.
 
     The agents that need a decision in a step are acted for together: one batched forward
-    per layout. ``teach``: the config's ``teacher`` controller chooses the actions instead
-    (the batch's actions are its choices; values and returns are the policy's, as in PPO)."""
+    of the policy per layout; the values of an agent's decisions are computed at the end, in
+    one batch (:func:`_finish`). ``teach``: the config's ``teacher`` controller chooses the
+    actions instead (the batch's actions are its choices; values and returns are the
+    policy's, as in PPO)."""
     rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
     teacher = load_controller(config.teacher) if teach else None
@@ -156,7 +155,7 @@ def collect_episode(
         taught = teacher.act(observations, infos) if teacher is not None else {}
         for key, agents in deciding.items():
             batch = stack([observations[a] for a in agents])
-            chosen, logps, values = policies[key].sample(batch, rng)
+            chosen, logps = policies[key].sample_actions(batch, rng)
             for i, agent in enumerate(agents):
                 scale = (
                     return_scale(infos[agent]["vehicles"], capacity[agent], config.scaling_power)
@@ -167,8 +166,7 @@ def collect_episode(
                 if previous is not None:
                     trajectories[agent].add(previous)
                 action = int(taught[agent]) if teacher is not None else int(chosen[i])
-                pending[agent] = _Pending(observations[agent], action, float(logps[i]),
-                                          float(values[i]), scale)  # fmt: skip
+                pending[agent] = _Pending(observations[agent], action, float(logps[i]), scale)
                 actions[agent] = action
         return actions
 
@@ -209,7 +207,8 @@ def _finish(
     last_infos: dict[str, dict],
     capacity: dict[str, int],
 ) -> dict[str, dict[str, np.ndarray]]:
-    """Close each trajectory (bootstrapping past the truncation) and compute GAE."""
+    """Close each trajectory (bootstrapping past the truncation) and compute GAE, with the
+    values of all its decisions and of the last observation from one batched forward."""
     out: dict[str, dict[str, list]] = {}
     for agent, traj in trajectories.items():
         p = pending[agent]
@@ -219,18 +218,19 @@ def _finish(
             continue
         policy = policies[layout[agent]]
         obs_last = last_obs.get(agent)
+        observed = traj.obs + ([obs_last] if obs_last is not None else [])
+        values = np.asarray(policy.values(stack(observed)), dtype=np.float64)
         last_value = 0.0
         if obs_last is not None:
-            v = float(policy.values(stack([obs_last]))[0])
             n_last = last_infos.get(agent, {}).get("vehicles", 0)
             last_scale = (
                 return_scale(n_last, capacity[agent], config.scaling_power)
                 if config.return_scaling
                 else 1.0
             )
-            last_value = v / last_scale
+            last_value = values[-1] / last_scale
         scales = np.asarray(traj.scales)
-        values_unscaled = np.asarray(traj.values) / scales
+        values_unscaled = values[: len(traj.actions)] / scales
         adv, ret = adaptive_gae(
             np.asarray(traj.rewards),
             np.asarray(traj.seconds),

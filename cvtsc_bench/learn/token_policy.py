@@ -201,9 +201,10 @@ def _mlp_np(state: dict[str, np.ndarray], name: str, x: np.ndarray) -> np.ndarra
 
 
 def _norm(state: dict[str, np.ndarray], name: str, x: np.ndarray) -> np.ndarray:
-    mean = x.mean(-1, keepdims=True)
-    var = ((x - mean) ** 2).mean(-1, keepdims=True)
-    return (x - mean) / np.sqrt(var + 1e-5) * state[f"{name}.weight"] + state[f"{name}.bias"]
+    inverse_width = 1.0 / x.shape[-1]  # sums, not ndarray.mean: its Python layer costs more
+    centred = x - x.sum(-1, keepdims=True) * inverse_width
+    var = (centred * centred).sum(-1, keepdims=True) * inverse_width
+    return centred / np.sqrt(var + 1e-5) * state[f"{name}.weight"] + state[f"{name}.bias"]
 
 
 def _encode_np(
@@ -251,13 +252,12 @@ def _encode_np(
     return _mlp_np(state, f"{prefix}.action", np.concatenate(features, -1)), summary
 
 
-def numpy_forward(
+def numpy_logits(
     state: dict[str, np.ndarray], shape: tuple[int, int, int], obs: dict[str, np.ndarray]
-) -> tuple[np.ndarray, np.ndarray]:
-    """:meth:`TokenActorCritic.forward` in numpy (the same maths, tested equal): a rollout
-    worker's decision without torch's per-call overhead. ``state``: the module's state dict
-    as arrays plus each linear weight transposed (``NAME.weight_t``), as :class:`TokenActor`
-    holds it."""
+) -> np.ndarray:
+    """The policy half of :meth:`TokenActorCritic.forward` in numpy: logits (B, A), absent
+    actions at -1e9. ``state``: the module's state dict as arrays plus each linear weight
+    transposed (``NAME.weight_t``), as :class:`TokenActor` holds it."""
     width, _layers, heads = shape
     actions, summary = _encode_np(state, "actor", heads, obs, actions=True)
     assert actions is not None
@@ -265,9 +265,23 @@ def numpy_forward(
     pointer_in = _norm(state, "pointer.0", np.concatenate([actions, context], -1))
     hidden = np.tanh(_linear(state, "pointer.1", pointer_in))
     logits = _linear(state, "pointer.3", hidden)[..., 0]
-    logits = np.where(obs["action_mask"] > 0, logits, -1e9)
-    _, critic = _encode_np(state, "critic", heads, obs, actions=False)
-    return logits, _mlp_np(state, "value_head", critic)[:, 0]
+    return np.where(obs["action_mask"] > 0, logits, -1e9)
+
+
+def numpy_values(
+    state: dict[str, np.ndarray], shape: tuple[int, int, int], obs: dict[str, np.ndarray]
+) -> np.ndarray:
+    """The value half of :meth:`TokenActorCritic.forward` in numpy: values (B,)."""
+    _, critic = _encode_np(state, "critic", shape[2], obs, actions=False)
+    return _mlp_np(state, "value_head", critic)[:, 0]
+
+
+def numpy_forward(
+    state: dict[str, np.ndarray], shape: tuple[int, int, int], obs: dict[str, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`TokenActorCritic.forward` in numpy (the same maths, tested equal): a rollout
+    worker's decision without torch's per-call overhead."""
+    return numpy_logits(state, shape, obs), numpy_values(state, shape, obs)
 
 
 class TokenActor:
@@ -285,11 +299,15 @@ class TokenActor:
         largest action count (the padding beyond it is cut, see :func:`trim`)."""
         return numpy_forward(self.state, self.shape, trim(obs))
 
+    def logits(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The policy's logits alone (B, A'): acting needs no value."""
+        return numpy_logits(self.state, self.shape, trim(obs))
+
     def values(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        return self.forward(obs)[1]
+        return numpy_values(self.state, self.shape, trim(obs))
 
     def greedy(self, obs: dict[str, np.ndarray]) -> int:
-        return int(np.argmax(self.forward(stack([obs]))[0][0]))  # type: ignore[arg-type]
+        return int(np.argmax(self.logits(stack([obs]))[0]))  # type: ignore[arg-type]
 
     def sample(
         self, obs: dict[str, np.ndarray], rng: np.random.Generator
@@ -297,3 +315,8 @@ class TokenActor:
         logits, values = self.forward(obs)
         actions, logps = draw(logits, rng)
         return actions, logps, values.astype(np.float64)
+
+    def sample_actions(
+        self, obs: dict[str, np.ndarray], rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        return draw(self.logits(obs), rng)
