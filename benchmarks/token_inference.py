@@ -2,8 +2,9 @@
 
 Takes real token observations (t3 and a generated four-way at 1500-2500 v/h after 300 s, and
 every junction of the largest real net shipped with SUMO that runs here at once) and times
-the numpy forward that rollout workers and the controller use, one observation at a time and
-all agents of a step in one batch, against the torch forward of the same network.
+a decision as the controller and rollout workers make it (the policy's logits in numpy, no
+value), one observation at a time and all agents of a step in one batch, beside the numpy
+forward of policy and value together and the torch forward of the same network.
 
     python benchmarks/token_inference.py [--repeats 300]
 """
@@ -56,15 +57,17 @@ def main() -> None:
         (obs,) = observations(scenario)[:1]
         one = stack([obs])
         tensors = {k: torch.as_tensor(v) for k, v in one.items()}
+        decide_ms = per_call(lambda one=one: actor.logits(one), args.repeats) * 1e3
         numpy_ms = per_call(lambda one=one: actor.forward(one), args.repeats) * 1e3
         with torch.no_grad():
             torch_ms = per_call(lambda t=tensors: net(t), args.repeats) * 1e3
-        print(f"{scenario:20s} {int(obs['vehicle_mask'].sum()):3d} vehicles: numpy "
-              f"{numpy_ms:.2f} ms, torch {torch_ms:.2f} ms per decision")  # fmt: skip
+        print(f"{scenario:20s} {int(obs['vehicle_mask'].sum()):3d} vehicles: decision "
+              f"{decide_ms:.2f} ms (policy and value: numpy {numpy_ms:.2f} ms, torch "
+              f"{torch_ms:.2f} ms)")  # fmt: skip
     largest = max(sumo_example_nets(), key=lambda p: p.stat().st_size)
     everyone = observations(custom_scenario(largest), steps=300)
     batch = stack(everyone)
-    step_ms = per_call(lambda: actor.forward(batch), max(args.repeats // 10, 3)) * 1e3
+    step_ms = per_call(lambda: actor.logits(batch), max(args.repeats // 10, 3)) * 1e3
     print(
         f"{largest.parent.name}/{largest.name}: all {len(everyone)} agents in one batch: "
         f"{step_ms:.1f} ms per step ({step_ms / len(everyone):.3f} ms per agent)"
