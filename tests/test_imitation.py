@@ -70,6 +70,7 @@ def test_a_run_learns_from_its_teacher_then_goes_on_with_ppo(
     assert rule["controller"] == "courteous" and rule.keys() == signs.keys()
     assert any(rule[k] != signs[k] for k in rule if k != "controller")
     assert AgentFile.load(final).meta["reference_eval_rule"] == rule
+    assert AgentFile.load(tmp_path / "run" / "taught.pt").meta["iteration"] == 1
 
 
 @pytest.mark.parametrize(

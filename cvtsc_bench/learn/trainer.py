@@ -285,6 +285,9 @@ class Trainer:
         self.wall += time.perf_counter() - started
         if improved:
             self.save_agent("best.pt", {"selected_by": "mean eval travel time over the levels"})
+        if cfg.teacher_iterations and self.iteration == cfg.teacher_iterations:
+            # the cloned policy and its critic: what a variant of the run can start from
+            self.save_agent("taught.pt", {"selected_by": f"the end of {cfg.teacher}'s iterations"})
         stats.update(
             iteration=self.iteration,
             sim_seconds=self.sim_seconds,
