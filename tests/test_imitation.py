@@ -16,7 +16,7 @@ from cvtsc_bench.learn.policy import AgentFile
 from cvtsc_bench.learn.ppo import imitation_update, make_optimizer
 from cvtsc_bench.learn.rollout import TOKENS, collect_episode
 from cvtsc_bench.learn.token_policy import TokenActorCritic
-from cvtsc_bench.learn.trainer import Trainer, frozen_policies
+from cvtsc_bench.learn.trainer import Trainer, build_policies, frozen_policies
 
 TEACHING = TrainConfig(observation="tokens", scenario="t3", demand="1500-2500", token_width=16,
                        episode_duration=400.0, teacher="courteous", teacher_iterations=1,
@@ -84,3 +84,18 @@ def test_a_run_learns_from_its_teacher_then_goes_on_with_ppo(
 def test_a_teacher_that_cannot_teach_this_run_is_refused(fields: dict, message: str) -> None:
     with pytest.raises(CvtscError, match=message):
         Trainer(TrainConfig(observation="tokens", **fields), Path("unused"))
+
+
+def test_max_pressure_teaches_the_light_policy() -> None:
+    """tl-universal's recipe starts from max-pressure: on the signalized variant the rule's
+    phases, not the student's, are played and recorded."""
+    cfg = TrainConfig(observation="tokens", scenario="t3", controller="tl", token_width=16,
+                      demand="1500-2500", episode_duration=300.0, teacher="max-pressure",
+                      teacher_iterations=1)  # fmt: skip
+    played = []
+    for seed_of_student in (0, 1):
+        torch.manual_seed(seed_of_student)
+        student = frozen_policies(build_policies(cfg))
+        played.append(collect_episode(cfg, student, seed=5, teach=True)["batches"][TOKENS])
+    assert np.array_equal(played[0]["actions"], played[1]["actions"])
+    assert len(set(played[0]["actions"].tolist())) >= 2  # max-pressure switches phases
