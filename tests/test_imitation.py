@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 import csv
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +15,7 @@ import torch
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.policy import AgentFile
-from cvtsc_bench.learn.ppo import imitation_update, make_optimizer
+from cvtsc_bench.learn.ppo import imitation_update, make_optimizer, ppo_update
 from cvtsc_bench.learn.rollout import TOKENS, collect_episode
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer, build_policies, frozen_policies
@@ -99,3 +101,26 @@ def test_max_pressure_teaches_the_light_policy() -> None:
         played.append(collect_episode(cfg, student, seed=5, teach=True)["batches"][TOKENS])
     assert np.array_equal(played[0]["actions"], played[1]["actions"])
     assert len(set(played[0]["actions"].tolist())) >= 2  # max-pressure switches phases
+
+
+def test_target_kl_ends_an_update_before_the_policy_moves_far() -> None:
+    """A policy cloned from the rule is peaked; one PPO update of its own episode moves it
+    far unless ``target_kl`` ends the minibatch passes."""
+    torch.manual_seed(0)
+    start = TokenActorCritic(width=16)
+    optimizer, rng = make_optimizer(start, TEACHING), np.random.default_rng(0)
+    for _ in range(12):
+        imitation_update(start, optimizer, _teacher_batch(0), TEACHING, rng)
+    played = collect_episode(TEACHING, {TOKENS: start.frozen()}, seed=12)["batches"][TOKENS]
+    obs = {k: torch.as_tensor(v) for k, v in played["obs"].items()}
+    moved = {}
+    for target in (0.0, 0.01):
+        net, cfg = copy.deepcopy(start), replace(TEACHING, target_kl=target)
+        going_on = make_optimizer(net, cfg)  # with the moments of the cloning, as in a run
+        going_on.load_state_dict(optimizer.state_dict())
+        stats = ppo_update(net, going_on, played, cfg, np.random.default_rng(0))
+        with torch.no_grad():
+            kl = torch.distributions.kl_divergence(start.evaluate(obs)[0], net.evaluate(obs)[0])
+        moved[target] = (stats["steps"], float(kl.mean()))
+    assert moved[0.01][0] < moved[0.0][0]  # fewer minibatch steps
+    assert moved[0.01][1] < 0.5 * moved[0.0][1]

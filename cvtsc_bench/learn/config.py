@@ -63,6 +63,10 @@ class TrainConfig:
     """Weight of the value loss."""
     entropy_coef: float = 0.01
     """Weight of the entropy bonus."""
+    target_kl: float = 0.0
+    """Stop an update's minibatch passes before a step once a minibatch's approximate KL from
+    the policy that played the batch exceeds 1.5 x this (0: never). A policy cloned from a
+    rule is peaked: unchecked, its first PPO updates moved it by a KL of 0.1-0.2 each."""
     max_grad_norm: float = 0.5
     """Gradient clipping (global norm) per network."""
     return_scaling: bool = True

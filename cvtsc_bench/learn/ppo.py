@@ -49,7 +49,8 @@ def ppo_update(
     """``cfg.epochs`` passes of minibatches over ``batch`` (obs, actions, logps, advantages,
     returns); ``critic_only`` trains the value alone (a warm start's first iterations).
     Returns the mean losses, entropy, approximate KL and each parameter group's gradient norm
-    before clipping (``grad_norm/0``: all, or the policy's; ``grad_norm/1``: the value's)."""
+    before clipping (``grad_norm/0``: all, or the policy's; ``grad_norm/1``: the value's).
+    ``cfg.target_kl`` ends the passes early (see :class:`TrainConfig`)."""
     old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
     adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
     adv = (adv - adv.mean()) / (adv.std() + 1e-8)
@@ -66,12 +67,16 @@ def ppo_update(
         loss = cfg.value_coef * value_loss
         if not critic_only:
             loss = loss + policy_loss - cfg.entropy_coef * entropy
-        with torch.no_grad():
-            kl = (old_logp[idx] - logp).mean()
+        with torch.no_grad():  # KL(old || new) estimated as E[(r - 1) - log r] (never < 0)
+            log_ratio = logp - old_logp[idx]
+            kl = (torch.expm1(log_ratio) - log_ratio).mean()
         return loss, {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
                       "entropy": entropy.item(), "approx_kl": kl.item()}  # fmt: skip
 
-    return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of)
+    def too_far(parts: dict[str, float]) -> bool:
+        return cfg.target_kl > 0 and parts["approx_kl"] > 1.5 * cfg.target_kl
+
+    return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of, too_far)
 
 
 def imitation_update(
@@ -111,22 +116,27 @@ def _minibatch_passes(
     cfg: TrainConfig,
     rng: np.random.Generator,
     loss_of: LossOf,
+    stop: Callable[[dict[str, float]], bool] | None = None,
 ) -> dict[str, float]:
     """``cfg.epochs`` seeded passes of minibatches, each parameter group clipped on its own;
-    returns the mean of each stat ``loss_of`` reports and of each group's gradient norm."""
+    ``stop`` ends them before a minibatch's step when its stats say so. Returns the mean of
+    each stat ``loss_of`` reports, of each group's gradient norm and the steps taken."""
     obs = _tensors(batch["obs"])
     actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
     returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
     n = len(actions)
     groups = policy.parameter_groups()
     totals: dict[str, float] = {f"grad_norm/{k}": 0.0 for k in range(len(groups))}
-    updates = 0
+    updates, stopped = 0, False
     for _ in range(cfg.epochs):
         order = rng.permutation(n)
         for start in range(0, n, cfg.minibatch):
             idx = torch.as_tensor(order[start : start + cfg.minibatch])
             dist, value = policy.evaluate(_take(obs, idx))
             loss, parts = loss_of(idx, dist, value, actions[idx], returns[idx])
+            if stop is not None and stop(parts):
+                stopped = True
+                break
             optimizer.zero_grad()
             loss.backward()
             for k, group in enumerate(groups):  # the norm before clipping, logged
@@ -136,7 +146,10 @@ def _minibatch_passes(
             for key, value_ in parts.items():
                 totals[key] = totals.get(key, 0.0) + value_
             updates += 1
+        if stopped:
+            break
     ordered = sorted(totals, key=lambda k: k.startswith("grad_norm/"))  # as logged before
     stats = {k: totals[k] / max(updates, 1) for k in ordered}
     stats["batch_size"] = float(n)
+    stats["steps"] = float(updates)
     return stats
