@@ -108,9 +108,13 @@ def test_target_kl_ends_an_update_before_the_policy_moves_far() -> None:
     far unless ``target_kl`` ends the minibatch passes."""
     torch.manual_seed(0)
     start = TokenActorCritic(width=16)
-    optimizer, rng = make_optimizer(start, TEACHING), np.random.default_rng(0)
-    for _ in range(12):
-        imitation_update(start, optimizer, _teacher_batch(0), TEACHING, rng)
+    cloning = replace(TEACHING, learning_rate=1e-3)  # a peaked policy in fewer passes
+    optimizer, rng = make_optimizer(start, cloning), np.random.default_rng(0)
+    taught = _teacher_batch(0)
+    for _ in range(4):
+        imitation_update(start, optimizer, taught, cloning, rng)
+    for group in optimizer.param_groups:  # PPO goes on at the recipe's rate
+        group["lr"] = TEACHING.learning_rate
     played = collect_episode(TEACHING, {TOKENS: start.frozen()}, seed=12)["batches"][TOKENS]
     obs = {k: torch.as_tensor(v) for k, v in played["obs"].items()}
     moved = {}
