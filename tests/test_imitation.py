@@ -15,7 +15,12 @@ import torch
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.policy import AgentFile
-from cvtsc_bench.learn.ppo import imitation_update, make_optimizer, ppo_update
+from cvtsc_bench.learn.ppo import (
+    grouped_optimizer_state,
+    imitation_update,
+    make_optimizer,
+    ppo_update,
+)
 from cvtsc_bench.learn.rollout import TOKENS, collect_episode
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer, build_policies, frozen_policies
@@ -128,3 +133,50 @@ def test_target_kl_ends_an_update_before_the_policy_moves_far() -> None:
         moved[target] = (stats["steps"], float(kl.mean()))
     assert moved[0.01][0] < moved[0.0][0]  # fewer minibatch steps
     assert moved[0.01][1] < 0.5 * moved[0.0][1]
+
+
+def test_past_the_kl_stop_the_value_trains_on_and_the_policy_stays() -> None:
+    torch.manual_seed(0)
+    net = TokenActorCritic(width=16)
+    played = collect_episode(TEACHING, {TOKENS: net.frozen()}, seed=12)["batches"][TOKENS]
+    cfg = replace(TEACHING, target_kl=1e-12)
+    optimizer = make_optimizer(net, cfg)
+    first = ppo_update(net, optimizer, played, cfg, np.random.default_rng(0))
+    assert first["steps"] == 1.0  # the second minibatch already passes the bound
+    # the policy has moved since it played: a second update stops before its first step
+    before = copy.deepcopy(net)
+    second = ppo_update(net, optimizer, played, cfg, np.random.default_rng(1))
+    assert second["steps"] == 0.0 and second["value_loss"] < first["value_loss"]
+    for (name, now), then in zip(net.named_parameters(), before.parameters(), strict=True):
+        policy_side = name.startswith(("actor.", "pointer."))
+        assert torch.equal(now, then) == policy_side, name
+
+
+def test_the_policy_learns_at_its_own_rate_once_ppo_runs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
+    cfg = TrainConfig(observation="tokens", scenario="t3", token_width=16, workers=1,
+                      episode_duration=150.0, episodes_per_iteration=1, total_steps=300,
+                      teacher="courteous", teacher_iterations=1, policy_learning_rate=1e-5,
+                      eval_every=5, eval_episodes=1, eval_duration=60.0)  # fmt: skip
+    trainer = Trainer(cfg, tmp_path / "run")
+    trainer.train(progress=False)
+    policy_group, value_group = trainer.optimizers[TOKENS].param_groups
+    assert (policy_group["lr"], value_group["lr"]) == (1e-5, cfg.learning_rate)
+    resumed = Trainer.resume(tmp_path / "run")
+    assert [g["lr"] for g in resumed.optimizers[TOKENS].param_groups] == [1e-5, cfg.learning_rate]
+
+
+def test_a_checkpoint_with_one_optimizer_group_resumes_grouped() -> None:
+    """Token checkpoints before the policy and value got groups of their own load as two."""
+    torch.manual_seed(0)
+    net = TokenActorCritic(width=16)
+    single = torch.optim.AdamW(net.parameters(), lr=1e-3)
+    for p in net.parameters():
+        p.grad = torch.full_like(p, 0.5)
+    single.step()
+    grouped = make_optimizer(net, TEACHING)
+    grouped.load_state_dict(grouped_optimizer_state(net, single.state_dict()))
+    for param in net.parameters():
+        assert torch.equal(grouped.state[param]["exp_avg"], single.state[param]["exp_avg"])

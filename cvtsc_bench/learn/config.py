@@ -46,6 +46,9 @@ class TrainConfig:
     """Hidden layer sizes of both the policy and the value MLP (ReLU). Paper: (2048, 1024)."""
     learning_rate: float = 3e-4
     """Adam learning rate for both networks (paper: 5e-6 with far larger networks)."""
+    policy_learning_rate: float = 0.0
+    """Token policies only: the policy network's learning rate in PPO updates (the value's
+    stays ``learning_rate``, as does the cloning's); 0: ``learning_rate``."""
     weight_decay: float = 1e-5
     """Adam weight decay (paper: 1e-3)."""
     gamma: float = 0.98
@@ -64,9 +67,9 @@ class TrainConfig:
     entropy_coef: float = 0.01
     """Weight of the entropy bonus."""
     target_kl: float = 0.0
-    """Stop an update's minibatch passes before a step once a minibatch's approximate KL from
-    the policy that played the batch exceeds 1.5 x this (0: never). A policy cloned from a
-    rule is peaked: unchecked, its first PPO updates moved it by a KL of 0.1-0.2 each."""
+    """Stop the policy's steps in an update once a minibatch's approximate KL from the policy
+    that played the batch exceeds 1.5 x this (0: never); the value trains on. A policy cloned
+    from a rule is peaked: unchecked, its first PPO updates moved it by a KL of 0.1-0.2 each."""
     max_grad_norm: float = 0.5
     """Gradient clipping (global norm) per network."""
     return_scaling: bool = True

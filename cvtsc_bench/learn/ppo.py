@@ -31,11 +31,34 @@ def _take(obs: torch.Tensor | dict[str, torch.Tensor], idx: torch.Tensor) -> Any
 def make_optimizer(policy: Any, cfg: TrainConfig) -> torch.optim.Optimizer:
     """Adam for the slot policies (as their shipped agents were trained); AdamW for the token
     policy, whose decay must not act like a gradient when the policy's own is small (see
-    ``TokenActorCritic``)."""
-    decoupled = len(policy.parameter_groups()) > 1
-    kind = torch.optim.AdamW if decoupled else torch.optim.Adam
-    return kind(policy.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay,
-                fused=True)  # fmt: skip
+    ``TokenActorCritic``), with the policy's and the value's parameters as two groups, so that
+    each can have its own learning rate (``TrainConfig.policy_learning_rate``)."""
+    groups = policy.parameter_groups()
+    if len(groups) == 1:
+        return torch.optim.Adam(groups[0], lr=cfg.learning_rate, weight_decay=cfg.weight_decay,
+                                fused=True)  # fmt: skip
+    return torch.optim.AdamW([{"params": g} for g in groups], lr=cfg.learning_rate,
+                             weight_decay=cfg.weight_decay, fused=True)  # fmt: skip
+
+
+def grouped_optimizer_state(policy: Any, state: dict[str, Any]) -> dict[str, Any]:
+    """A token policy's optimizer state saved with one parameter group (checkpoints before
+    the groups were split) in the grouped layout of :func:`make_optimizer`; else unchanged."""
+    groups = policy.parameter_groups()
+    if len(groups) == 1 or len(state["param_groups"]) == len(groups):
+        return state
+    (saved,) = state["param_groups"]
+    old_index = {id(p): i for i, p in zip(saved["params"], policy.parameters(), strict=True)}
+    new_groups, moments, k = [], {}, 0
+    for group in groups:
+        indices = []
+        for param in group:
+            if old_index[id(param)] in state["state"]:
+                moments[k] = state["state"][old_index[id(param)]]
+            indices.append(k)
+            k += 1
+        new_groups.append({**saved, "params": indices})
+    return {"state": moments, "param_groups": new_groups}
 
 
 def ppo_update(
@@ -56,7 +79,7 @@ def ppo_update(
     adv = (adv - adv.mean()) / (adv.std() + 1e-8)
 
     def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
-                returns: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:  # fmt: skip
+                returns: torch.Tensor) -> Terms:  # fmt: skip
         logp = dist.log_prob(actions)
         ratio = torch.exp(logp - old_logp[idx])
         a = adv[idx]
@@ -64,19 +87,17 @@ def ppo_update(
         policy_loss = policy_loss.mean()
         value_loss = ((value - returns) ** 2).mean()
         entropy = dist.entropy().mean()
-        loss = cfg.value_coef * value_loss
-        if not critic_only:
-            loss = loss + policy_loss - cfg.entropy_coef * entropy
         with torch.no_grad():  # KL(old || new) estimated as E[(r - 1) - log r] (never < 0)
             log_ratio = logp - old_logp[idx]
             kl = (torch.expm1(log_ratio) - log_ratio).mean()
-        return loss, {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
-                      "entropy": entropy.item(), "approx_kl": kl.item()}  # fmt: skip
+        return (policy_loss - cfg.entropy_coef * entropy, cfg.value_coef * value_loss,
+                {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
+                 "entropy": entropy.item(), "approx_kl": kl.item()})  # fmt: skip
 
     def too_far(parts: dict[str, float]) -> bool:
         return cfg.target_kl > 0 and parts["approx_kl"] > 1.5 * cfg.target_kl
 
-    return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of, too_far)
+    return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of, too_far, critic_only)
 
 
 def imitation_update(
@@ -92,21 +113,23 @@ def imitation_update(
     share of the teacher's choices the policy ranks first."""
 
     def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
-                returns: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:  # fmt: skip
+                returns: torch.Tensor) -> Terms:  # fmt: skip
         cross_entropy = -dist.log_prob(actions).mean()
         value_loss = ((value - returns) ** 2).mean()
         with torch.no_grad():
             accuracy = (dist.logits.argmax(dim=-1) == actions).float().mean()
-        loss = cross_entropy + cfg.value_coef * value_loss
-        return loss, {"policy_loss": cross_entropy.item(), "value_loss": value_loss.item(),
-                      "entropy": dist.entropy().mean().item(),
-                      "imitation/accuracy": accuracy.item()}  # fmt: skip
+        return (cross_entropy, cfg.value_coef * value_loss,
+                {"policy_loss": cross_entropy.item(), "value_loss": value_loss.item(),
+                 "entropy": dist.entropy().mean().item(),
+                 "imitation/accuracy": accuracy.item()})  # fmt: skip
 
     return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of)
 
 
-LossOf = Callable[..., tuple[torch.Tensor, dict[str, float]]]
-"""(minibatch indices, action distribution, values, actions, returns) -> (loss, its stats)."""
+Terms = tuple[torch.Tensor, torch.Tensor, dict[str, float]]
+"""A minibatch's (policy term, value term, stats) of the loss."""
+LossOf = Callable[..., Terms]
+"""(minibatch indices, action distribution, values, actions, returns) -> its terms."""
 
 
 def _minibatch_passes(
@@ -117,39 +140,50 @@ def _minibatch_passes(
     rng: np.random.Generator,
     loss_of: LossOf,
     stop: Callable[[dict[str, float]], bool] | None = None,
+    critic_only: bool = False,
 ) -> dict[str, float]:
-    """``cfg.epochs`` seeded passes of minibatches, each parameter group clipped on its own;
-    ``stop`` ends them before a minibatch's step when its stats say so. Returns the mean of
-    each stat ``loss_of`` reports, of each group's gradient norm and the steps taken."""
+    """``cfg.epochs`` seeded passes of minibatches, each parameter group clipped on its own.
+    Once ``stop`` says so of a minibatch's stats (before its step), the policy takes no more
+    steps and the value trains on alone (the value's loss never reaches the policy: with no
+    gradient the optimizer leaves its parameters as they are); ``critic_only``: so from the
+    start. Returns the mean of each stat (the policy's over the minibatches before the stop,
+    ``value_loss`` over all), each group's mean gradient norm over the steps that moved it,
+    and ``steps``: the policy's steps."""
     obs = _tensors(batch["obs"])
     actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
     returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
     n = len(actions)
     groups = policy.parameter_groups()
-    totals: dict[str, float] = {f"grad_norm/{k}": 0.0 for k in range(len(groups))}
-    updates, stopped = 0, False
+    totals: dict[str, float] = {}
+    counts: dict[str, int] = {}
+
+    def add(key: str, value: float) -> None:
+        totals[key] = totals.get(key, 0.0) + value
+        counts[key] = counts.get(key, 0) + 1
+
+    stopped = False
     for _ in range(cfg.epochs):
         order = rng.permutation(n)
         for start in range(0, n, cfg.minibatch):
             idx = torch.as_tensor(order[start : start + cfg.minibatch])
             dist, value = policy.evaluate(_take(obs, idx))
-            loss, parts = loss_of(idx, dist, value, actions[idx], returns[idx])
-            if stop is not None and stop(parts):
-                stopped = True
-                break
+            policy_term, value_term, parts = loss_of(idx, dist, value, actions[idx], returns[idx])
+            stopped = stopped or (stop is not None and stop(parts))
+            frozen = stopped or critic_only
             optimizer.zero_grad()
-            loss.backward()
+            (value_term if frozen else policy_term + value_term).backward()
             for k, group in enumerate(groups):  # the norm before clipping, logged
-                norm = torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm)
-                totals[f"grad_norm/{k}"] += float(norm)
+                norm = float(torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm))
+                if norm > 0.0:
+                    add(f"grad_norm/{k}", norm)
             optimizer.step()
             for key, value_ in parts.items():
-                totals[key] = totals.get(key, 0.0) + value_
-            updates += 1
-        if stopped:
-            break
+                if key == "value_loss" or not stopped:
+                    add(key, value_)
+            if not frozen:
+                add("steps", 1.0)
     ordered = sorted(totals, key=lambda k: k.startswith("grad_norm/"))  # as logged before
-    stats = {k: totals[k] / max(updates, 1) for k in ordered}
+    stats = {k: totals[k] / counts[k] for k in ordered if k != "steps"}
     stats["batch_size"] = float(n)
-    stats["steps"] = float(updates)
+    stats["steps"] = totals.get("steps", 0.0)
     return stats

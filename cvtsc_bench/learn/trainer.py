@@ -25,7 +25,12 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
-from cvtsc_bench.learn.ppo import imitation_update, make_optimizer, ppo_update
+from cvtsc_bench.learn.ppo import (
+    grouped_optimizer_state,
+    imitation_update,
+    make_optimizer,
+    ppo_update,
+)
 from cvtsc_bench.learn.rollout import (
     TOKENS,
     collect_episode,
@@ -172,7 +177,7 @@ class Trainer:
         for k, p in trainer.policies.items():
             p.load_state_dict(state["policies"][k])
         for k, o in trainer.optimizers.items():
-            o.load_state_dict(state["optimizers"][k])
+            o.load_state_dict(grouped_optimizer_state(trainer.policies[k], state["optimizers"][k]))
         trainer.iteration = state["iteration"]
         trainer.sim_seconds = state["sim_seconds"]
         trainer.decisions = state["decisions"]
@@ -345,6 +350,11 @@ class Trainer:
     def _update(
         self, policy: Any, optimizer: torch.optim.Optimizer, batch: dict[str, Any]
     ) -> dict[str, float]:
+        cfg = self.config
+        if len(optimizer.param_groups) > 1:  # a token policy: its own rate once PPO runs
+            cloning = self.iteration < cfg.teacher_iterations
+            rate = cfg.learning_rate if cloning else cfg.policy_learning_rate or cfg.learning_rate
+            optimizer.param_groups[0]["lr"] = rate
         if self.iteration < self.config.teacher_iterations:
             return imitation_update(policy, optimizer, batch, self.config, self.rng)
         critic_only = self.iteration < self.config.value_warmup
@@ -383,6 +393,8 @@ def _check_teachers(config: TrainConfig) -> None:
             )
     if config.teacher_iterations and not config.teacher:
         raise CvtscError("teacher_iterations is set but no teacher is named")
+    if config.policy_learning_rate and config.observation != TOKENS:
+        raise CvtscError("policy_learning_rate is for token policies (observation = 'tokens')")
 
 
 class _Logger:
