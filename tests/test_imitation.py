@@ -36,6 +36,14 @@ def _teacher_batch(seed_of_student: int) -> dict:
     return collect_episode(TEACHING, student, seed=11, teach=True)["batches"][TOKENS]
 
 
+def _taught_for_one_iteration(**fields: object) -> TrainConfig:
+    """A tiny run on t3: one iteration of the courteous rule, one of PPO."""
+    return TrainConfig(observation="tokens", scenario="t3", token_width=16, workers=1,
+                       episode_duration=150.0, episodes_per_iteration=1, total_steps=300,
+                       teacher="courteous", teacher_iterations=1, eval_episodes=1,
+                       **fields)  # type: ignore[arg-type]  # fmt: skip
+
+
 def test_the_teacher_plays_whatever_the_student_would_have_chosen() -> None:
     one, other = _teacher_batch(0), _teacher_batch(1)
     assert np.array_equal(one["actions"], other["actions"])  # the rule chose, not the student
@@ -63,10 +71,8 @@ def test_a_run_learns_from_its_teacher_then_goes_on_with_ppo(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
-    cfg = TrainConfig(observation="tokens", scenario="t3", token_width=16, workers=1,
-                      episode_duration=150.0, episodes_per_iteration=1, total_steps=300,
-                      teacher="courteous", teacher_iterations=1, rule_reference="courteous",
-                      eval_every=2, eval_episodes=1, eval_duration=200.0)  # fmt: skip
+    cfg = _taught_for_one_iteration(rule_reference="courteous", eval_every=2,
+                                    eval_duration=200.0)  # fmt: skip
     final = Trainer(cfg, tmp_path / "run").train(progress=False)
     with open(tmp_path / "run" / "progress.csv", newline="") as fh:
         taught, tuned = csv.DictReader(fh)
@@ -156,10 +162,7 @@ def test_the_policy_learns_at_its_own_rate_once_ppo_runs(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
-    cfg = TrainConfig(observation="tokens", scenario="t3", token_width=16, workers=1,
-                      episode_duration=150.0, episodes_per_iteration=1, total_steps=300,
-                      teacher="courteous", teacher_iterations=1, policy_learning_rate=1e-5,
-                      eval_every=5, eval_episodes=1, eval_duration=60.0)  # fmt: skip
+    cfg = _taught_for_one_iteration(policy_learning_rate=1e-5, eval_every=5, eval_duration=60.0)
     trainer = Trainer(cfg, tmp_path / "run")
     trainer.train(progress=False)
     policy_group, value_group = trainer.optimizers[TOKENS].param_groups
