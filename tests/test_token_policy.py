@@ -76,7 +76,7 @@ def test_one_network_reads_junctions_with_different_action_counts() -> None:
     logits, values = actor.forward(batch)
     assert logits.shape == (2, 9) and values.shape == (2,)  # padding beyond 9 actions is cut
     assert (logits[0, 4:] < -1e8).all() and (logits[1, :9] > -1e8).all()
-    actions, _, _ = actor.sample(stack([t3] * 200), np.random.default_rng(1))
+    actions, _ = actor.sample_actions(stack([t3] * 200), np.random.default_rng(1))
     assert set(actions.tolist()) <= {0, 1, 2, 3}
 
 

@@ -17,10 +17,6 @@ class Actor(Protocol):
 
     def greedy(self, obs: Any) -> int: ...
 
-    def sample(
-        self, obs: Any, rng: np.random.Generator
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
-
     def sample_actions(
         self, obs: Any, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]: ...
@@ -96,18 +92,11 @@ class FrozenPolicy:
         """The most likely action for one observation."""
         return int(np.argmax(self.forward(obs[None])[0][0]))
 
-    def sample(
-        self, obs: np.ndarray, rng: np.random.Generator
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(actions, log-probabilities, values) for a batch, actions drawn from the policy."""
-        logits, values = self.forward(obs)
-        actions, logps = draw(logits, rng)
-        return actions, logps, values.astype(np.float64)
-
     def sample_actions(
         self, obs: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]:
-        """(actions, log-probabilities) alone: the values come later, batched."""
+        """(actions, log-probabilities) for a batch, actions drawn from the policy (rollouts
+        compute the values later, batched)."""
         return draw(self.forward(obs)[0], rng)
 
 

@@ -130,8 +130,8 @@ def collect_episode(
     The agents that need a decision in a step are acted for together: one batched forward
     of the policy per layout; the values of an agent's decisions are computed at the end, in
     one batch (:func:`_finish`). ``teach``: the config's ``teacher`` controller chooses the
-    actions instead (the batch's actions are its choices; values and returns are the
-    policy's, as in PPO)."""
+    actions instead and the policy is not run (the batch's actions are its choices, with no
+    log-probability; values and returns are the policy's, as in PPO)."""
     rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
     teacher = load_controller(config.teacher) if teach else None
@@ -152,10 +152,14 @@ def collect_episode(
         for agent in env.agents:
             if infos[agent]["needs_action"]:
                 deciding.setdefault(layout[agent], []).append(agent)
-        taught = teacher.act(observations, infos) if teacher is not None else {}
+        taught = teacher.act(observations, infos) if teacher is not None else None
         for key, agents in deciding.items():
-            batch = stack([observations[a] for a in agents])
-            chosen, logps = policies[key].sample_actions(batch, rng)
+            if taught is None:
+                batch = stack([observations[a] for a in agents])
+                chosen, logps = policies[key].sample_actions(batch, rng)
+            else:  # the teacher's choices; imitation reads no log-probability
+                chosen = np.asarray([taught[a] for a in agents])
+                logps = np.full(len(agents), np.nan)
             for i, agent in enumerate(agents):
                 scale = (
                     return_scale(infos[agent]["vehicles"], capacity[agent], config.scaling_power)
@@ -165,7 +169,7 @@ def collect_episode(
                 previous = pending[agent]
                 if previous is not None:
                     trajectories[agent].add(previous)
-                action = int(taught[agent]) if teacher is not None else int(chosen[i])
+                action = int(chosen[i])
                 pending[agent] = _Pending(observations[agent], action, float(logps[i]), scale)
                 actions[agent] = action
         return actions

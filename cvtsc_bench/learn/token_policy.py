@@ -309,13 +309,6 @@ class TokenActor:
     def greedy(self, obs: dict[str, np.ndarray]) -> int:
         return int(np.argmax(self.logits(stack([obs]))[0]))  # type: ignore[arg-type]
 
-    def sample(
-        self, obs: dict[str, np.ndarray], rng: np.random.Generator
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        logits, values = self.forward(obs)
-        actions, logps = draw(logits, rng)
-        return actions, logps, values.astype(np.float64)
-
     def sample_actions(
         self, obs: dict[str, np.ndarray], rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]:

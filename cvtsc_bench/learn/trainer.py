@@ -92,7 +92,7 @@ class Trainer:
         torch.manual_seed(config.seed)
         torch.set_flush_denormal(True)  # a tiny weight must not make the update crawl
         self.policies = build_policies(config)
-        _check_teachers(config)
+        _check_settings(config)
         if config.init_policy:
             self._warm_start(config.init_policy)
         self.optimizers = {k: make_optimizer(p, config) for k, p in self.policies.items()}
@@ -351,14 +351,14 @@ class Trainer:
         self, policy: Any, optimizer: torch.optim.Optimizer, batch: dict[str, Any]
     ) -> dict[str, float]:
         cfg = self.config
+        cloning = self.iteration < cfg.teacher_iterations
         if len(optimizer.param_groups) > 1:  # a token policy: its own rate once PPO runs
-            cloning = self.iteration < cfg.teacher_iterations
             rate = cfg.learning_rate if cloning else cfg.policy_learning_rate or cfg.learning_rate
             optimizer.param_groups[0]["lr"] = rate
-        if self.iteration < self.config.teacher_iterations:
-            return imitation_update(policy, optimizer, batch, self.config, self.rng)
-        critic_only = self.iteration < self.config.value_warmup
-        return ppo_update(policy, optimizer, batch, self.config, self.rng, critic_only)
+        if cloning:
+            return imitation_update(policy, optimizer, batch, cfg, self.rng)
+        critic_only = self.iteration < cfg.value_warmup
+        return ppo_update(policy, optimizer, batch, cfg, self.rng, critic_only)
 
     def _evaluate(
         self, executor: Executor, road_signs: bool = False, rule: str = ""
@@ -378,9 +378,9 @@ class Trainer:
         return summarize_eval([t.result() for t in tasks])
 
 
-def _check_teachers(config: TrainConfig) -> None:
-    """The ``teacher`` and ``rule_reference`` load and act on what this run trains (one line
-    naming the mismatch otherwise)."""
+def _check_settings(config: TrainConfig) -> None:
+    """The ``teacher`` and ``rule_reference`` load and act on what this run trains, and the
+    fields that go with them are consistent (one line naming the mismatch otherwise)."""
     controls = controls_of(config)
     for field_name in ("teacher", "rule_reference"):
         name = getattr(config, field_name)
