@@ -91,6 +91,7 @@ def test_a_run_learns_from_its_teacher_then_goes_on_with_ppo(
     [
         ({"teacher": "tl-universal"}, "teacher tl-universal acts on signals"),
         ({"teacher_iterations": 3}, "no teacher is named"),
+        ({"teacher_coef": 0.1}, "no teacher is named"),
         ({"rule_reference": "no-such-rule"}, "no-such-rule"),
     ],
 )
@@ -112,6 +113,41 @@ def test_max_pressure_teaches_the_light_policy() -> None:
         played.append(collect_episode(cfg, student, seed=5, teach=True)["batches"][TOKENS])
     assert np.array_equal(played[0]["actions"], played[1]["actions"])
     assert len(set(played[0]["actions"].tolist())) >= 2  # max-pressure switches phases
+
+
+def test_a_watching_teacher_labels_the_students_own_decisions() -> None:
+    """With ``teacher_coef`` the student plays and the rule names its choice at each of the
+    student's decisions; without, the decisions carry no label."""
+    torch.manual_seed(0)
+    student = {TOKENS: TokenActorCritic(width=16).frozen()}
+    watched = collect_episode(replace(TEACHING, teacher_coef=0.5), student, seed=12)
+    alone = collect_episode(TEACHING, student, seed=12)
+    labelled, unlabelled = watched["batches"][TOKENS], alone["batches"][TOKENS]
+    assert np.array_equal(labelled["actions"], unlabelled["actions"])  # the student played
+    assert (labelled["taught"] >= 0).all() and (unlabelled["taught"] == -1).all()
+    assert (labelled["taught"] > 0).any()  # the rule would have halted CAVs here
+    assert (labelled["taught"] != labelled["actions"]).any()
+
+
+def test_kickstarting_pulls_the_policy_towards_the_teachers_choices() -> None:
+    """The cross-entropy towards the watching teacher's labels joins the PPO loss: the same
+    updates of the same batch leave the rule's choices far likelier with it than without."""
+    torch.manual_seed(0)
+    start = TokenActorCritic(width=16)
+    cfg = replace(TEACHING, teacher_coef=1.0, epochs=4)
+    played = collect_episode(cfg, {TOKENS: start.frozen()}, seed=12)["batches"][TOKENS]
+    agreement = {}
+    for coef in (0.0, 1.0):
+        net, run = copy.deepcopy(start), replace(cfg, teacher_coef=coef)
+        optimizer, rng = make_optimizer(net, run), np.random.default_rng(0)
+        for _ in range(4):
+            stats = ppo_update(net, optimizer, played, run, rng)
+        with torch.no_grad():
+            dist, _ = net.evaluate({k: torch.as_tensor(v) for k, v in played["obs"].items()})
+            taught = torch.as_tensor(played["taught"])
+            agreement[coef] = float(dist.log_prob(taught).mean())  # mean log-likelihood
+    assert "teacher/agreement" in stats
+    assert agreement[1.0] > agreement[0.0] + 0.1, agreement
 
 
 def test_target_kl_ends_an_update_before_the_policy_moves_far() -> None:

@@ -106,6 +106,11 @@ class TrainConfig:
     ``total_steps``. Empty: none."""
     teacher_iterations: int = 0
     """Iterations the ``teacher`` plays before PPO takes over."""
+    teacher_coef: float = 0.0
+    """Once PPO runs, the ``teacher`` keeps watching: it names its choice at each of the
+    policy's own decisions, and a cross-entropy towards that choice with this weight joins
+    the PPO loss (kickstarting), so the policy leaves the rule only where the advantages
+    say so consistently. 0: the teacher stops at ``teacher_iterations``."""
     rule_reference: str = ""
     """A controller evaluated once on the evaluation episodes beside road signs, the second
     line the curves are read against (``rule_eval.json``); empty: none."""

@@ -73,10 +73,15 @@ def ppo_update(
     returns); ``critic_only`` trains the value alone (a warm start's first iterations).
     Returns the mean losses, entropy, approximate KL and each parameter group's gradient norm
     before clipping (``grad_norm/0``: all, or the policy's; ``grad_norm/1``: the value's).
-    ``cfg.target_kl`` ends the passes early (see :class:`TrainConfig`)."""
+    ``cfg.target_kl`` ends the passes early (see :class:`TrainConfig`). With a
+    ``cfg.teacher_coef`` the cross-entropy towards the batch's ``taught`` labels joins the
+    policy's loss (``teacher/cross_entropy``; ``teacher/agreement``: the share of them the
+    policy ranks first)."""
     old_logp = torch.as_tensor(batch["logps"], dtype=torch.float32)
     adv = torch.as_tensor(batch["advantages"], dtype=torch.float32)
     adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    taught = torch.as_tensor(batch.get("taught", np.full(len(adv), -1)), dtype=torch.int64)
+    kickstart = cfg.teacher_coef > 0 and bool((taught >= 0).any())
 
     def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
                 returns: torch.Tensor) -> Terms:  # fmt: skip
@@ -90,9 +95,19 @@ def ppo_update(
         with torch.no_grad():  # KL(old || new) estimated as E[(r - 1) - log r] (never < 0)
             log_ratio = logp - old_logp[idx]
             kl = (torch.expm1(log_ratio) - log_ratio).mean()
-        return (policy_loss - cfg.entropy_coef * entropy, cfg.value_coef * value_loss,
-                {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
-                 "entropy": entropy.item(), "approx_kl": kl.item()})  # fmt: skip
+        policy_term = policy_loss - cfg.entropy_coef * entropy
+        stats = {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
+                 "entropy": entropy.item(), "approx_kl": kl.item()}  # fmt: skip
+        labels = taught[idx]
+        watched = labels >= 0
+        if kickstart and bool(watched.any()):
+            cross_entropy = -dist.log_prob(labels.clamp(min=0))[watched].mean()
+            policy_term = policy_term + cfg.teacher_coef * cross_entropy
+            with torch.no_grad():
+                agree = (dist.logits.argmax(dim=-1) == labels)[watched].float().mean()
+            stats.update({"teacher/cross_entropy": cross_entropy.item(),
+                          "teacher/agreement": agree.item()})  # fmt: skip
+        return policy_term, cfg.value_coef * value_loss, stats
 
     def too_far(parts: dict[str, float]) -> bool:
         return cfg.target_kl > 0 and parts["approx_kl"] > 1.5 * cfg.target_kl

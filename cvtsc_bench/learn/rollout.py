@@ -27,7 +27,9 @@ TOKENS = "tokens"
 """The layout key of the token observation: one policy for every junction of every net."""
 MIXTURE = "mixture"
 """``scenario = "mixture"``: each episode's seed draws its net (:func:`episode_scenario`)."""
-MIXTURE_SHIPPED = ("t3", "tulla", "corridor")
+MIXTURE_SHIPPED = ("t3-v0", "tulla-v0", "corridor-v0")
+"""The shipped scenarios of a mixture, versions pinned: a run's episodes stay the same when
+a scenario gets a new version."""
 MIXTURE_SHIPPED_SHARE = 0.25
 """Share of a mixture's episodes on the shipped scenarios; the rest on generated junctions."""
 TRAIN_JUNCTIONS = 1000
@@ -92,12 +94,17 @@ def make_env(config: TrainConfig, duration: float, demand: str, seed: int) -> Cv
     )
 
 
+NO_LABEL = -1
+"""``taught`` of a decision no teacher watched."""
+
+
 @dataclass
 class _Pending:
     obs: Observation
     action: int
     logp: float
     scale: float
+    taught: int = NO_LABEL
     reward: float = 0.0
     seconds: int = 0
 
@@ -110,6 +117,7 @@ class Trajectory:
     actions: list[int] = field(default_factory=list)
     logps: list[float] = field(default_factory=list)
     scales: list[float] = field(default_factory=list)
+    taught: list[int] = field(default_factory=list)
     rewards: list[float] = field(default_factory=list)
     seconds: list[int] = field(default_factory=list)
 
@@ -118,6 +126,7 @@ class Trajectory:
         self.actions.append(p.action)
         self.logps.append(p.logp)
         self.scales.append(p.scale)
+        self.taught.append(p.taught)
         self.rewards.append(p.reward)
         self.seconds.append(p.seconds)
 
@@ -131,10 +140,13 @@ def collect_episode(
     of the policy per layout; the values of an agent's decisions are computed at the end, in
     one batch (:func:`_finish`). ``teach``: the config's ``teacher`` controller chooses the
     actions instead and the policy is not run (the batch's actions are its choices, with no
-    log-probability; values and returns are the policy's, as in PPO)."""
+    log-probability; values and returns are the policy's, as in PPO). With a
+    ``teacher_coef`` the teacher watches the policy's episodes too and its choice at each
+    decision goes into the batch (``taught``; :data:`NO_LABEL` where it does not watch)."""
     rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
-    teacher = load_controller(config.teacher) if teach else None
+    watch = bool(config.teacher) and (teach or config.teacher_coef > 0)
+    teacher = load_controller(config.teacher) if watch else None
     gamma = config.gamma
     layout = {a: layout_key(env, a) for a in env.possible_agents}
     capacity = {
@@ -154,11 +166,12 @@ def collect_episode(
                 deciding.setdefault(layout[agent], []).append(agent)
         taught = teacher.act(observations, infos) if teacher is not None else None
         for key, agents in deciding.items():
-            if taught is None:
+            labels = [taught[a] for a in agents] if taught else [NO_LABEL] * len(agents)
+            if not teach:
                 batch = stack([observations[a] for a in agents])
                 chosen, logps = policies[key].sample_actions(batch, rng)
             else:  # the teacher's choices; imitation reads no log-probability
-                chosen = np.asarray([taught[a] for a in agents])
+                chosen = np.asarray(labels)
                 logps = np.full(len(agents), np.nan)
             for i, agent in enumerate(agents):
                 scale = (
@@ -170,7 +183,9 @@ def collect_episode(
                 if previous is not None:
                     trajectories[agent].add(previous)
                 action = int(chosen[i])
-                pending[agent] = _Pending(observations[agent], action, float(logps[i]), scale)
+                pending[agent] = _Pending(
+                    observations[agent], action, float(logps[i]), scale, int(labels[i])
+                )
                 actions[agent] = action
         return actions
 
@@ -244,11 +259,13 @@ def _finish(
             config.gae_lambda,
         )
         batch = out.setdefault(
-            layout[agent], {"obs": [], "actions": [], "logps": [], "advantages": [], "returns": []}
+            layout[agent],
+            {"obs": [], "actions": [], "logps": [], "taught": [], "advantages": [], "returns": []},
         )
         batch["obs"].append(stack(traj.obs))
         batch["actions"].append(np.asarray(traj.actions))
         batch["logps"].append(np.asarray(traj.logps))
+        batch["taught"].append(np.asarray(traj.taught, dtype=np.int64))
         batch["advantages"].append(adv * scales)
         batch["returns"].append(ret * scales)
     return {key: {k: concatenate(v) for k, v in b.items()} for key, b in out.items()}

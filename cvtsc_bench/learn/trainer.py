@@ -391,8 +391,8 @@ def _check_settings(config: TrainConfig) -> None:
             raise CvtscError(
                 f"{field_name} {name} acts on {other}; this run trains a controller of {controls}"
             )
-    if config.teacher_iterations and not config.teacher:
-        raise CvtscError("teacher_iterations is set but no teacher is named")
+    if (config.teacher_iterations or config.teacher_coef) and not config.teacher:
+        raise CvtscError("teacher_iterations or teacher_coef is set but no teacher is named")
     if config.policy_learning_rate and config.observation != TOKENS:
         raise CvtscError("policy_learning_rate is for token policies (observation = 'tokens')")
 
