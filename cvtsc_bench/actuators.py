@@ -3,7 +3,9 @@
 * :class:`CourtesyStops` (``cav``): stop-line stops for the CAVs of the halted movements;
 * :class:`SignalPhases` (``signals``): the wanted green phase, through amber and all-red.
 
-Lights that run by themselves (``actuated``, ``static``) need none.
+Lights that run by themselves (``actuated``, ``static``) need none, unless the scenario asks
+for the junction clearance (:class:`JunctionClearance`; :class:`ProgramClearance` applies it
+to their programs).
 """
 
 from __future__ import annotations
@@ -18,6 +20,9 @@ STOP_MARGIN = 0.5
 ENTERING, MOVING = 10.0, 0.5
 """m, m/s: a vehicle this close to its stop line and moving counts as entering the junction
 (courtesy clearance)."""
+PRIORITY_HOLD_MAX = 10
+"""s: the most the courtesy clearance keeps a CAV of a priority movement stopped after its
+halt ended (two vehicles waiting inside the junction for each other can wait long)."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
 AMBER = 3
@@ -26,24 +31,29 @@ ALL_RED = 2
 """s of clearance after the amber: links that lost green stay red before the new ones go
 green, so a vehicle that entered on amber clears the junction (without it SUMO shows
 junction collisions between amber runners and the next phase)."""
+CLEARANCE_EXTENSION_MAX = 10
+"""s: the most one all-red is extended while vehicles stand inside the junction."""
 
 
 class CourtesyStops:
     """Courtesy control: a CAV on a halted movement gets a stop at the stop line, if it can
     still stop comfortably; the stop is cancelled once the action no longer halts it.
 
-    With ``clearance``, the stop of a CAV on a movement that itself yields (a main-road left
-    turn) is cancelled only once no vehicle that yields to it is inside the junction or
-    entering it. Without it, SUMO lets such a CAV, resuming from its stop at the line, drive
-    into a yielding vehicle that went while it stood and is crossing now: a collision
-    (``tests/test_safety.py`` shows one on a two-lane four-way). Priority movements resume at
-    once (SUMO handles them: no collision in the suites)."""
+    With ``clearance``, a CAV's stop outlasts its halt while a vehicle that yields to it is
+    inside the junction or, for a movement that itself yields, entering it (the rules and
+    their bound: :meth:`_cleared`). Without it, SUMO lets a CAV
+    resuming from its stop at the line drive into a yielding vehicle that went while it stood
+    and is crossing now (``tests/test_safety.py``: a main-road left turner on a two-lane
+    four-way; on the corridor a release from a main-road stop set off two vehicles waiting
+    inside the junction into each other)."""
 
     def __init__(self, api: Any, clearance: bool = False) -> None:
         self._api = api
         self.clearance = clearance
         self._decel: dict[str, float] = {}
         """vehicle -> its comfortable deceleration (asked once per vehicle)"""
+        self._held: dict[str, int] = {}
+        """CAV of a priority movement -> s the clearance has kept it stopped past its halt"""
 
     def apply(self, agent: AgentState) -> None:
         """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
@@ -81,32 +91,41 @@ class CourtesyStops:
             del agent.commanded[vid]
             self._cancel(vid)
 
-    @staticmethod
-    def _cleared(agent: AgentState, vehicles: list[str]) -> list[str]:
-        """Those of ``vehicles`` (stopped CAVs about to go) that may go now: all but those on
-        a movement that itself yields while a vehicle of a movement yielding to it is inside
-        the junction or entering it (moving, within ``ENTERING`` m of its stop line)."""
+    def _cleared(self, agent: AgentState, vehicles: list[str]) -> list[str]:
+        """Those of ``vehicles`` (stopped CAVs about to go) that may go now: all but those
+        while a vehicle of a movement yielding to theirs is inside the junction (for a CAV
+        on a priority movement, at most ``PRIORITY_HOLD_MAX`` s), or, for a CAV on a
+        movement that itself yields (a main-road left turn), entering it too (moving, within
+        ``ENTERING`` m of its stop line)."""
         movements = agent.inter.movements
         segments = agent.inter.segments
-        inside = {
-            row.movement for row in agent.zone
-            if row.movement >= 0 and (segments[row.segment].kind == "internal"
-                                      or (row.distance < ENTERING and row.speed > MOVING))
-        }  # fmt: skip
-        if not inside:
+        inside: set[int] = set()
+        entering: set[int] = set()
+        for row in agent.zone:
+            if row.movement < 0:
+                continue
+            if segments[row.segment].kind == "internal":
+                inside.add(row.movement)
+            elif row.distance < ENTERING and row.speed > MOVING:
+                entering.add(row.movement)
+        if not inside and not entering:
             return vehicles
         movement_of = {row.id: row.movement for row in agent.zone}
         out = []
         for vid in vehicles:
             m = movement_of.get(vid, -1)
-            # a minor movement (one that yields, e.g. a main-road left turn) resuming: SUMO
-            # lets it run into the vehicles that yield to it and went while it stood
-            if (
-                m < 0
-                or not movements[m].yields_to
-                or not any(m in movements[f].yields_to for f in inside)
-            ):
+            # a CAV resuming from its stop does not announce itself in time: SUMO lets it run
+            # into the vehicles that yield to it and went while it stood
+            minor = m >= 0 and bool(movements[m].yields_to)
+            foes = inside | entering if minor else inside
+            if m < 0 or not any(m in movements[f].yields_to for f in foes):
                 out.append(vid)
+            elif not minor:
+                held = self._held[vid] = self._held.get(vid, 0) + 1
+                if held > PRIORITY_HOLD_MAX:
+                    out.append(vid)
+        for vid in out:
+            self._held.pop(vid, None)
         return out
 
     def _cancel(self, vid: str) -> None:
@@ -120,11 +139,108 @@ class CourtesyStops:
             pass  # the vehicle left the simulation or already passed
 
 
-class SignalPhases:
-    """The signalized variant: the env drives each light phase by phase."""
+class JunctionClearance:
+    """Junction clearance for lights: an all-red does not end while a vehicle whose link is
+    red is still inside the junction (by at most ``CLEARANCE_EXTENSION_MAX`` s).
+
+    A permissive left turner that found no gap in its green waits at its point inside the
+    junction through amber and all-red; SUMO's junction model ignores it once the cross
+    traffic has green, and both go (a known SUMO limitation, eclipse-sumo/sumo#2975):
+    actuated's corridor collisions (``tests/test_safety.py``). Real controllers extend the
+    all-red for such vehicles; so does this."""
 
     def __init__(self, api: Any) -> None:
         self._api = api
+        self._chains: dict[str, list[tuple[str, ...]]] = {}
+        """light -> per link index, the internal lanes a vehicle crosses the junction on"""
+        self._extended: dict[str, int] = {}
+
+    def _chain(self, tls: str) -> list[tuple[str, ...]]:
+        chains = self._chains.get(tls)
+        if chains is None:
+            chains = []
+            for link in self._api.trafficlight.getControlledLinks(tls):
+                lanes: list[str] = []
+                via = link[0][2] if link else ""
+                while via.startswith(":") and via not in lanes:
+                    lanes.append(via)
+                    nexts = [n[0] for n in self._api.lane.getLinks(via) if n[0].startswith(":")]
+                    via = nexts[0] if nexts else ""
+                chains.append(tuple(lanes))
+            self._chains[tls] = chains
+        return chains
+
+    def hold(self, tls: str, state: str) -> bool:
+        """Whether the all-red ``state`` of ``tls`` lasts one s more: a vehicle on a red
+        link is still inside the junction, and the extension has not reached its bound."""
+        if self._extended.get(tls, 0) >= CLEARANCE_EXTENSION_MAX:
+            return False
+        lane_count = self._api.lane.getLastStepVehicleNumber
+        chains = self._chain(tls)
+        inside = any(
+            lane_count(lane) > 0
+            for signal, lanes in zip(state, chains, strict=True)
+            if signal in "rR"
+            for lane in lanes
+        )
+        if inside:
+            self._extended[tls] = self._extended.get(tls, 0) + 1
+        return inside
+
+    def done(self, tls: str) -> None:
+        """The all-red of ``tls`` ended: the next one starts unextended."""
+        self._extended[tls] = 0
+
+
+class ProgramClearance:
+    """The junction clearance on lights that run their own programs (``actuated``,
+    ``static``): a phase without amber before one that gives a red link green is the
+    all-red; its end waits while :meth:`JunctionClearance.hold` says so."""
+
+    def __init__(self, api: Any) -> None:
+        self._api = api
+        self.clearance = JunctionClearance(api)
+        self._all_red: dict[str, dict[int, str]] = {}
+        """light -> its program's all-red phases (index -> state)"""
+
+    def _phases(self, tls: str) -> dict[int, str]:
+        found = self._all_red.get(tls)
+        if found is None:
+            tl = self._api.trafficlight
+            program = tl.getProgram(tls)
+            logic = next(x for x in tl.getAllProgramLogics(tls) if x.programID == program)
+            states = [phase.state for phase in logic.phases]
+            found = {
+                k: state
+                for k, state in enumerate(states)
+                if "y" not in state.lower() and _gives_green(state, states[(k + 1) % len(states)])
+            }
+            self._all_red[tls] = found
+        return found
+
+    def apply(self, agent: AgentState) -> None:
+        tls_id = agent.inter.tls_id
+        tl = self._api.trafficlight
+        state = self._phases(tls_id).get(tl.getPhase(tls_id))
+        if state is None:
+            self.clearance.done(tls_id)
+            return
+        ends_now = tl.getNextSwitch(tls_id) - self._api.simulation.getTime() <= 1.0
+        if ends_now and self.clearance.hold(tls_id, state):
+            tl.setPhaseDuration(tls_id, 2.0)  # the switch one s later than it was due
+
+
+def _gives_green(state: str, following: str) -> bool:
+    return any(c in "rR" and n in "Gg" for c, n in zip(state, following, strict=True))
+
+
+class SignalPhases:
+    """The signalized variant: the env drives each light phase by phase (with a
+    :class:`JunctionClearance` where the scenario asks for it)."""
+
+    def __init__(self, api: Any, clearance: JunctionClearance | None = None) -> None:
+        self._api = api
+        self.clearance = clearance
 
     def start(self, agents: Iterable[AgentState]) -> None:
         """At an episode's start every light shows its first green phase."""
@@ -136,6 +252,10 @@ class SignalPhases:
         AMBER s of amber and ALL_RED s of clearance, during which actions are ignored."""
         tls = self._api.trafficlight
         if agent.amber_left > 0:
+            if agent.amber_left == 1 and self.clearance is not None:
+                if self.clearance.hold(agent.inter.tls_id, agent.clearance_state(agent.target)):
+                    return  # the all-red shows one s more
+                self.clearance.done(agent.inter.tls_id)
             agent.amber_left -= 1
             if agent.amber_left == ALL_RED:
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
@@ -150,12 +270,17 @@ class SignalPhases:
             agent.green_for += 1  # the green shows for the coming second
 
 
+Actuator = CourtesyStops | SignalPhases | ProgramClearance
+
+
 def make_actuator(
-    control: str, api: Any, clearance: bool = False
-) -> CourtesyStops | SignalPhases | None:
-    """The actuator of a control kind; None where the lights run their own programs."""
+    control: str, api: Any, clearance: bool = False, light_clearance: bool = False
+) -> Actuator | None:
+    """The actuator of a control kind (``clearance``: the courtesy clearance;
+    ``light_clearance``: the junction clearance); None where lights run their own programs
+    untouched."""
     if control == "cav":
         return CourtesyStops(api, clearance)
     if control == "signals":
-        return SignalPhases(api)
-    return None
+        return SignalPhases(api, JunctionClearance(api) if light_clearance else None)
+    return ProgramClearance(api) if light_clearance else None

@@ -21,6 +21,7 @@ from cvtsc_bench.actuators import (  # noqa: F401  (re-exported)
     AMBER,
     STOP_DURATION,
     STOP_MARGIN,
+    Actuator,
     CourtesyStops,
     SignalPhases,
     make_actuator,
@@ -156,7 +157,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
                                     self._session)  # fmt: skip
         self._next_seed = 0 if seed is None else int(seed)
         self.seed: int | None = None
-        self._actuator: CourtesyStops | SignalPhases | None = None
+        self._actuator: Actuator | None = None
         """what the actions do in SUMO (made when a simulation starts; None: lights that run
         by themselves)"""
         self._positions: dict[str, tuple[float, float]] = {}
@@ -215,7 +216,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         for agent_id, state in self._agents.items():
             state.action = int(actions[agent_id])
             # courtesy at action 0 with no stop to cancel: the road signs rule, nothing to do
-            if actuator is not None and (state.signals or state.action or state.commanded):
+            if actuator is not None and (state.lights or state.action or state.commanded):
                 actuator.apply(state)
         api = self._api
         try:
@@ -357,7 +358,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def _start_simulation(self) -> None:
         assert self.seed is not None
         self._episode.start(self.seed)
-        self._actuator = make_actuator(self.control, self._api, self.scenario.courtesy_clearance)
+        self._actuator = make_actuator(self.control, self._api, self.scenario.courtesy_clearance,
+                                       self.scenario.light_clearance)  # fmt: skip
         self._zone_reader = make_zone_reader(
             self._api,
             self._session.backend,

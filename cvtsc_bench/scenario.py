@@ -1,7 +1,8 @@
 """What a scenario is: a net plus one small declaration, versioned (``t3-v0``).
 
 Shipped scenarios live in ``scenarios/NAME/`` (installed as ``cvtsc_bench.scenarios``) as plain
-SUMO sources, the built ``.net.xml`` and a ``scenario.toml``. A user's own net becomes a
+SUMO sources, the built ``.net.xml`` and a declaration per version (``scenario.toml``, and
+``scenario-vN.toml`` for later versions over the same net). A user's own net becomes a
 scenario through :func:`custom_scenario`. The env never branches on a scenario's name.
 """
 
@@ -85,6 +86,11 @@ class Scenario:
     to it is inside or entering the junction (``actuators.CourtesyStops``). On for users'
     nets; the v0 scenarios and ``random-junction-v0`` keep their published behaviour (off;
     the declaration's ``[control] clearance``)."""
+    light_clearance: bool = False
+    """A light's all-red lasts while a vehicle whose link is red is still inside the junction
+    (``actuators.JunctionClearance``), for the env's phases and for programs that run by
+    themselves. On for users' nets; off in the v0 scenarios (the declaration's
+    ``[control] light_clearance``)."""
     own_lights: bool = False
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""
@@ -234,8 +240,8 @@ def _built_signals_net(net_file: str, agents: tuple[str, ...] | None, kind: str)
     return out
 
 
-def _from_declaration(directory: Path) -> Scenario:
-    decl_path = directory / "scenario.toml"
+def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scenario:
+    decl_path = directory / file_name
     try:
         decl = tomllib.loads(decl_path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:
@@ -268,6 +274,7 @@ def _from_declaration(directory: Path) -> Scenario:
         arrivals=str(demand.get("arrivals", "poisson")),
         depart_speed=str(demand.get("depart_speed", "max")),
         courtesy_clearance=bool(decl.get("control", {}).get("clearance", False)),
+        light_clearance=bool(decl.get("control", {}).get("light_clearance", False)),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),
         test_duration=float(episode.get("test", 3600)),
@@ -283,8 +290,11 @@ def shipped_scenarios() -> dict[str, Scenario]:
     found: dict[str, Scenario] = {}
     root = shipped.scenarios_folder()
     for directory in sorted(p for p in root.iterdir() if (p / "scenario.toml").is_file()):
-        scenario = _from_declaration(directory)
-        found[scenario.id] = scenario
+        for declaration in sorted(directory.glob("scenario*.toml")):
+            scenario = _from_declaration(directory, declaration.name)
+            if scenario.id in found:
+                raise CvtscError(f"{declaration}: {scenario.id} is declared twice")
+            found[scenario.id] = scenario
     return found
 
 
@@ -338,6 +348,7 @@ def custom_scenario(
         cav_types=tuple(cav_types),
         own_lights=network.light_junctions > 0,
         courtesy_clearance=True,
+        light_clearance=True,
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

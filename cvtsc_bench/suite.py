@@ -99,7 +99,20 @@ _ALL = (
         episodes=10,
         duration=3600.0,
         seed=300_000,
-        description="three junctions: 3 densities x 10 one-hour episodes x 3 CAV rates",
+        description="three junctions: 3 densities x 10 one-hour episodes x 3 CAV rates "
+        "(superseded by corridor-v1: three of its baselines collide here)",
+    ),
+    Suite(
+        name="corridor",
+        version=1,
+        scenario="corridor-v1",
+        cav_rates=(0.3, 0.5, 0.7),
+        demands=("500-1500", "1000-2000", "1500-2500"),
+        episodes=10,
+        duration=3600.0,
+        seed=300_000,
+        description="corridor-v0's settings and seeds on corridor-v1 (courtesy and junction "
+        "clearance, no driver impatience): 3 densities x 10 one-hour episodes x 3 CAV rates",
     ),
     Suite(
         name="quick",

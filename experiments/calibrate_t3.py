@@ -114,7 +114,7 @@ CHANGES = {
     "even-arrivals": Change("each route's vehicles evenly spaced under its flow (as SUMO's "
                             "`<flow vehsPerHour>`), not a Poisson process", arrivals="even"),
     "no-impatience": Change("--time-to-impatience 0: waiting drivers never grow impatient "
-                            "(SUMO's default: impatience 0 -> 1 over 180 s of waiting)",
+                            "(SUMO's default: impatience 0 -> 1 over 300 s of waiting)",
                             sumo=("--time-to-impatience", "0")),
     "impatience-1": Change("vType impatience 1: minor-road drivers impede priority traffic "
                            "from the start", vehicles=(("impatience", "1"),)),

@@ -5,8 +5,8 @@ read from the committed evidence (never written by hand).
     python experiments/safety_table.py            # rewrite the block in README.md
     python experiments/safety_table.py --check    # exit 1 if the README block is stale
 
-A ``cav_blind`` controller's rows at the five CAV rates are one simulation relabelled, so its
-counts are taken at one rate (the lowest) rather than summed five times.
+A ``cav_blind`` controller's rows at the suite's CAV rates are one simulation relabelled, so
+its counts are taken at one rate (the lowest) rather than summed once per rate.
 """
 
 from __future__ import annotations
@@ -21,6 +21,8 @@ from pathlib import Path
 
 from readme_block import update_block
 
+from cvtsc_bench.controllers import load_controller
+
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
 BEGIN = "<!-- safety:begin (python experiments/safety_table.py) -->"
@@ -31,13 +33,15 @@ KEYS = ("collisions", "teleports", "emergency_brakes")
 def totals(rows: list[dict[str, str]]) -> dict[tuple[str, str], dict[str, int]]:
     """(suite, controller) -> summed safety counts and episodes."""
     by_rate: dict[tuple[str, str], dict[str, list[dict[str, str]]]] = defaultdict(dict)
+    blind: dict[tuple[str, str], bool] = {}
     for row in rows:
-        by_rate[(row["suite"], row["name"])].setdefault(row["cav_rate"], []).append(row)
+        key = (row["suite"], row["name"])
+        by_rate[key].setdefault(row["cav_rate"], []).append(row)
+        blind[key] = bool(getattr(load_controller(row["controller"]), "cav_blind", False))
     out: dict[tuple[str, str], dict[str, int]] = {}
     for key, rates in by_rate.items():
-        # identical counts at every rate: one simulation relabelled (cav_blind)
-        signatures = {tuple(tuple(r[k] for k in KEYS) for r in rs) for rs in rates.values()}
-        chosen = [rates[min(rates)]] if len(signatures) == 1 and len(rates) > 1 else rates.values()
+        # a cav_blind controller's rates are one simulation relabelled: counted once
+        chosen = [rates[min(rates)]] if blind[key] else rates.values()
         sums = dict.fromkeys((*KEYS, "episodes"), 0)
         for rate_rows in chosen:
             for row in rate_rows:

@@ -188,7 +188,7 @@ def test_net_without_controllable_intersection(capsys, tmp_path: Path) -> None:
 
 
 def test_unknown_scenario_lists_valid_ones(capsys) -> None:
-    _bad(capsys, ["run", "--scenario", "t4"], "valid: corridor-v0, t3-v0, tulla-v0")
+    _bad(capsys, ["run", "--scenario", "t4"], "valid: corridor-v0, corridor-v1, t3-v0, tulla-v0")
 
 
 def test_unknown_controller_lists_valid_ones(capsys) -> None:

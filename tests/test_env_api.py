@@ -136,7 +136,7 @@ def test_bad_constructor_arguments() -> None:
 def test_registry_refuses_overwrite_and_lists_ids() -> None:
     with pytest.raises(CvtscError, match="already registered"):
         cvtsc_bench.register("t3-v0", lambda **kw: None)
-    with pytest.raises(CvtscError, match="valid: corridor-actuated-v0, corridor-signals-v0"):
+    with pytest.raises(CvtscError, match="valid: corridor-actuated-v0, corridor-actuated-v1, "):
         cvtsc_bench.make("t4-v0")
     assert {"t3-v0", "t3-signals-v0", "t3-actuated-v0", "t3-tokens-v0"} <= set(
         cvtsc_bench.registered_ids()

@@ -29,7 +29,7 @@ def test_seeds_are_shared_across_cav_rates() -> None:
     for task in suite.tasks():
         by_rate.setdefault(task.setting.cav_rate, []).append(task.seed)
     assert len({tuple(seeds) for seeds in by_rate.values()}) == 1
-    with pytest.raises(CvtscError, match="valid: corridor-v0, paper-t3-v0"):
+    with pytest.raises(CvtscError, match="valid: corridor-v0, corridor-v1, paper-t3-v0"):
         get_suite("nope")
 
 

@@ -16,7 +16,8 @@ REPLAYED = [  # (suite, controller, CAV rate, demand, episode index): courtesy, 
     ("paper-t3-v0", "cvtsc", 0.5, "1000-2000", 3),
     ("paper-t3-v0", "courteous", 0.3, "1500-2500", 0),
     ("tulla-real-v0", "tl", 0.5, "morning", 0),
-    ("corridor-v0", "cvtsc", 0.5, "1000-2000", 1),
+    ("corridor-v1", "cvtsc", 0.5, "1000-2000", 1),
+    ("corridor-v1", "actuated", 0.5, "1500-2500", 1),  # with the junction clearance
 ]
 
 

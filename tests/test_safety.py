@@ -2,15 +2,24 @@
 
 from __future__ import annotations
 
+from itertools import takewhile
 from pathlib import Path
 
+import pytest
 from conftest import T3_NET, route_file
 
+from cvtsc_bench.actuators import ALL_RED, CLEARANCE_EXTENSION_MAX
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, trip_rows
 from cvtsc_bench.runner import RunConfig, run
-from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario, with_overrides
+from cvtsc_bench.scenario import (
+    ACTUATED_ALL_RED,
+    Scenario,
+    custom_scenario,
+    get_scenario,
+    with_overrides,
+)
 
 DURATION = 80.0
 
@@ -59,9 +68,9 @@ def test_the_same_pair_without_a_crash_is_released(tmp_path: Path) -> None:
 
 def test_road_signs_one_corridor_collision_comes_from_sumo_impatience() -> None:
     """The board's only collision under road signs (corridor-v0, 1500-2500 v/h, episode 7,
-    seed 302007): a side-road driver who has waited past SUMO's ``--time-to-impatience``
-    (180 s) forces its way into the main road at J3. Without impatience it does not happen.
-    A known SUMO behaviour, kept: changing it would change every scenario's congestion."""
+    seed 302007): a side-road driver grown impatient over a long wait (SUMO's
+    ``--time-to-impatience``, 300 s in SUMO 1.28) forces its way into the main road at J3.
+    Without impatience it does not happen; corridor-v1 runs without it (v0 keeps it)."""
     found = {}
     for extra in ((), ("--time-to-impatience", "1000000")):
         env = CvtscParallelEnv(
@@ -121,14 +130,18 @@ def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:
     assert found[True]["travel_time_mean"] < found[False]["travel_time_mean"] / 5
 
 
-def _actuated_corridor(seed: int, demand: str, until: float, impatience: bool) -> tuple:
+def _actuated_corridor(
+    seed: int, demand: str, until: float, impatience: bool, light_clearance: bool = False
+) -> tuple:
     """(collisions as (time, colliding lane, collider, victim), whether J2's side-road green
-    ever began with a main-road left turner standing inside the junction) of an actuated
-    corridor-v0 episode (one hour of demand), watched until ``until``."""
+    ever began with a main-road left turner standing inside the junction, the longest all-red
+    at J2 in s) of an actuated corridor-v0 episode (one hour of demand), watched until
+    ``until``; ``light_clearance``: with the junction clearance."""
     extra = () if impatience else ("--time-to-impatience", "1000000")
-    env = CvtscParallelEnv("corridor-v0", cav_rate=0.3, demand=demand, seed=seed,
+    scenario = with_overrides(get_scenario("corridor-v0"), light_clearance=light_clearance)
+    env = CvtscParallelEnv(scenario, cav_rate=0.3, demand=demand, seed=seed,
                            sumo_options=extra, control="actuated")  # fmt: skip
-    collisions, trapped, before = [], False, ""
+    collisions, trapped, before, all_red, longest = [], False, "", 0, 0
     try:
         env.reset(seed=seed)
         while env.time < until:
@@ -142,8 +155,10 @@ def _actuated_corridor(seed: int, demand: str, until: float, impatience: bool) -
                 inside = [v for v in api.lane.getLastStepVehicleIDs(":J2_5_0")
                           if api.vehicle.getSpeed(v) < 0.1]  # fmt: skip
                 trapped = trapped or bool(inside)
+            all_red = all_red + 1 if state == "rrrrrr" else 0
+            longest = max(longest, all_red)
             before = state
-        return collisions, trapped
+        return collisions, trapped, longest
     finally:
         env.close()
 
@@ -156,7 +171,74 @@ def test_an_actuated_corridor_collision_is_a_left_turner_trapped_in_the_junction
     side road's left turner entering on that green. SUMO's junction model lets both go: a
     known limitation of permissive turns, documented rather than hidden."""
     assert _actuated_corridor(301006, "1000-2000", 3480.0, impatience=False)[0] == []
-    collisions, trapped = _actuated_corridor(302009, "1500-2500", 2706.0, impatience=False)
+    collisions, trapped, _ = _actuated_corridor(302009, "1500-2500", 2706.0, impatience=False)
     ((time, lane, collider, victim),) = collisions
     assert (time, lane, {collider, victim}) == (2705.0, ":J2_1_0", {"v01391", "v01320"})
     assert trapped
+
+
+def test_the_junction_clearance_holds_the_all_red_until_the_trapped_turner_is_out() -> None:
+    """The same episode with the junction clearance (``actuators.JunctionClearance``, on in
+    corridor-v1): J2's all-red lasts past its 2 s while the turner is inside, the side road's
+    green never begins with it there, and nobody collides."""
+    collisions, trapped, longest = _actuated_corridor(
+        302009, "1500-2500", 2720.0, impatience=False, light_clearance=True
+    )
+    assert collisions == [] and not trapped
+    assert ACTUATED_ALL_RED < longest <= ACTUATED_ALL_RED + CLEARANCE_EXTENSION_MAX
+
+
+def test_the_envs_own_all_red_waits_for_a_vehicle_inside_the_junction() -> None:
+    """The env's phases (``signals``) get the same clearance: a vehicle held inside the
+    junction as its link goes amber keeps the all-red on, up to the bound; without the
+    clearance the all-red lasts its ALL_RED s."""
+    lengths = {}
+    for clearance in (False, True):
+        scenario = with_overrides(get_scenario("t3-v0"), light_clearance=clearance)
+        env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="2000-3000", seed=3,
+                               control="signals", duration=600)  # fmt: skip
+        try:
+            env.reset(seed=3)
+            api, (light,) = env._api, env.possible_agents
+            links = api.trafficlight.getControlledLinks(light)
+            states: list[str] = []
+            held_at = None
+            while env.agents and (held_at is None or len(states) < held_at + 20):
+                env.step({light: int(env.time // 30) % 2})
+                states.append(api.trafficlight.getRedYellowGreenState(light))
+                if held_at is None and "y" in states[-1]:  # hold one on a link going amber
+                    inside = [v for link, sig in zip(links, states[-1], strict=True)
+                              if sig == "y" and link
+                              for v in api.lane.getLastStepVehicleIDs(link[0][2])]  # fmt: skip
+                    if inside:
+                        api.vehicle.setSpeed(inside[0], 0.0)
+                        held_at = len(states) - 1
+        finally:
+            env.close()
+        assert held_at is not None
+        after = states[held_at:]
+        begins = next(k for k, st in enumerate(after) if "y" not in st)
+        red = after[begins]
+        lengths[clearance] = len(list(takewhile(red.__eq__, after[begins:])))
+    assert lengths == {False: ALL_RED, True: ALL_RED + CLEARANCE_EXTENSION_MAX}
+
+
+COLLIDED = [  # every corridor-v0 board episode with a collision, and the first v1 run's one
+    ("actuated", 0.3, "1000-2000", 301006),
+    ("actuated", 0.3, "1500-2500", 302001),
+    ("actuated", 0.3, "1500-2500", 302009),
+    ("cvtsc", 0.3, "500-1500", 300007),
+    ("rs", 0.3, "1500-2500", 302007),
+    # releasing halted main-road CAVs at J1 set off a side-road and a main-road left turner,
+    # both waiting inside the junction, into each other (the clearance's first version)
+    ("cvtsc", 0.7, "1500-2500", 302006),
+]
+
+
+@pytest.mark.parametrize(("controller", "cav_rate", "demand", "seed"), COLLIDED)
+def test_corridor_v1_replays_the_collided_episodes_without_a_collision(
+    controller: str, cav_rate: float, demand: str, seed: int
+) -> None:
+    config = RunConfig(get_scenario("corridor-v1"), controller, cav_rate=cav_rate, demand=demand,
+                       episodes=1, duration=3600.0, seed=seed)  # fmt: skip
+    assert run(config, progress=False).summary["collisions"] == 0
