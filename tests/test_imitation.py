@@ -194,6 +194,29 @@ def test_past_the_kl_stop_the_value_trains_on_and_the_policy_stays() -> None:
         assert torch.equal(now, then) == policy_side, name
 
 
+def test_past_the_kl_stop_the_actor_is_not_run_and_the_update_is_unchanged() -> None:
+    """After the stop only the critic runs (its encoder, not the actor's): the same update,
+    to the last bit, as when both networks ran on every minibatch."""
+    torch.manual_seed(0)
+    start = TokenActorCritic(width=16)
+    played = collect_episode(TEACHING, {TOKENS: start.frozen()}, seed=12)["batches"][TOKENS]
+    cfg = replace(TEACHING, target_kl=1e-12)
+    results = {}
+    for both in (False, True):
+        net = copy.deepcopy(start)
+        if both:  # the actor runs beside the critic, as before
+            critic = net.value_of
+            net.value_of = lambda obs, net=net, critic=critic: (net.actor(obs), critic(obs))[1]  # type: ignore[method-assign]
+        runs: list[int] = []
+        net.actor.register_forward_hook(lambda *_, runs=runs: runs.append(1))
+        stats = ppo_update(net, make_optimizer(net, cfg), played, cfg, np.random.default_rng(0))
+        results[both] = (stats, [p.detach().clone() for p in net.parameters()], len(runs))
+    (fast, fast_params, fast_runs), (slow, slow_params, slow_runs) = results[False], results[True]
+    assert fast == slow
+    assert all(torch.equal(a, b) for a, b in zip(fast_params, slow_params, strict=True))
+    assert fast_runs == 2 < slow_runs  # the minibatch that stepped and the one that stopped
+
+
 def test_the_policy_learns_at_its_own_rate_once_ppo_runs(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -49,6 +49,10 @@ class ActorCritic(nn.Module):
         """(action distribution, values (B,)): the two networks on one batch."""
         return self.distribution(obs), self.value(obs).squeeze(-1)
 
+    def value_of(self, obs: torch.Tensor) -> torch.Tensor:
+        """Values (B,) alone."""
+        return self.value(obs).squeeze(-1)
+
     def parameter_groups(self) -> list[list[nn.Parameter]]:
         """One group: the update clips the global norm, as the shipped agents were trained."""
         return [list(self.parameters())]

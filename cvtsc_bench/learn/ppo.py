@@ -181,12 +181,20 @@ def _minibatch_passes(
         order = rng.permutation(n)
         for start in range(0, n, cfg.minibatch):
             idx = torch.as_tensor(order[start : start + cfg.minibatch])
-            dist, value = policy.evaluate(_take(obs, idx))
-            policy_term, value_term, parts = loss_of(idx, dist, value, actions[idx], returns[idx])
-            stopped = stopped or (stop is not None and stop(parts))
+            if stopped:  # the policy takes no more steps: the critic alone runs
+                value = policy.value_of(_take(obs, idx))
+                value_loss = ((value - returns[idx]) ** 2).mean()
+                policy_term, value_term = None, cfg.value_coef * value_loss
+                parts = {"value_loss": value_loss.item()}
+            else:
+                dist, value = policy.evaluate(_take(obs, idx))
+                policy_term, value_term, parts = loss_of(
+                    idx, dist, value, actions[idx], returns[idx]
+                )
+                stopped = stop is not None and stop(parts)
             frozen = stopped or critic_only
             optimizer.zero_grad()
-            (value_term if frozen else policy_term + value_term).backward()
+            (value_term if policy_term is None or frozen else policy_term + value_term).backward()
             for k, group in enumerate(groups):  # the norm before clipping, logged
                 norm = float(torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm))
                 if norm > 0.0:

@@ -172,8 +172,7 @@ class TokenActorCritic(nn.Module):
         context = summary[:, : self.width].unsqueeze(1).expand_as(actions)
         logits = self.pointer(torch.cat([actions, context], -1)).squeeze(-1)
         logits = logits.masked_fill(obs["action_mask"] <= 0, -1e9)
-        _, critic_summary = self.critic(obs)
-        return logits, self.value_head(critic_summary).squeeze(-1)
+        return logits, self.value_of(obs)
 
     def evaluate(
         self, obs: dict[str, torch.Tensor]
@@ -181,6 +180,11 @@ class TokenActorCritic(nn.Module):
         """(action distribution, values (B,)) from one pass of the shared encoder."""
         logits, values = self(obs)
         return torch.distributions.Categorical(logits=logits), values
+
+    def value_of(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """Values (B,) alone: the critic's encoder, not the actor's."""
+        _, critic_summary = self.critic(obs)
+        return self.value_head(critic_summary).squeeze(-1)
 
     def parameter_groups(self) -> list[list[nn.Parameter]]:
         """Policy and value parameters, clipped separately by the update."""
