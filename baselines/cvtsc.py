@@ -195,16 +195,26 @@ class LearnedTrafficLights(CvtscAgent):
 class UniversalCvtsc(Controller):
     """cvtsc-universal: one layout-free PPO policy (token observation, attention over
     movements, a pointer over actions) for any junction and any CAV rate, zero-shot.
-    ``agent_file=PATH`` loads another token agent, e.g. a training run's ``best.pt``."""
+    ``agent_file=PATH`` loads another token agent, e.g. a training run's ``best.pt``.
+    ``max_hold=S`` (an experiment; off by default): an action chosen for S s in a row is
+    barred for ``HOLD_COOLDOWN`` s, so no halt lasts longer than S s at a stretch."""
 
     name = "cvtsc-universal"
     controls = "cav"
     observation = "tokens"
     train_hint = "--controller cvtsc-universal"
 
-    def __init__(self, agent_file: str | Path | None = None) -> None:
+    HOLD_COOLDOWN = 10.0
+    """s an action stays barred once it reached ``max_hold``."""
+
+    def __init__(self, agent_file: str | Path | None = None, max_hold: float = 0.0) -> None:
         self.agent_file = Path(agent_file) if agent_file is not None else None
+        self.max_hold = float(max_hold)
         self.actor: Any = None
+        self._held: dict[str, tuple[int, float]] = {}
+        """agent -> (its action, since when it has chosen it)"""
+        self._barred: dict[str, tuple[int, float]] = {}
+        """agent -> (an action it may not choose, until when)"""
 
     def weights(self) -> Path:
         if self.agent_file is not None:
@@ -232,6 +242,7 @@ class UniversalCvtsc(Controller):
                 kind = "light (phase)" if want == len(PHASE_FEATURES) else "courtesy"
                 raise CvtscError(f"{self.weights()} is not a layout-free {kind} agent")
             self.actor = policy.frozen()
+        self.env, self._held, self._barred = env, {}, {}
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         from cvtsc_bench.learn.inference import stack
@@ -241,9 +252,29 @@ class UniversalCvtsc(Controller):
         deciding = [a for a in observations if infos[a]["needs_action"]]
         if deciding:
             logits = self.actor.logits(stack([observations[a] for a in deciding]))
+            if self.max_hold > 0:
+                self._bar_long_holds(deciding, logits)
             for agent, best in zip(deciding, logits.argmax(axis=1), strict=True):
                 actions[agent] = int(best)
+        if self.max_hold > 0:
+            now = self.env.time
+            for agent, action in actions.items():
+                held = self._held.get(agent)
+                if held is None or held[0] != action:
+                    self._held[agent] = (action, now)
         return actions
+
+    def _bar_long_holds(self, deciding: list[str], logits: Any) -> None:
+        """Mask (in place) each deciding agent's action held ``max_hold`` s, and those still
+        barred from an earlier hold."""
+        now = self.env.time
+        for row, agent in enumerate(deciding):
+            held = self._held.get(agent)
+            if held is not None and held[0] != 0 and now - held[1] >= self.max_hold:
+                self._barred[agent] = (held[0], now + self.HOLD_COOLDOWN)
+            barred = self._barred.get(agent)
+            if barred is not None and now < barred[1]:
+                logits[row, barred[0]] = -np.inf
 
 
 class UniversalLights(UniversalCvtsc):

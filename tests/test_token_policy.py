@@ -228,3 +228,35 @@ def test_the_pointer_stays_out_of_saturation_however_large_the_embeddings_grow()
         context = summary[:, : net.width].unsqueeze(1).expand_as(actions)
         pre = net.pointer[1](net.pointer[0](torch.cat([actions, context], -1)))
     assert (pre.abs() > 3.0).float().mean() < 0.1
+
+
+class _PrefersTheFirstHalt:
+    """Logits that always rank action 1 first and road signs second."""
+
+    def logits(self, batch: dict[str, np.ndarray]) -> np.ndarray:
+        out = np.full(batch["action_mask"].shape, -1e9)
+        out[:, 1], out[:, 0] = 1.0, 0.0
+        return out
+
+
+def test_max_hold_bars_an_action_chosen_that_long_for_the_cooldown() -> None:
+    controller = cvtsc_baseline.UniversalCvtsc(max_hold=5)
+    controller.actor = _PrefersTheFirstHalt()  # set: reset loads no weights
+    env = CvtscParallelEnv("t3", cav_rate=0.9, demand="1500-2500", seed=1, duration=400,
+                           observation="tokens")  # fmt: skip
+    chosen = []
+    try:
+        observations, infos = env.reset(seed=1)
+        controller.reset(env)
+        while env.agents:
+            (action,) = controller.act(observations, infos).values()
+            chosen.append(action)
+            observations, _, _, _, infos = env.step({a: action for a in env.agents})
+    finally:
+        env.close()
+    text = "".join("h" if a == 1 else "." for a in chosen)  # h: the halt chosen
+    assert max(len(p) for p in text.split(".")) == 5  # held up to max_hold, never past it
+    for start in range(len(text) - 5):
+        if text[start : start + 5] == "hhhhh":
+            cooldown = int(controller.HOLD_COOLDOWN)
+            assert "h" not in text[start + 5 : start + 5 + cooldown]  # then barred

@@ -1,0 +1,66 @@
+"""Where a universal run wins and loses: its evaluation episodes one by one.
+
+A training run's greedy evaluation pools, per density level, episodes on different nets and
+CAV rates (each drawn from the episode's seed), so one bad net can move a level's figure.
+This replays each of those episodes (the trainer's seeds, 1200 s) with the agent, the rule
+and road signs and prints each episode's mean travel time, worst ratio to the rule first.
+
+    python experiments/eval_breakdown.py training/universal-s6 --agent best.pt
+    python experiments/eval_breakdown.py training/universal-s6 --agent-option max_hold=30
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from cvtsc_bench.demand import DENSITY_LEVELS
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.rollout import episode_cav_rate, episode_scenario
+from cvtsc_bench.learn.trainer import EVAL_SEED
+from cvtsc_bench.runner import RunConfig, run
+
+AGENT = "cvtsc-universal"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run", type=Path, help="a training run's folder")
+    parser.add_argument("--agent", default="best.pt", help="agent file in the run's folder")
+    parser.add_argument("--rule", default="courteous")
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument(
+        "--agent-option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="an option of the cvtsc-universal controller (repeatable)",
+    )
+    args = parser.parse_args()
+    cfg = TrainConfig.from_toml(args.run / "config.toml")
+    agent_options = (("agent_file", str(args.run / args.agent)),
+                     *(tuple(o.split("=", 1)) for o in args.agent_option))  # fmt: skip
+    rows = []
+    for level, (low, high) in enumerate(DENSITY_LEVELS):
+        demand = f"{low:g}-{high:g}"
+        for i in range(cfg.eval_episodes):
+            seed = EVAL_SEED + 1000 * level + i
+            scenario, rate = episode_scenario(cfg, seed), episode_cav_rate(cfg, seed)
+            means = {}
+            for name, options in ((AGENT, agent_options), (args.rule, ()), ("rs", ())):
+                config = RunConfig(scenario=scenario, controller=name, cav_rate=rate,
+                                   demand=demand, episodes=1, duration=cfg.eval_duration,
+                                   seed=seed, controller_options=options,
+                                   workers=args.workers)  # fmt: skip
+                means[name] = run(config, progress=False).summary["travel_time_mean"]
+            rows.append((means[AGENT] / means[args.rule], scenario.id, rate, demand, means))
+            print(f"{scenario.id} {rate:.2f} {demand}: {means}", flush=True)
+    print(f"\n| net | CAV rate | demand | agent s | {args.rule} s | rs s | agent / rule |")
+    print("|---|---|---|---|---|---|---|")
+    for ratio, net, rate, demand, means in sorted(rows, key=lambda r: -r[0]):
+        print(f"| {net} | {rate:.2f} | {demand} | {means[AGENT]:.1f} | {means[args.rule]:.1f} "
+              f"| {means['rs']:.1f} | {ratio:.2f} |")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
