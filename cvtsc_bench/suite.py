@@ -7,7 +7,7 @@ CAV rate, so every CAV rate (and every controller) sees the same spawn times and
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from cvtsc_bench.versioning import pick
 
@@ -90,7 +90,7 @@ _ALL = (
         seed=200_000,
         description="real 15-min counts (Table III), both rush hours, 10 seeds, 5 CAV rates",
     ),
-    Suite(
+    CORRIDOR_V0 := Suite(
         name="corridor",
         version=0,
         scenario="corridor-v0",
@@ -102,15 +102,10 @@ _ALL = (
         description="three junctions: 3 densities x 10 one-hour episodes x 3 CAV rates "
         "(superseded by corridor-v1: three of its baselines collide here)",
     ),
-    Suite(
-        name="corridor",
+    replace(
+        CORRIDOR_V0,
         version=1,
         scenario="corridor-v1",
-        cav_rates=(0.3, 0.5, 0.7),
-        demands=("500-1500", "1000-2000", "1500-2500"),
-        episodes=10,
-        duration=3600.0,
-        seed=300_000,
         description="corridor-v0's settings and seeds on corridor-v1 (courtesy and junction "
         "clearance, no driver impatience): 3 densities x 10 one-hour episodes x 3 CAV rates",
     ),
