@@ -60,6 +60,9 @@ def main() -> None:
     for ratio, net, rate, demand, means in sorted(rows, key=lambda r: -r[0]):
         print(f"| {net} | {rate:.2f} | {demand} | {means[AGENT]:.1f} | {means[args.rule]:.1f} "
               f"| {means['rs']:.1f} | {ratio:.2f} |")  # fmt: skip
+    average = {k: sum(r[4][k] for r in rows) / len(rows) for k in (AGENT, args.rule, "rs")}
+    print(f"\nmean of the {len(rows)} episodes' mean travel times: agent {average[AGENT]:.1f} s, "
+          f"{args.rule} {average[args.rule]:.1f} s, rs {average['rs']:.1f} s")  # fmt: skip
 
 
 if __name__ == "__main__":
