@@ -90,7 +90,7 @@ def ppo_update(
         a = adv[idx]
         policy_loss = -torch.min(ratio * a, torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * a)
         policy_loss = policy_loss.mean()
-        value_loss = ((value - returns) ** 2).mean()
+        value_loss = _value_loss(value, returns)
         entropy = dist.entropy().mean()
         with torch.no_grad():  # KL(old || new) estimated as E[(r - 1) - log r] (never < 0)
             log_ratio = logp - old_logp[idx]
@@ -98,15 +98,14 @@ def ppo_update(
         policy_term = policy_loss - cfg.entropy_coef * entropy
         stats = {"policy_loss": policy_loss.item(), "value_loss": value_loss.item(),
                  "entropy": entropy.item(), "approx_kl": kl.item()}  # fmt: skip
-        labels = taught[idx]
-        watched = labels >= 0
-        if kickstart and bool(watched.any()):
-            cross_entropy = -dist.log_prob(labels.clamp(min=0))[watched].mean()
-            policy_term = policy_term + cfg.teacher_coef * cross_entropy
-            with torch.no_grad():
-                agree = (dist.logits.argmax(dim=-1) == labels)[watched].float().mean()
-            stats.update({"teacher/cross_entropy": cross_entropy.item(),
-                          "teacher/agreement": agree.item()})  # fmt: skip
+        if kickstart:
+            labels = taught[idx]
+            watched = labels >= 0
+            if bool(watched.any()):
+                cross_entropy, agree = _imitation(dist, labels.clamp(min=0), watched)
+                policy_term = policy_term + cfg.teacher_coef * cross_entropy
+                stats.update({"teacher/cross_entropy": cross_entropy.item(),
+                              "teacher/agreement": agree})  # fmt: skip
         return policy_term, cfg.value_coef * value_loss, stats
 
     def too_far(parts: dict[str, float]) -> bool:
@@ -129,16 +128,26 @@ def imitation_update(
 
     def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
                 returns: torch.Tensor) -> Terms:  # fmt: skip
-        cross_entropy = -dist.log_prob(actions).mean()
-        value_loss = ((value - returns) ** 2).mean()
-        with torch.no_grad():
-            accuracy = (dist.logits.argmax(dim=-1) == actions).float().mean()
+        cross_entropy, accuracy = _imitation(dist, actions, slice(None))
+        value_loss = _value_loss(value, returns)
         return (cross_entropy, cfg.value_coef * value_loss,
                 {"policy_loss": cross_entropy.item(), "value_loss": value_loss.item(),
                  "entropy": dist.entropy().mean().item(),
-                 "imitation/accuracy": accuracy.item()})  # fmt: skip
+                 "imitation/accuracy": accuracy})  # fmt: skip
 
     return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of)
+
+
+def _value_loss(value: torch.Tensor, returns: torch.Tensor) -> torch.Tensor:
+    return ((value - returns) ** 2).mean()
+
+
+def _imitation(dist: Any, labels: torch.Tensor, rows: Any) -> tuple[torch.Tensor, float]:
+    """(cross-entropy towards ``labels``, the share of them ranked first) over ``rows``."""
+    cross_entropy = -dist.log_prob(labels)[rows].mean()
+    with torch.no_grad():
+        agreement = (dist.logits.argmax(dim=-1) == labels)[rows].float().mean()
+    return cross_entropy, agreement.item()
 
 
 Terms = tuple[torch.Tensor, torch.Tensor, dict[str, float]]
@@ -182,8 +191,7 @@ def _minibatch_passes(
         for start in range(0, n, cfg.minibatch):
             idx = torch.as_tensor(order[start : start + cfg.minibatch])
             if stopped:  # the policy takes no more steps: the critic alone runs
-                value = policy.value_of(_take(obs, idx))
-                value_loss = ((value - returns[idx]) ** 2).mean()
+                value_loss = _value_loss(policy.value_of(_take(obs, idx)), returns[idx])
                 policy_term, value_term = None, cfg.value_coef * value_loss
                 parts = {"value_loss": value_loss.item()}
             else:
@@ -194,7 +202,7 @@ def _minibatch_passes(
                 stopped = stop is not None and stop(parts)
             frozen = stopped or critic_only
             optimizer.zero_grad()
-            (value_term if policy_term is None or frozen else policy_term + value_term).backward()
+            (value_term if frozen else policy_term + value_term).backward()
             for k, group in enumerate(groups):  # the norm before clipping, logged
                 norm = float(torch.nn.utils.clip_grad_norm_(group, cfg.max_grad_norm))
                 if norm > 0.0:
