@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 
 from cvtsc_bench.runner import RunConfig, run
-from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
+from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario, with_overrides
 
 SEED = 810_000
 
@@ -26,15 +26,31 @@ def main() -> None:
     args = parser.parse_args()
     is_net = args.scenario.endswith((".xml", ".xml.gz"))
     base = custom_scenario(args.scenario) if is_net else get_scenario(args.scenario)
-    print("| clearance | demand | throughput % | mean travel time s | collisions |")
+    off_and_on(base, "courtesy_clearance", args.controller, ("1000-2000", "2000-3000"),
+               args.episodes)  # fmt: skip
+
+
+def off_and_on(
+    base: Scenario,
+    field: str,
+    controller: str,
+    demands: tuple[str, ...],
+    episodes: int,
+    label: str = "clearance",
+    workers: int = 1,
+) -> None:
+    """Print a table of ``controller`` on ``base`` with the scenario's ``field`` off then on:
+    the same one-hour episodes (50 % CAVs, seeds from ``SEED``) at each demand."""  # fmt: skip
+    print(f"| {label} | demand | throughput % | mean travel time s | collisions |")
     print("|---|---|---|---|---|")
-    for clearance in (False, True):
-        scenario = with_overrides(base, courtesy_clearance=clearance)
-        for demand in ("1000-2000", "2000-3000"):
-            config = RunConfig(scenario, args.controller, cav_rate=0.5, demand=demand,
-                               episodes=args.episodes, duration=3600.0, seed=SEED)  # fmt: skip
+    for on in (False, True):
+        scenario = with_overrides(base, **{field: on})
+        for demand in demands:
+            config = RunConfig(scenario, controller, cav_rate=0.5, demand=demand,
+                               episodes=episodes, duration=3600.0, seed=SEED,
+                               workers=workers)  # fmt: skip
             s = run(config, progress=False).summary
-            print(f"| {'on' if clearance else 'off'} | {demand} | {100 * s['throughput']:.1f} | "
+            print(f"| {'on' if on else 'off'} | {demand} | {100 * s['throughput']:.1f} | "
                   f"{s['travel_time_mean']:.1f} | {s['collisions']} |", flush=True)  # fmt: skip
 
 

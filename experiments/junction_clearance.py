@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import argparse
 
-from cvtsc_bench.runner import RunConfig, run
+from courtesy_clearance import off_and_on
+
 from cvtsc_bench.scenario import get_scenario, with_overrides
 
-SEED = 810_000
 NO_IMPATIENCE = ("--time-to-impatience", "0")
 
 
@@ -32,17 +32,8 @@ def main() -> None:
     args = parser.parse_args()
     base = get_scenario(args.scenario)
     base = with_overrides(base, sumo_options=base.sumo_options + NO_IMPATIENCE)
-    print("| junction clearance | demand | throughput % | mean travel time s | collisions |")
-    print("|---|---|---|---|---|")
-    for clearance in (False, True):
-        scenario = with_overrides(base, light_clearance=clearance)
-        for demand in ("1500-2500", "2000-3000"):
-            config = RunConfig(scenario, args.controller, cav_rate=0.5, demand=demand,
-                               episodes=args.episodes, duration=3600.0, seed=SEED,
-                               workers=args.workers)  # fmt: skip
-            s = run(config, progress=False).summary
-            print(f"| {'on' if clearance else 'off'} | {demand} | {100 * s['throughput']:.1f} | "
-                  f"{s['travel_time_mean']:.1f} | {s['collisions']} |", flush=True)  # fmt: skip
+    off_and_on(base, "light_clearance", args.controller, ("1500-2500", "2000-3000"),
+               args.episodes, label="junction clearance", workers=args.workers)  # fmt: skip
 
 
 if __name__ == "__main__":
