@@ -33,15 +33,17 @@ KEYS = ("collisions", "teleports", "emergency_brakes")
 def totals(rows: list[dict[str, str]]) -> dict[tuple[str, str], dict[str, int]]:
     """(suite, controller) -> summed safety counts and episodes."""
     by_rate: dict[tuple[str, str], dict[str, list[dict[str, str]]]] = defaultdict(dict)
-    blind: dict[tuple[str, str], bool] = {}
+    controller_of: dict[tuple[str, str], str] = {}
     for row in rows:
         key = (row["suite"], row["name"])
         by_rate[key].setdefault(row["cav_rate"], []).append(row)
-        blind[key] = bool(getattr(load_controller(row["controller"]), "cav_blind", False))
+        controller_of[key] = row["controller"]
+    blind = {spec: bool(getattr(load_controller(spec), "cav_blind", False))
+             for spec in set(controller_of.values())}  # fmt: skip
     out: dict[tuple[str, str], dict[str, int]] = {}
     for key, rates in by_rate.items():
         # a cav_blind controller's rates are one simulation relabelled: counted once
-        chosen = [rates[min(rates)]] if blind[key] else rates.values()
+        chosen = [rates[min(rates)]] if blind[controller_of[key]] else rates.values()
         sums = dict.fromkeys((*KEYS, "episodes"), 0)
         for rate_rows in chosen:
             for row in rate_rows:
