@@ -89,6 +89,59 @@ def test_road_signs_one_corridor_collision_comes_from_sumo_impatience() -> None:
     assert found[("--time-to-impatience", "1000000")] == ()
 
 
+def _impatient_left_turner(tmp_path: Path, impatience: float) -> tuple:
+    """Four cars on t3's one junction, no CAV, road signs, no randomness (sigma 0), the state
+    of corridor-v0's J3 ten seconds before its collision (seed 302007, t=1340; printed by
+    ``experiments/impatience_state.py``; the same distances from the stop line): a side-road
+    left turner stands at the line; two main-road cars cross the junction ahead of a
+    main-road left turner, into an exit whose queue crawls at 1.2 m/s (the queue of J2 in
+    the corridor, held here by setting their speed once they are on it)."""
+    routes = tmp_path / "impatience.rou.xml"
+    routes.write_text("\n".join([
+        "<routes>",
+        '<vType id="car" length="5" minGap="2.5" accel="2.6" decel="4.5" sigma="0"/>',
+        f'<vType id="waited" length="5" minGap="2.5" accel="2.6" decel="4.5" sigma="0" '
+        f'impatience="{impatience}"/>',
+        '<vehicle id="side" type="waited" depart="0" departPos="235.2" departSpeed="0">'
+        '<route edges="S2C C2W"/></vehicle>',
+        '<vehicle id="ahead1" type="car" depart="0" departPos="last" departSpeed="2.0">'
+        '<route edges="E2C C2W"/></vehicle>',
+        '<vehicle id="ahead2" type="car" depart="0" departPos="last" departSpeed="3.99">'
+        '<route edges="E2C C2W"/></vehicle>',
+        '<vehicle id="turner" type="car" depart="0" departPos="232.38" departSpeed="3.56">'
+        '<route edges="E2C C2S"/></vehicle>',
+        "</routes>",
+    ]) + "\n")  # fmt: skip
+    env = CvtscParallelEnv(custom_scenario(T3_NET, routes), cav_rate=None, duration=15.0,
+                           seed=1, sumo_options=("--time-to-impatience", "0"))  # fmt: skip
+    try:
+        env.reset(seed=1)
+        env.step({"C": 0})
+        env.sumo.vehicle.moveTo("ahead1", ":C_0_0", 11.46)  # inside the junction, as at J3
+        env.sumo.vehicle.moveTo("ahead2", ":C_0_0", 1.69)
+        while env.agents:
+            for vid in ("ahead1", "ahead2"):
+                if env.sumo.vehicle.getRoadID(vid) == "C2W":
+                    env.sumo.vehicle.setSpeed(vid, 1.2)
+            env.step({"C": 0})
+        return env.episode_record().collisions
+    finally:
+        env.close()
+
+
+def test_minimal_reproduction_an_impatient_side_road_driver_cuts_off_a_left_turner(
+    tmp_path: Path,
+) -> None:
+    """SUMO's driver impatience lets a side-road left turner enter the junction just after
+    the main road's left turner has: both crawl behind the slow exit and meet inside the
+    junction. A patient driver waits. The impatience is the vType's here (0.26, what the
+    corridor's driver had grown to over its wait; ``--time-to-impatience 0`` so it does not
+    grow). corridor-v1 runs without impatience."""
+    (collision,) = _impatient_left_turner(tmp_path, impatience=0.26)
+    assert (collision.collider, collision.victim, collision.lane) == ("side", "turner", ":C_3_0")
+    assert _impatient_left_turner(tmp_path, impatience=0.0) == ()
+
+
 def _courteous_collisions_until(scenario: Scenario, seed: int, until: float) -> int:
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="2000-3000", duration=3600, seed=seed)
     rule = load_controller("courteous")
