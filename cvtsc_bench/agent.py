@@ -6,6 +6,7 @@ The env keeps one :class:`AgentState` per intersection; the actuators read and u
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -30,7 +31,10 @@ class AgentState:
         control: str,
         observation: str = "slots",
         token_limits: TokenLimits | None = None,
+        exit_queue: Callable[[str], float] | None = None,
     ) -> None:
+        """``exit_queue``: for the token observation, how far a standing queue on an edge
+        reaches back (the env reads it from SUMO: ``zones.ExitQueues``)."""
         self.inter = inter
         self.zone_range = zone_range
         self.control = control
@@ -62,7 +66,7 @@ class AgentState:
             self.encoder = TokenObservation(
                 inter, zone_range, duration, not self.lights, n_actions[control],
                 limits=token_limits, phases=self.phases if self.signals else None,
-                phase_clock=self.phase_clock if self.signals else None,
+                phase_clock=self.phase_clock if self.signals else None, exit_queue=exit_queue,
             )  # fmt: skip
         else:
             self.encoder = SlotObservation(inter, zone_range, duration, cav_flag=not self.lights)

@@ -44,7 +44,7 @@ from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession
 from cvtsc_bench.tokens import TokenLimits
 from cvtsc_bench.zone_tracking import observe_zone
-from cvtsc_bench.zones import ZoneReader, agents_by_lane, make_zone_reader
+from cvtsc_bench.zones import ExitQueues, ZoneReader, agents_by_lane, make_zone_reader
 
 CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
@@ -138,10 +138,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         if not self.duration > 0:
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
         limits = token_limits or TokenLimits.for_network(self.network.intersections)
+        self._exit_queues = ExitQueues(self.scenario.vehicle_spacing)
+        exits = self._exit_queues.share
+        zone_range, duration = self.scenario.zone_range, self.duration
         self._agents = {
-            inter.id: AgentState(
-                inter, self.scenario.zone_range, self.duration, control, observation, limits
-            )
+            inter.id: AgentState(inter, zone_range, duration, control, observation, limits, exits)
             for inter in self.network.intersections
         }
         self.possible_agents = list(self._agents)
@@ -228,6 +229,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._time = float(api.simulation.getTime())
         self._episode.track(self._time)
         self._zone_reader.refresh()
+        self._exit_queues.step()
         if self.render_mode is not None:
             self._positions.clear()
         reward = self.reward_config.of
@@ -367,6 +369,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             list(self._agents),
             self.scenario.zone_range + 1.0,
         )
+        self._exit_queues.start(self._api)
 
 
 class IdleOutputs:

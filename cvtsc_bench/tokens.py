@@ -9,7 +9,9 @@ can read any junction:
   or U-turn; main or side road, how far its
   approach bears from the priority road, lane counts, how many movements it yields to and how
   many yield to it) and the zone's state on it now (vehicles, CAVs, halted ones, the longest
-  time in the zone, the nearest vehicle's distance, vehicles inside the junction);
+  time in the zone, the nearest vehicle's distance, vehicles inside the junction) and how far
+  a standing queue on its exit reaches back (``exit_queue``: 1 once the next junction's queue
+  fills a lane of it, and freeing the movement may move nobody);
 * a **vehicle token** per zone vehicle, nearest to the stop line first: distance, speed, time in
   zone, CAV flag, inside the junction or not, whether its movement is known, and its movement's
   descriptor; ``vehicle_movement`` points at its movement token;
@@ -52,8 +54,12 @@ MOVEMENT_DESCRIPTOR = (
 """What a movement is, from the net: part of its token and of each of its vehicles' tokens."""
 MOVEMENT_STATE = (
     "vehicles", "cavs", "halted", "longest_in_zone", "nearest_distance", "inside_junction",
+    "exit_queue",
 )  # fmt: skip
-"""The zone's state on a movement now (counts in tens, times in 100 s, distance per zone)."""
+"""The zone's state on a movement now (counts in tens, times in 100 s, distance per zone) and
+how much of its exit edge's fullest lane halted vehicles fill (``zones.ExitQueues``).
+Features are only ever appended here: older agents load with a zero weight for each new one
+(``token_policy.widen_movement_input``)."""
 VEHICLE_FEATURES = (
     "distance", "speed", "time_in_zone", "is_cav", "inside_junction", "movement_known",
     *MOVEMENT_DESCRIPTOR,
@@ -159,10 +165,12 @@ class TokenObservation:
         limits: TokenLimits | None = None,
         phases: tuple[frozenset[int], ...] | None = None,
         phase_clock: Callable[[], tuple[int, float]] | None = None,
+        exit_queue: Callable[[str], float] | None = None,
     ) -> None:
         """``phases``: the actions are these green phases (the signalized variant): a phase
         token halts the movements it gives red and frees those it gives green;
-        ``phase_clock`` tells the phase shown (or being changed to) and its green seconds."""
+        ``phase_clock`` tells the phase shown (or being changed to) and its green seconds;
+        ``exit_queue(edge)`` how far a standing queue on an exit edge reaches (0 without it)."""
         self.limits = limits or TokenLimits()
         n_mov = len(inter.movements)
         if n_mov > self.limits.movements or n_actions > self.limits.actions:
@@ -173,12 +181,15 @@ class TokenObservation:
             )
         self.inter = inter
         self.phases, self.phase_clock = phases, phase_clock
+        self.exit_queue = exit_queue
         self.inv_range = 1.0 / zone_range
         self.cav_flag = cav_flag
         self.internal = [seg.kind == "internal" for seg in inter.segments]
         descriptors = movement_descriptors(inter)
         order = canonical_order(inter, descriptors)
         self.token_of = {movement: k for k, movement in enumerate(order)}
+        self.exits = [(self.token_of[m.index], m.to_edge) for m in inter.movements]
+        """(movement token, its exit edge)"""
         self.descriptor = descriptors  # by the net's movement index
         self.space = self._space(duration)
         self._empty = self._static(descriptors, order, n_actions, phases)
@@ -308,4 +319,8 @@ class TokenObservation:
                 vrow[6:] = self.descriptor[movement]
                 vmov[k] = self.token_of[movement]
             vmask[k] = 1.0
+        if self.exit_queue is not None:
+            column = state + MOVEMENT_STATE.index("exit_queue")
+            for token, edge in self.exits:
+                movements[token, column] = self.exit_queue(edge)
         return obs

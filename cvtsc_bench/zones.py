@@ -146,3 +146,42 @@ def make_zone_reader(
     if len(lanes) > LANE_READER_MAX_LANES:
         return VehicleReader(api, lanes)
     return LaneListReader(api, lanes)
+
+
+class ExitQueues:
+    """How far a standing queue on each movement's exit edge reaches back: on its fullest
+    lane, halted vehicles times their spacing over the lane's length, at most 1 (the queue
+    of the junction downstream has reached this one). Read from SUMO when a token
+    observation asks for it, at most once per edge and step; lane lengths once per env."""
+
+    def __init__(self, vehicle_spacing: float) -> None:
+        self.vehicle_spacing = vehicle_spacing
+        self._api: Any = None
+        self._lanes: dict[str, list[tuple[str, float]]] = {}
+        """edge -> (lane, vehicles it holds)"""
+        self._now: dict[str, float] = {}
+
+    def start(self, api: Any) -> None:
+        """A new simulation: forget the last step's readings."""
+        self._api = api
+        self._now = {}
+
+    def step(self) -> None:
+        """After each simulation step."""
+        self._now = {}
+
+    def share(self, edge: str) -> float:
+        value = self._now.get(edge)
+        if value is None:
+            api = self._api
+            lanes = self._lanes.get(edge)
+            if lanes is None:
+                names = [f"{edge}_{i}" for i in range(api.edge.getLaneNumber(edge))]
+                lanes = self._lanes[edge] = [
+                    (lane, max(api.lane.getLength(lane) / self.vehicle_spacing, 1.0))
+                    for lane in names
+                ]
+            halted = api.lane.getLastStepHaltingNumber
+            value = min(max(halted(lane) / room for lane, room in lanes), 1.0)
+            self._now[edge] = value
+        return value

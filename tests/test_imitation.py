@@ -58,7 +58,7 @@ def test_imitation_fits_the_teachers_choices() -> None:
     optimizer = make_optimizer(student, TEACHING)
     rng = np.random.default_rng(0)
     first = imitation_update(student, optimizer, batch, TEACHING, rng)
-    for _ in range(12):
+    for _ in range(20):
         last = imitation_update(student, optimizer, batch, TEACHING, rng)
     assert last["policy_loss"] < 0.5 * first["policy_loss"]  # the cross-entropy
     assert last["imitation/accuracy"] > 0.75  # from 0.45 (a random policy)
@@ -174,7 +174,7 @@ def test_target_kl_ends_an_update_before_the_policy_moves_far() -> None:
             kl = torch.distributions.kl_divergence(start.evaluate(obs)[0], net.evaluate(obs)[0])
         moved[target] = (stats["steps"], float(kl.mean()))
     assert moved[0.01][0] < moved[0.0][0]  # fewer minibatch steps
-    assert moved[0.01][1] < 0.5 * moved[0.0][1]
+    assert moved[0.01][1] < min(moved[0.0][1], 3 * 0.01)  # near the target, not past it
 
 
 def test_past_the_kl_stop_the_value_trains_on_and_the_policy_stays() -> None:

@@ -260,3 +260,36 @@ def test_max_hold_bars_an_action_chosen_that_long_for_the_cooldown() -> None:
         if text[start : start + 5] == "hhhhh":
             cooldown = int(controller.HOLD_COOLDOWN)
             assert "h" not in text[start + 5 : start + 5 + cooldown]  # then barred
+
+
+def test_agents_saved_before_the_exit_queue_feature_load_and_act_the_same() -> None:
+    """An agent saved without the newest movement state feature (``exit_queue``) loads with a
+    zero weight for it: the same logits and values as before; its optimizer moments too."""
+    from cvtsc_bench.learn.token_policy import widen_optimizer_moments
+    from cvtsc_bench.tokens import MOVEMENT_DESCRIPTOR, MOVEMENT_STATE
+
+    obs = stack([_busy_observation("t3"), _busy_observation("random-junction:9")])
+    torch.manual_seed(3)
+    net = TokenActorCritic()
+    for parameter in net.parameters():
+        torch.nn.init.normal_(parameter, std=0.2)
+    column = len(MOVEMENT_DESCRIPTOR) + MOVEMENT_STATE.index("exit_queue")
+    keys = ("actor.movement.0.weight", "critic.movement.0.weight")
+    with torch.no_grad():
+        for key in keys:
+            net.state_dict()[key][:, column] = 0.0  # what an older agent computes
+        logits, values = net({k: torch.as_tensor(v) for k, v in obs.items()})
+    old = {k: v.clone() for k, v in net.state_dict().items()}
+    for key in keys:
+        old[key] = torch.cat([old[key][:, :column], old[key][:, column + 1 :]], 1)
+    loaded = TokenActorCritic()
+    loaded.load_state_dict(old)
+    with torch.no_grad():
+        again, values_again = loaded({k: torch.as_tensor(v) for k, v in obs.items()})
+    assert torch.equal(again, logits) and torch.equal(values_again, values)
+    optimizer = make_optimizer(loaded, TrainConfig(observation="tokens"))
+    weight = loaded.actor.movement[0].weight
+    optimizer.state[weight] = {"exp_avg": old[keys[0]].clone(), "step": torch.tensor(3.0)}
+    widen_optimizer_moments(optimizer)
+    moment = optimizer.state[weight]["exp_avg"]
+    assert moment.shape == weight.shape and not moment[:, column].any()

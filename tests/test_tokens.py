@@ -153,3 +153,39 @@ def test_the_padding_fits_the_env_s_largest_junction() -> None:
         assert fixed.observation_space("C")["movements"].shape[0] == TokenLimits().movements
     finally:
         fixed.close()
+
+
+def test_a_queue_reaching_back_from_an_exit_fills_its_movements_exit_queue(
+    tmp_path: Path,
+) -> None:
+    """Six cars stand on t3's west exit (a stop near its far end, five queued behind): the
+    movements leaving by that exit read 6 x 7.5 m over its length; the others read 0."""
+    from conftest import T3_NET
+
+    from cvtsc_bench.tokens import MOVEMENT_STATE
+
+    lines = ["<routes>", '<vType id="hv" length="5" minGap="2.5" sigma="0"/>',
+             '<vehicle id="blocker" type="hv" depart="0"><route edges="E2C C2W"/>'
+             '<stop lane="C2W_0" endPos="240" duration="1000"/></vehicle>',
+             *(f'<vehicle id="q{k}" type="hv" depart="{3 + 3 * k}"><route edges="E2C C2W"/>'
+               "</vehicle>" for k in range(5)),
+             '<vehicle id="side" type="hv" depart="70"><route edges="S2C C2E"/></vehicle>',
+             "</routes>"]  # fmt: skip
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text("\n".join(lines) + "\n")
+    env = CvtscParallelEnv(custom_scenario(T3_NET, routes), cav_rate=None, duration=100,
+                           seed=1, observation="tokens")  # fmt: skip
+    try:
+        observations, _ = env.reset()
+        (agent,) = env.possible_agents
+        for _ in range(90):
+            observations, *_ = env.step({agent: 0})
+        assert env.sumo.edge.getLastStepHaltingNumber("C2W") == 6
+        length = env.sumo.lane.getLength("C2W_0")
+        encoder = env._agents[agent].encoder
+        column = len(MOVEMENT_DESCRIPTOR) + MOVEMENT_STATE.index("exit_queue")
+        for m in env.intersection(agent).movements:
+            read = observations[agent]["movements"][encoder.token_of[m.index], column]
+            assert read == pytest.approx(6 * 7.5 / length if m.to_edge == "C2W" else 0.0)
+    finally:
+        env.close()

@@ -58,6 +58,32 @@ def trim(obs: dict) -> dict:
     }  # fmt: skip
 
 
+def widen_movement_input(weight: torch.Tensor) -> torch.Tensor:
+    """A movement embedding's first weight (or an optimizer moment of it) saved before
+    ``MOVEMENT_STATE`` grew, with a zero column for each state feature added since: the
+    same function of the older features, and the new ones start unused. Others unchanged."""
+    if weight.dim() != 2:
+        return weight
+    width = weight.shape[0]
+    n_desc, n_state = len(MOVEMENT_DESCRIPTOR), len(MOVEMENT_STATE)
+    missing = n_desc + n_state + width + 1 - weight.shape[1]
+    if not 0 < missing <= n_state:
+        return weight
+    at = n_desc + n_state - missing
+    zeros = weight.new_zeros(width, missing)
+    return torch.cat([weight[:, :at], zeros, weight[:, at:]], 1)
+
+
+def widen_optimizer_moments(optimizer: torch.optim.Optimizer) -> None:
+    """After loading an optimizer state saved before ``MOVEMENT_STATE`` grew: the moments of
+    the movement embeddings' first weights get the same zero columns as the weights."""
+    for group in optimizer.param_groups:
+        for param in group["params"]:
+            for key, value in optimizer.state.get(param, {}).items():
+                if torch.is_tensor(value) and value.shape != param.shape:
+                    optimizer.state[param][key] = widen_movement_input(value)
+
+
 def _mlp(inputs: int, width: int, outputs: int) -> nn.Sequential:
     return nn.Sequential(nn.Linear(inputs, width), nn.ReLU(), nn.Linear(width, outputs))
 
@@ -101,6 +127,14 @@ class TokenEncoder(nn.Module):
         self.relations = nn.ModuleList(_RelationAttention(width, heads) for _ in range(layers))
         self.final_norm = nn.LayerNorm(width)  # the residual stream grows; heads read it normed
         self.action = _mlp(action_features + 2 * width, width, width) if actions else None
+
+    def _load_from_state_dict(self, state_dict: dict, prefix: str, *args: Any) -> None:
+        """Agents saved before a movement state feature was added load with a zero weight for
+        it (:func:`widen_movement_input`)."""
+        key = f"{prefix}movement.0.weight"
+        if key in state_dict:
+            state_dict[key] = widen_movement_input(state_dict[key])
+        super()._load_from_state_dict(state_dict, prefix, *args)
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor | None, torch.Tensor]:
         """(action embeddings (B, A, W) or None, junction summary (B, 2W))."""

@@ -40,7 +40,7 @@ from cvtsc_bench.learn.rollout import (
     make_env,
     summarize_eval,
 )
-from cvtsc_bench.learn.token_policy import TokenActorCritic
+from cvtsc_bench.learn.token_policy import TokenActorCritic, widen_optimizer_moments
 from cvtsc_bench.sumo_home import sumo_version
 from cvtsc_bench.tokens import action_features
 from cvtsc_bench.workers import RayExecutor, process_pool
@@ -178,6 +178,7 @@ class Trainer:
             p.load_state_dict(state["policies"][k])
         for k, o in trainer.optimizers.items():
             o.load_state_dict(grouped_optimizer_state(trainer.policies[k], state["optimizers"][k]))
+            widen_optimizer_moments(o)
         trainer.iteration = state["iteration"]
         trainer.sim_seconds = state["sim_seconds"]
         trainer.decisions = state["decisions"]
