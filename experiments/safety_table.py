@@ -1,6 +1,8 @@
-"""The README's safety block: collisions, teleports and emergency brakes of every leaderboard
+"""The README's safety blocks: collisions, teleports and emergency brakes of every leaderboard
 controller on every suite, summed from the committed rows, and every episode with a collision
-read from the committed evidence (never written by hand).
+read from the committed evidence (never written by hand). The second block does the same for
+the suites a new scenario version retired (``leaderboard/retired/``, kept as they were) and
+sets each beside its successor on the board, controller by controller.
 
     python experiments/safety_table.py            # rewrite the block in README.md
     python experiments/safety_table.py --check    # exit 1 if the README block is stale
@@ -25,8 +27,14 @@ from cvtsc_bench.controllers import load_controller
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
+RETIRED = ROOT / "leaderboard" / "retired"
+"""Rows and evidence of suites retired by a new scenario version, as they were."""
 BEGIN = "<!-- safety:begin (python experiments/safety_table.py) -->"
 END = "<!-- safety:end -->"
+RETIRED_BEGIN = "<!-- retired-safety:begin (python experiments/safety_table.py) -->"
+RETIRED_END = "<!-- retired-safety:end -->"
+COMPARED_RATE = "0.5"
+"""The CAV rate at which a retired suite's travel times are set beside its successor's."""
 KEYS = ("collisions", "teleports", "emergency_brakes")
 
 
@@ -53,11 +61,12 @@ def totals(rows: list[dict[str, str]]) -> dict[tuple[str, str], dict[str, int]]:
     return out
 
 
-def collided_episodes() -> list[dict]:
-    """Every evaluated episode with a collision: suite, controller, demand, episode, seed and
-    the CAV rates it was scored at (a cav_blind controller's one simulation, several rates)."""
+def collided_episodes(results: Path) -> list[dict]:
+    """Every evaluated episode with a collision under ``results``: suite, controller, demand,
+    episode, seed and the CAV rates it was scored at (a cav_blind controller's one
+    simulation, several rates)."""
     found: dict[tuple, dict] = {}
-    for path in sorted((ROOT / "leaderboard" / "results").glob("*/*/episodes.jsonl.gz")):
+    for path in sorted(results.glob("*/*/episodes.jsonl.gz")):
         with gzip.open(path, "rt") as fh:
             for line in fh:
                 record = json.loads(line)
@@ -74,10 +83,11 @@ def collided_episodes() -> list[dict]:
     ]  # fmt: skip
 
 
-def block(rows: list[dict[str, str]]) -> str:
+def block(rows: list[dict[str, str]], results: Path) -> list[str]:
+    """The safety table of ``rows`` and the collided episodes of the evidence in ``results``."""
     found = totals(rows)
     suites = sorted({s for s, _ in found})
-    lines = [BEGIN, "", "| suite | controller | episodes | collisions | teleports | "
+    lines = ["", "| suite | controller | episodes | collisions | teleports | "
              "emergency brakes |", "|---|---|---|---|---|---|"]  # fmt: skip
     for suite in suites:
         for (s, name), sums in sorted(found.items()):
@@ -86,7 +96,7 @@ def block(rows: list[dict[str, str]]) -> str:
                     f"| {suite} | {name} | {sums['episodes']} | {sums['collisions']} | "
                     f"{sums['teleports']} | {sums['emergency_brakes']} |"
                 )
-    collided = collided_episodes()
+    collided = collided_episodes(results)
     if collided:
         lines += ["", "Episodes with a collision, from the committed evidence:", "",
                   "| suite | controller | demand | episode | collisions | CAV rates | rerun |",
@@ -100,16 +110,54 @@ def block(rows: list[dict[str, str]]) -> str:
             )
             lines.append(f"| {c['suite']} | {c['controller']} | {c['demand']} | {c['episode']} "
                          f"| {c['collisions']} | {rates} | {rerun} |")  # fmt: skip
-    return "\n".join([*lines, "", END])
+    return lines
+
+
+def successor(suite: str, board: set[str]) -> str | None:
+    """The board's newest version of a retired suite (``corridor-v0`` -> ``corridor-v1``)."""
+    stem = suite.rsplit("-v", 1)[0]
+    newer = sorted((s for s in board if s.rsplit("-v", 1)[0] == stem),
+                   key=lambda s: int(s.rsplit("-v", 1)[1]))  # fmt: skip
+    return newer[-1] if newer else None
+
+
+def beside_successors(retired: list[dict[str, str]], board: list[dict[str, str]]) -> list[str]:
+    """Mean travel time of each controller on a retired suite and on its successor, per
+    demand, at :data:`COMPARED_RATE`."""
+    mean = {(r["suite"], r["name"], r["demand"]): float(r["travel_time_mean"])
+            for r in (*retired, *board) if r["cav_rate"] == COMPARED_RATE}  # fmt: skip
+    lines = []
+    for old in sorted({r["suite"] for r in retired}):
+        new = successor(old, {r["suite"] for r in board})
+        if new is None:
+            continue
+        lines += ["", f"Mean travel time (s) on {old} and on {new}, "
+                  f"{100 * float(COMPARED_RATE):.0f} % CAVs:", "",
+                  f"| controller | demand | {old} | {new} |", "|---|---|---|---|"]  # fmt: skip
+        ours = [(k, v) for k, v in mean.items() if k[0] == old]
+        for (_, name, demand), value in sorted(ours, key=lambda kv: (
+                kv[0][1], float(kv[0][2].split("-")[0]))):  # fmt: skip
+            if (new, name, demand) in mean:
+                lines.append(f"| {name} | {demand} | {value:.1f} | {mean[new, name, demand]:.1f} |")
+    return lines
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail if the README is stale")
     args = parser.parse_args(argv)
-    with open(CSV, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return update_block(BEGIN, END, block(rows), args.check, "safety_table")
+    rows = read_rows(CSV)
+    board = "\n".join([BEGIN, *block(rows, ROOT / "leaderboard" / "results"), "", END])
+    status = update_block(BEGIN, END, board, args.check, "safety_table")
+    retired = read_rows(RETIRED / "leaderboard.csv")
+    lines = [*block(retired, RETIRED / "results"), *beside_successors(retired, rows)]
+    old = "\n".join([RETIRED_BEGIN, *lines, "", RETIRED_END])
+    return max(status, update_block(RETIRED_BEGIN, RETIRED_END, old, args.check, "safety_table"))
 
 
 if __name__ == "__main__":
