@@ -9,20 +9,31 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import Any
 
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
-from cvtsc_bench.runner import control_of
+from cvtsc_bench.runner import control_of, observation_of
+from cvtsc_bench.scenario import Scenario, get_scenario
 
 
 def phase_usage(
-    scenario: str, controller: str, demand: str, seed: int, duration: float
+    scenario: Scenario | str,
+    controller: Any,
+    demand: str,
+    seed: int,
+    duration: float,
+    cav_rate: float = 0.5,
 ) -> dict[str, tuple[int, dict[int, int]]]:
-    """Junction -> (phase changes, {phase: seconds of green})."""
-    ctrl = load_controller(controller)
-    if control_of(ctrl) != "signals":
-        raise SystemExit(f"phase_usage: {controller} does not drive the signalized variant")
-    env = CvtscParallelEnv(scenario, demand=demand, seed=seed, duration=duration, control="signals")
+    """Junction -> (phase changes, {phase: seconds of green}). ``controller``: a name or a
+    controller object (e.g. one loaded with options)."""
+    ctrl = load_controller(controller) if isinstance(controller, str) else controller
+    scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
+    if control_of(ctrl, scenario) != "signals":
+        raise SystemExit(f"phase_usage: {ctrl.name} does not drive the signalized variant")
+    env = CvtscParallelEnv(scenario, cav_rate=cav_rate, demand=demand, seed=seed,
+                           duration=duration, control="signals",
+                           observation=observation_of(ctrl, scenario))  # fmt: skip
     try:
         observations, infos = env.reset(seed=seed)
         ctrl.reset(env)

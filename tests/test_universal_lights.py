@@ -111,3 +111,26 @@ def test_the_light_recipe_trains_phase_tokens_over_a_mixture() -> None:
         assert done.returncode == 0, done.stderr
     else:
         assert done.returncode != 0 and "train --controller tl-universal" in done.stderr
+
+
+def test_the_zero_shot_light_table_compares_the_agent_with_each_light_baseline(
+    tiny_light_agent: Path, tmp_path: Path
+) -> None:
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
+    from lights_zero_shot import LIGHTS, main
+
+    out = tmp_path / "lights.json"
+    assert main(["--agent", str(tiny_light_agent), "--generated", "1", "--real", "game/cross",
+                 "--episodes", "1", "--duration", "60", "--workers", "1",
+                 "--out", str(out)]) == 0  # fmt: skip
+    nets = json.loads(out.read_text())["nets"]
+    assert [n["net"] for n in nets] == ["random-junction-v0:1000000", "custom:four-way-2lane-v0",
+                                        "custom:pair-skewed-v0", "custom:cross-v0"]  # fmt: skip
+    for row in nets:
+        agent = row["tl-universal"]["travel_time_mean"]
+        for name in LIGHTS:
+            assert row["ratios"][name] == pytest.approx(agent / row[name]["travel_time_mean"])
+        assert 0.0 <= row["changes_per_20s"] <= 20.0 / 6  # a change takes 5 s and a green 1 s
+        assert ("rs" in row) != (row["net"] == "custom:cross-v0")  # cross has lights of its own

@@ -1,0 +1,139 @@
+"""Zero-shot results of a layout-free light agent (``tl-universal``) on nets no training or
+tuning saw (issue 15).
+
+The nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999) on their
+signalized variant, the hand-made nets in ``experiments/nets/`` (signalized the same way), and
+the signalized real-world nets that ship in the installed SUMO package (their own lights:
+there ``fixed-time`` is the net's own program and the agent drives its phases). Each net runs
+road signs (where it has priority junctions), ``fixed-time``, ``max-pressure``, ``actuated``
+and the agent on the same one-hour episodes (1000-2000 v/h, seeds 710000+), every one with
+the junction clearance. The table gives mean travel time over all vehicles and collisions,
+the agent's ratio to each light baseline (the issue's targets: below fixed-time and
+max-pressure, within 1.1x of actuated) and its phase changes per 20 s (target: at most one)
+over the first episode.
+
+    python experiments/lights_zero_shot.py --agent training/tl-universal-s0/best.pt
+    python experiments/lights_zero_shot.py --agent A.pt --generated 2 --real cross,square \
+        --episodes 1
+
+Results go to ``experiments/lights-zero-shot.json`` (``--out``), one entry per net.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from phase_usage import phase_usage
+
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.generator import HELD_OUT_SEEDS
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario, with_overrides
+from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_example_nets
+
+HERE = Path(__file__).resolve().parent
+HAND_MADE = ("four-way-2lane", "pair-skewed")
+SEED = 710_000
+AGENT = "tl-universal"
+LIGHTS = ("fixed-time", "max-pressure", "actuated")
+CHANGE_WINDOW = 20.0
+"""s: the issue's bound is one phase change per this many seconds, on average."""
+
+
+def real_nets(names: str) -> list[Path]:
+    """The package's nets with lights of their own: ``all``, or those whose path (under
+    SUMO's ``tools/``) contains one of the comma-separated names."""
+    tools = Path(ensure_sumo_home()) / "tools"
+    wanted = [n for n in names.split(",") if n] if names != "all" else []
+    found = []
+    for path in sumo_example_nets():
+        where = str(path.relative_to(tools))
+        if names == "all" or any(n in where for n in wanted):
+            try:
+                if custom_scenario(path).own_lights:
+                    found.append(path)
+            except CvtscError:
+                continue  # nothing the env can drive there
+    return found
+
+
+def held_out_scenarios(generated: int, real: str) -> list[Scenario]:
+    """The held-out nets, every one with the junction clearance (users' nets have it)."""
+    nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
+    nets += [custom_scenario(path) for path in real_nets(real)] if real else []
+    return [with_overrides(net, light_clearance=True) for net in nets]
+
+
+def changes_per_window(scenario: Scenario, agent: str, demand: str, duration: float) -> float:
+    """The agent's phase changes per :data:`CHANGE_WINDOW` s and junction, first episode."""
+    controller = load_controller(AGENT, agent_file=agent)
+    usage = phase_usage(scenario, controller, demand, SEED, duration)
+    changes = sum(n for n, _ in usage.values())
+    return changes / (len(usage) * duration / CHANGE_WINDOW)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agent", required=True, help="a layout-free light agent file (.pt)")
+    parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
+    parser.add_argument(
+        "--real", default="all", help="the package's lit nets: all, none, or names: cross,square"
+    )
+    parser.add_argument("--episodes", type=int, default=5)
+    parser.add_argument("--duration", type=float, default=3600.0)
+    parser.add_argument("--demand", default="1000-2000")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=HERE / "lights-zero-shot.json")
+    args = parser.parse_args(argv)
+    if not Path(args.agent).is_file():
+        print(f"lights_zero_shot: no agent file {args.agent}", file=sys.stderr)
+        return 2
+    controllers = {name: () for name in ("rs", *LIGHTS)}
+    controllers[AGENT] = (("agent_file", args.agent),)
+    results = []
+    for scenario in held_out_scenarios(args.generated, "" if args.real == "none" else args.real):
+        row: dict = {"net": scenario.id}
+        for name, options in controllers.items():
+            if name == "rs" and scenario.own_lights:
+                continue  # no priority junction to leave to road signs
+            config = RunConfig(scenario=scenario, controller=name, cav_rate=0.5,
+                               demand=args.demand, episodes=args.episodes,
+                               duration=args.duration, seed=SEED, workers=args.workers,
+                               controller_options=options)  # fmt: skip
+            summary = run(config, progress=False).summary
+            row[name] = {k: summary[k] for k in ("travel_time_mean", "throughput", "collisions")}
+        agent = row[AGENT]["travel_time_mean"]
+        row["ratios"] = {name: agent / row[name]["travel_time_mean"] for name in LIGHTS}
+        row["changes_per_20s"] = changes_per_window(scenario, args.agent, args.demand,
+                                                    args.duration)  # fmt: skip
+        results.append(row)
+        ratios = "  ".join(f"x{v:.2f} of {k}" for k, v in row["ratios"].items())
+        print(f"{scenario.id:40s} agent {agent:7.1f} s  {ratios}  "
+              f"{row['changes_per_20s']:.2f} changes per 20 s  "
+              f"collisions {row[AGENT]['collisions']}", flush=True)  # fmt: skip
+    settings = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()}
+    args.out.write_text(json.dumps({"settings": settings, "seed": SEED, "nets": results},
+                                   indent=1) + "\n")  # fmt: skip
+    print_table(results)
+    return 0
+
+
+def print_table(results: list[dict]) -> None:
+    names = ("rs", *LIGHTS, AGENT)
+    print("\n| net | " + " | ".join(names) + " | agent / fixed-time | agent / max-pressure "
+          "| agent / actuated | changes per 20 s | agent collisions |")  # fmt: skip
+    print("|---" * (len(names) + 6) + "|")
+    for row in results:
+        times = [f"{row[n]['travel_time_mean']:.1f}" if n in row else "-" for n in names]
+        ratios = [f"{row['ratios'][n]:.2f}" for n in LIGHTS]
+        print(f"| {row['net']} | " + " | ".join(times + ratios) +
+              f" | {row['changes_per_20s']:.2f} | {row[AGENT]['collisions']} |")  # fmt: skip
+
+
+if __name__ == "__main__":
+    sys.exit(main())
