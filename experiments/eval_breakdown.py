@@ -7,6 +7,10 @@ and road signs and prints each episode's mean travel time, worst ratio to the ru
 
     python experiments/eval_breakdown.py training/universal-s6 --agent best.pt
     python experiments/eval_breakdown.py training/universal-s6 --agent-option max_hold=30
+    python experiments/eval_breakdown.py training/tl-universal-s0 --rule actuated
+
+The agent is the run's kind of universal controller (``cvtsc-universal``, or ``tl-universal``
+for a light run).
 """
 
 from __future__ import annotations
@@ -16,18 +20,24 @@ from pathlib import Path
 
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.rollout import episode_cav_rate, episode_scenario
+from cvtsc_bench.learn.rollout import controls_of, episode_cav_rate, episode_scenario
 from cvtsc_bench.learn.trainer import EVAL_SEED
 from cvtsc_bench.runner import RunConfig, run
 
-AGENT = "cvtsc-universal"
+AGENT = "agent"
+"""The agent's column; its controller is the run's universal one (:func:`universal_of`)."""
+
+
+def universal_of(cfg: TrainConfig) -> str:
+    """The universal controller that acts with a run's weights."""
+    return "tl-universal" if controls_of(cfg) == "signals" else "cvtsc-universal"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run", type=Path, help="a training run's folder")
     parser.add_argument("--agent", default="best.pt", help="agent file in the run's folder")
-    parser.add_argument("--rule", default="courteous")
+    parser.add_argument("--rule", default="", help="default: the run's rule_reference")
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument(
         "--agent-option",
@@ -38,6 +48,7 @@ def main() -> None:
     )
     args = parser.parse_args()
     cfg = TrainConfig.from_toml(args.run / "config.toml")
+    args.rule = args.rule or cfg.rule_reference or "courteous"
     agent_options = (("agent_file", str(args.run / args.agent)),
                      *(tuple(o.split("=", 1)) for o in args.agent_option))  # fmt: skip
     rows = []
@@ -48,7 +59,8 @@ def main() -> None:
             scenario, rate = episode_scenario(cfg, seed), episode_cav_rate(cfg, seed)
             means = {}
             for name, options in ((AGENT, agent_options), (args.rule, ()), ("rs", ())):
-                config = RunConfig(scenario=scenario, controller=name, cav_rate=rate,
+                controller = universal_of(cfg) if name == AGENT else name
+                config = RunConfig(scenario=scenario, controller=controller, cav_rate=rate,
                                    demand=demand, episodes=1, duration=cfg.eval_duration,
                                    seed=seed, controller_options=options,
                                    workers=args.workers)  # fmt: skip
