@@ -94,6 +94,12 @@ class Scenario:
     own_lights: bool = False
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""
+    light_phases: str = "derived"
+    """The green phases of the lights added at priority junctions (the signalized variant):
+    ``derived`` from the road's rules (``Intersection.signal_phases``: no permissive
+    main-road turn, one phase per side-road approach), or ``program``: the green states of
+    the program netconvert builds for them (opposing approaches together, permissive turns
+    included). The declaration's ``[control] light_phases``."""
     notes: dict[str, str] = field(default_factory=dict)
     instance: str = ""
     """Which member of a generated family (its seed); empty for a single scenario."""
@@ -151,6 +157,7 @@ class Scenario:
             self.vehicle_spacing,
             None if self.own_lights else self.agent_ids(),
             signalized=True,
+            program_phases=self.light_phases == "program",
         ).require_agents(signalized=True)
 
     def parse_demand(self, text: str | None) -> DemandSpec:
@@ -180,6 +187,7 @@ def _cached_network(
     spacing: float,
     agents: tuple[str, ...] | None,
     signalized: bool = False,
+    program_phases: bool = False,
 ) -> Network:
     return load_network(
         net_file,
@@ -188,7 +196,7 @@ def _cached_network(
         list(agents) if agents else None,
         signalized=signalized,
         require_agents=False,
-        own_programs=signalized and agents is None,
+        own_programs=signalized and (agents is None or program_phases),
     )
 
 
@@ -275,6 +283,7 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
         depart_speed=str(demand.get("depart_speed", "max")),
         courtesy_clearance=bool(decl.get("control", {}).get("clearance", False)),
         light_clearance=bool(decl.get("control", {}).get("light_clearance", False)),
+        light_phases=_light_phases(decl.get("control", {}), decl_path),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),
         test_duration=float(episode.get("test", 3600)),
@@ -282,6 +291,18 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
         vehicle_attributes=tuple((str(k), str(v)) for k, v in decl.get("vehicles", {}).items()),
         notes={k: str(v) for k, v in decl.get("notes", {}).items()},
     )
+
+
+LIGHT_PHASES = ("derived", "program")
+"""The kinds of green phases of lights added at priority junctions (``light_phases``)."""
+
+
+def _light_phases(control: dict, where: Path) -> str:
+    value = control.get("light_phases", "derived")
+    if value not in LIGHT_PHASES:
+        choices = ", ".join(LIGHT_PHASES)
+        raise CvtscError(f"{where}: [control] light_phases must be one of {choices}")
+    return str(value)
 
 
 @cache
@@ -332,7 +353,9 @@ def custom_scenario(
     """A scenario for any SUMO net (and optionally its route file).
 
     Courtesy controllers act on its priority junctions; light controllers on its own traffic
-    lights where it has some, else on lights added at the priority junctions.
+    lights where it has some, else on lights added at the priority junctions, whose phases
+    are the greens of netconvert's program for them (``light_phases = "program"``). Both
+    clearances are on.
     """
     net_path = Path(net_file)
     network = _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)
@@ -349,6 +372,7 @@ def custom_scenario(
         own_lights=network.light_junctions > 0,
         courtesy_clearance=True,
         light_clearance=True,
+        light_phases="program",
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

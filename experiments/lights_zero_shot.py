@@ -6,11 +6,12 @@ signalized variant, the hand-made nets in ``experiments/nets/`` (signalized the 
 the signalized real-world nets that ship in the installed SUMO package (their own lights:
 there ``fixed-time`` is the net's own program and the agent drives its phases). Each net runs
 road signs (where it has priority junctions), ``fixed-time``, ``max-pressure``, ``actuated``
-and the agent on the same one-hour episodes (1000-2000 v/h, seeds 710000+), every one with
-the junction clearance. The table gives mean travel time over all vehicles and collisions,
-the agent's ratio to each light baseline (the issue's targets: below fixed-time and
-max-pressure, within 1.1x of actuated) and its phase changes per 20 s (target: at most one)
-over the first episode.
+and the agent on the same one-hour episodes (1000-2000 v/h, seeds 710000+), every one's
+lights as a user's net has them (the junction clearance; netconvert's program's greens as
+the phases the env's controllers choose among). The table gives mean travel time over all
+vehicles and collisions, the agent's ratio to each light baseline (the issue's targets:
+below fixed-time and max-pressure, within 1.1x of actuated) and its phase changes per 20 s
+(target: at most one) over the first episode.
 
     python experiments/lights_zero_shot.py --agent training/tl-universal-s0/best.pt
     python experiments/lights_zero_shot.py --agent A.pt --generated 2 --real cross,square \
@@ -62,11 +63,12 @@ def real_nets(names: str) -> list[Path]:
 
 
 def held_out_scenarios(generated: int, real: str) -> list[Scenario]:
-    """The held-out nets, every one with the junction clearance (users' nets have it)."""
+    """The held-out nets, every one's lights as a user's net has them: the junction
+    clearance, and the greens of netconvert's program as phases."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []
-    return [with_overrides(net, light_clearance=True) for net in nets]
+    return [with_overrides(net, light_clearance=True, light_phases="program") for net in nets]
 
 
 def changes_per_window(scenario: Scenario, agent: str, demand: str, duration: float) -> float:

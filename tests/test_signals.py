@@ -85,3 +85,53 @@ def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
     green = sum(int(s) for s in re.findall(r"phase \d: (\d+) s", line))
     # fixed-time: 30 s main green, 15 s for each other phase, 5 s of clearance per change
     assert changes >= 3 and green + changes * (AMBER + ALL_RED) <= 200 + AMBER + ALL_RED
+
+
+def test_a_users_net_s_lights_take_netconvert_s_program_greens_as_phases() -> None:
+    """On a user's net the added lights' phases are the greens of the program netconvert
+    builds (opposing approaches together, permissive turns included); the shipped scenarios
+    keep the phases derived from the road's rules (one per side-road approach)."""
+    from pathlib import Path
+
+    from cvtsc_bench.scenario import custom_scenario, with_overrides
+
+    net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "four-way-2lane.net.xml"
+    user = custom_scenario(net)
+    assert user.light_phases == "program" and user.light_clearance
+    (program,) = user.signals_network().intersections
+    (derived,) = with_overrides(user, light_phases="derived").signals_network().intersections
+    assert len(program.signal_phases) < len(derived.signal_phases)
+    permissive = [
+        phase for phase in program.signal_phases
+        if any(program.movements[m].yields_to & phase for m in phase)
+    ]  # fmt: skip
+    assert permissive  # a movement shown green with a foe it yields to
+    side = {m.from_edge for m in program.movements if not m.main_road}
+
+    def sharing(inter) -> list:
+        return [p for p in inter.signal_phases if {inter.movements[m].from_edge for m in p} >= side]
+
+    assert sharing(program) and not sharing(derived)  # the two side approaches share a green
+    assert get_scenario("t3").light_phases == "derived"
+
+
+def test_light_phases_in_a_declaration_is_checked(tmp_path) -> None:
+    from cvtsc_bench.errors import CvtscError
+    from cvtsc_bench.scenario import _from_declaration
+
+    folder = get_scenario("t3").directory
+    text = (folder / "scenario.toml").read_text() + '\n[control]\nlight_phases = "cycles"\n'
+    (tmp_path / "scenario.toml").write_text(text)
+    with pytest.raises(CvtscError, match="light_phases must be one of derived, program"):
+        _from_declaration(tmp_path)
+
+
+def test_program_phases_train_on_lights_as_a_users_net_has_them() -> None:
+    from cvtsc_bench.learn.config import TrainConfig
+    from cvtsc_bench.learn.rollout import episode_scenario
+
+    plain = episode_scenario(TrainConfig(scenario="mixture", controller="tl"), 5)
+    lit = episode_scenario(TrainConfig(scenario="mixture", controller="tl", program_phases=True), 5)
+    assert lit.net_file == plain.net_file
+    assert (plain.light_phases, plain.light_clearance) == ("derived", False)
+    assert (lit.light_phases, lit.light_clearance) == ("program", True)

@@ -20,7 +20,7 @@ from cvtsc_bench.learn.inference import Actor, Observation, concatenate, stack
 from cvtsc_bench.learn.returns import adaptive_gae, return_scale
 from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
-from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario
+from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario, with_overrides
 from cvtsc_bench.tokens import TokenLimits, resting_action
 
 TOKENS = "tokens"
@@ -47,15 +47,21 @@ def layout_key(env: CvtscParallelEnv, agent: str) -> str:
 
 def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     """The scenario an episode plays: the config's (a scenario or a net file), or for a
-    mixture one drawn from the seed."""
+    mixture one drawn from the seed; with ``program_phases``, its lights as a user's net's."""
     if config.scenario != MIXTURE:
         if config.scenario.endswith((".xml", ".xml.gz")):
-            return custom_scenario(config.scenario)
-        return get_scenario(config.scenario)
-    rng = np.random.default_rng([seed, 1])
-    if rng.random() < MIXTURE_SHIPPED_SHARE:
-        return get_scenario(str(rng.choice(MIXTURE_SHIPPED)))
-    return get_scenario(f"random-junction:{int(rng.integers(0, TRAIN_JUNCTIONS))}")
+            scenario = custom_scenario(config.scenario)
+        else:
+            scenario = get_scenario(config.scenario)
+    else:
+        rng = np.random.default_rng([seed, 1])
+        if rng.random() < MIXTURE_SHIPPED_SHARE:
+            scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED)))
+        else:
+            scenario = get_scenario(f"random-junction:{int(rng.integers(0, TRAIN_JUNCTIONS))}")
+    if config.program_phases:
+        return with_overrides(scenario, light_phases="program", light_clearance=True)
+    return scenario
 
 
 def episode_cav_rate(config: TrainConfig, seed: int) -> float:
