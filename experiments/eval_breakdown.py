@@ -8,14 +8,17 @@ and road signs and prints each episode's mean travel time, worst ratio to the ru
     python experiments/eval_breakdown.py training/universal-s6 --agent best.pt
     python experiments/eval_breakdown.py training/universal-s6 --agent-option max_hold=30
     python experiments/eval_breakdown.py training/tl-universal-s0 --rule actuated
+    python experiments/eval_breakdown.py training/tl-universal-s0 --program-phases
 
 The agent is the run's kind of universal controller (``cvtsc-universal``, or ``tl-universal``
-for a light run).
+for a light run). ``--program-phases`` plays the episodes with lights as a user's net has
+them (``TrainConfig.program_phases``) whatever the run trained on.
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from pathlib import Path
 
 from cvtsc_bench.demand import DENSITY_LEVELS
@@ -46,12 +49,18 @@ def main() -> None:
         metavar="KEY=VALUE",
         help="an option of the cvtsc-universal controller (repeatable)",
     )
+    parser.add_argument(
+        "--program-phases", action="store_true", help="lights as a user's net has them"
+    )
     args = parser.parse_args()
     cfg = TrainConfig.from_toml(args.run / "config.toml")
+    if args.program_phases:
+        cfg = replace(cfg, program_phases=True)
     args.rule = args.rule or cfg.rule_reference or "courteous"
     agent_options = (("agent_file", str(args.run / args.agent)),
                      *(tuple(o.split("=", 1)) for o in args.agent_option))  # fmt: skip
     rows = []
+    collisions: dict[str, int] = {}
     for level, (low, high) in enumerate(DENSITY_LEVELS):
         demand = f"{low:g}-{high:g}"
         for i in range(cfg.eval_episodes):
@@ -64,7 +73,9 @@ def main() -> None:
                                    demand=demand, episodes=1, duration=cfg.eval_duration,
                                    seed=seed, controller_options=options,
                                    workers=args.workers)  # fmt: skip
-                means[name] = run(config, progress=False).summary["travel_time_mean"]
+                summary = run(config, progress=False).summary
+                means[name] = summary["travel_time_mean"]
+                collisions[name] = collisions.get(name, 0) + summary["collisions"]
             rows.append((means[AGENT] / means[args.rule], scenario.id, rate, demand, means))
             print(f"{scenario.id} {rate:.2f} {demand}: {means}", flush=True)
     print(f"\n| net | CAV rate | demand | agent s | {args.rule} s | rs s | agent / rule |")
@@ -75,6 +86,8 @@ def main() -> None:
     average = {k: sum(r[4][k] for r in rows) / len(rows) for k in (AGENT, args.rule, "rs")}
     print(f"\nmean of the {len(rows)} episodes' mean travel times: agent {average[AGENT]:.1f} s, "
           f"{args.rule} {average[args.rule]:.1f} s, rs {average['rs']:.1f} s")  # fmt: skip
+    print(f"collisions: agent {collisions[AGENT]}, {args.rule} {collisions[args.rule]}, "
+          f"rs {collisions['rs']}")  # fmt: skip
 
 
 if __name__ == "__main__":
