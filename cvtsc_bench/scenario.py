@@ -99,7 +99,9 @@ class Scenario:
     ``derived`` from the road's rules (``Intersection.signal_phases``: no permissive
     main-road turn, one phase per side-road approach), or ``program``: the green states of
     the program netconvert builds for them (opposing approaches together, permissive turns
-    included). The declaration's ``[control] light_phases``."""
+    included; faster, but a permissive turner trapped inside the junction can still be hit
+    once the clearance's bound runs out: ``tests/test_signals.py``). The declaration's
+    ``[control] light_phases``."""
     notes: dict[str, str] = field(default_factory=dict)
     instance: str = ""
     """Which member of a generated family (its seed); empty for a single scenario."""
@@ -353,9 +355,8 @@ def custom_scenario(
     """A scenario for any SUMO net (and optionally its route file).
 
     Courtesy controllers act on its priority junctions; light controllers on its own traffic
-    lights where it has some, else on lights added at the priority junctions, whose phases
-    are the greens of netconvert's program for them (``light_phases = "program"``). Both
-    clearances are on.
+    lights where it has some, else on lights added at the priority junctions (phases derived
+    from the road's rules). Both clearances are on.
     """
     net_path = Path(net_file)
     network = _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)
@@ -372,7 +373,6 @@ def custom_scenario(
         own_lights=network.light_junctions > 0,
         courtesy_clearance=True,
         light_clearance=True,
-        light_phases="program",
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

@@ -11,8 +11,8 @@ and road signs and prints each episode's mean travel time, worst ratio to the ru
     python experiments/eval_breakdown.py training/tl-universal-s0 --program-phases
 
 The agent is the run's kind of universal controller (``cvtsc-universal``, or ``tl-universal``
-for a light run). ``--program-phases`` plays the episodes with lights as a user's net has
-them (``TrainConfig.program_phases``) whatever the run trained on.
+for a light run). ``--program-phases`` plays the episodes with the greens of netconvert's
+programs as the lights' phases (``TrainConfig.program_phases``) whatever the run trained on.
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def main() -> None:
         help="an option of the cvtsc-universal controller (repeatable)",
     )
     parser.add_argument(
-        "--program-phases", action="store_true", help="lights as a user's net has them"
+        "--program-phases", action="store_true", help="lights on netconvert's program phases"
     )
     args = parser.parse_args()
     cfg = TrainConfig.from_toml(args.run / "config.toml")

@@ -7,15 +7,16 @@ the signalized real-world nets that ship in the installed SUMO package (their ow
 there ``fixed-time`` is the net's own program and the agent drives its phases). Each net runs
 road signs (where it has priority junctions), ``fixed-time``, ``max-pressure``, ``actuated``
 and the agent on the same one-hour episodes (1000-2000 v/h, seeds 710000+), every one's
-lights as a user's net has them (the junction clearance; netconvert's program's greens as
-the phases the env's controllers choose among). The table gives mean travel time over all
+lights with the junction clearance, as a user's net has them, and the phases the env's
+controllers choose among derived from the road's rules (``--light-phases program``: the
+greens of netconvert's program). The table gives mean travel time over all
 vehicles and collisions, the agent's ratio to each light baseline (the issue's targets:
 below fixed-time and max-pressure, within 1.1x of actuated) and its phase changes per 20 s
 (target: at most one) over the first episode.
 
     python experiments/lights_zero_shot.py --agent training/tl-universal-s0/best.pt
-    python experiments/lights_zero_shot.py --agent A.pt --generated 2 --real cross,square \
-        --episodes 1
+    python experiments/lights_zero_shot.py --agent A.pt --generated 3 --real \
+        game/cross,game/square,game/kuehne --episodes 2 --light-phases program
 
 Results go to ``experiments/lights-zero-shot.json`` (``--out``), one entry per net.
 """
@@ -33,7 +34,13 @@ from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS
 from cvtsc_bench.runner import RunConfig, run
-from cvtsc_bench.scenario import Scenario, custom_scenario, get_scenario, with_overrides
+from cvtsc_bench.scenario import (
+    LIGHT_PHASES,
+    Scenario,
+    custom_scenario,
+    get_scenario,
+    with_overrides,
+)
 from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_example_nets
 
 HERE = Path(__file__).resolve().parent
@@ -62,13 +69,13 @@ def real_nets(names: str) -> list[Path]:
     return found
 
 
-def held_out_scenarios(generated: int, real: str) -> list[Scenario]:
-    """The held-out nets, every one's lights as a user's net has them: the junction
-    clearance, and the greens of netconvert's program as phases."""
+def held_out_scenarios(generated: int, real: str, phases: str = "derived") -> list[Scenario]:
+    """The held-out nets, every one with the junction clearance (as users' nets) and the
+    given ``light_phases``."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []
-    return [with_overrides(net, light_clearance=True, light_phases="program") for net in nets]
+    return [with_overrides(net, light_clearance=True, light_phases=phases) for net in nets]
 
 
 def changes_per_window(scenario: Scenario, agent: str, demand: str, duration: float) -> float:
@@ -86,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--real", default="all", help="the package's lit nets: all, none, or names: cross,square"
     )
+    parser.add_argument("--light-phases", choices=LIGHT_PHASES, default="derived")
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--demand", default="1000-2000")
@@ -98,7 +106,8 @@ def main(argv: list[str] | None = None) -> int:
     controllers = {name: () for name in ("rs", *LIGHTS)}
     controllers[AGENT] = (("agent_file", args.agent),)
     results = []
-    for scenario in held_out_scenarios(args.generated, "" if args.real == "none" else args.real):
+    real = "" if args.real == "none" else args.real
+    for scenario in held_out_scenarios(args.generated, real, args.light_phases):
         row: dict = {"net": scenario.id}
         for name, options in controllers.items():
             if name == "rs" and scenario.own_lights:

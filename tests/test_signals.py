@@ -87,20 +87,20 @@ def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
     assert changes >= 3 and green + changes * (AMBER + ALL_RED) <= 200 + AMBER + ALL_RED
 
 
-def test_a_users_net_s_lights_take_netconvert_s_program_greens_as_phases() -> None:
-    """On a user's net the added lights' phases are the greens of the program netconvert
-    builds (opposing approaches together, permissive turns included); the shipped scenarios
-    keep the phases derived from the road's rules (one per side-road approach)."""
+def test_program_phases_are_netconvert_s_greens_and_derived_stay_the_default() -> None:
+    """``light_phases = "program"``: the added lights' phases are the greens of the program
+    netconvert builds (opposing approaches together, permissive turns included); every
+    scenario, users' nets too, keeps the phases derived from the road's rules by default."""
     from pathlib import Path
 
     from cvtsc_bench.scenario import custom_scenario, with_overrides
 
     net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "four-way-2lane.net.xml"
     user = custom_scenario(net)
-    assert user.light_phases == "program" and user.light_clearance
-    (program,) = user.signals_network().intersections
-    (derived,) = with_overrides(user, light_phases="derived").signals_network().intersections
-    assert len(program.signal_phases) < len(derived.signal_phases)
+    assert user.light_phases == "derived" and get_scenario("t3").light_phases == "derived"
+    (derived,) = user.signals_network().intersections
+    (program,) = with_overrides(user, light_phases="program").signals_network().intersections
+    assert (len(derived.signal_phases), len(program.signal_phases)) == (7, 2)
     permissive = [
         phase for phase in program.signal_phases
         if any(program.movements[m].yields_to & phase for m in phase)
@@ -112,7 +112,41 @@ def test_a_users_net_s_lights_take_netconvert_s_program_greens_as_phases() -> No
         return [p for p in inter.signal_phases if {inter.movements[m].from_edge for m in p} >= side]
 
     assert sharing(program) and not sharing(derived)  # the two side approaches share a green
-    assert get_scenario("t3").light_phases == "derived"
+
+
+def test_on_program_phases_a_trapped_permissive_turner_is_hit_once_the_clearance_gives_up() -> None:
+    """Why program phases are not the default: on the hand-made skewed pair under
+    fixed-time (seed 710000) junction B's first phase gives EB's left turn a permissive
+    green; a turner still at its point inside the junction when it ends yields to AB's
+    right turn into the same exit, whose green carries on through the change. So the
+    junction clearance's all-red cannot clear it: the clearance holds its 10 s (t = 1691 to
+    1700) and the next phase starts; the turner then moves off into the side road's left
+    turner entering on it (SUMO ignores a vehicle stuck inside the junction once cross
+    traffic has green, eclipse-sumo/sumo#2975). The derived phases have no such turn."""
+    from pathlib import Path
+
+    from cvtsc_bench.controllers import load_controller
+    from cvtsc_bench.scenario import custom_scenario, with_overrides
+
+    net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "pair-skewed.net.xml"
+    found = {}
+    for phases in ("program", "derived"):
+        scenario = with_overrides(custom_scenario(net), light_phases=phases)
+        env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
+                               seed=710000, control="signals")  # fmt: skip
+        rule = load_controller("fixed-time")
+        found[phases] = []
+        try:
+            observations, infos = env.reset(seed=710000)
+            rule.reset(env)
+            while env.time < 1705:
+                observations, _, _, _, infos = env.step(rule.act(observations, infos))
+                found[phases] += [(env.time, c.lane, c.collider, c.victim)
+                                  for c in env.sumo.simulation.getCollisions()]  # fmt: skip
+        finally:
+            env.close()
+    assert found["program"] == [(1703.0, ":B_3_0", "v00663", "v00849")]
+    assert found["derived"] == []
 
 
 def test_light_phases_in_a_declaration_is_checked(tmp_path) -> None:

@@ -115,9 +115,9 @@ class TrainConfig:
     """A controller evaluated once on the evaluation episodes beside road signs, the second
     line the curves are read against (``rule_eval.json``); empty: none."""
     program_phases: bool = False
-    """Every episode's lights as a user's net has them: the greens of netconvert's program
-    for phases (``Scenario.light_phases = "program"``: opposing approaches together,
-    permissive turns included) and the junction clearance on. False: each scenario's own."""
+    """Every episode's lights show the greens of netconvert's program as phases
+    (``Scenario.light_phases = "program"``: opposing approaches together, permissive turns
+    included), with the junction clearance on. False: each scenario's own."""
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: Any) -> TrainConfig:

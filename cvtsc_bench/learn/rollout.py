@@ -47,7 +47,7 @@ def layout_key(env: CvtscParallelEnv, agent: str) -> str:
 
 def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     """The scenario an episode plays: the config's (a scenario or a net file), or for a
-    mixture one drawn from the seed; with ``program_phases``, its lights as a user's net's."""
+    mixture one drawn from the seed; with ``program_phases``, its lights on program phases."""
     if config.scenario != MIXTURE:
         if config.scenario.endswith((".xml", ".xml.gz")):
             scenario = custom_scenario(config.scenario)
