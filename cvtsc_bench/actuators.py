@@ -147,7 +147,9 @@ class JunctionClearance:
     junction through amber and all-red; SUMO's junction model ignores it once the cross
     traffic has green, and both go (a known SUMO limitation, eclipse-sumo/sumo#2975):
     actuated's corridor collisions (``tests/test_safety.py``). Real controllers extend the
-    all-red for such vehicles; so does this."""
+    all-red for such vehicles; so does this. On the env's phases a change also stops a
+    green that carries on through it where such a vehicle yields to it
+    (:meth:`carried_foes`), so that the all-red can clear it."""
 
     def __init__(self, api: Any) -> None:
         self._api = api
@@ -190,6 +192,30 @@ class JunctionClearance:
     def done(self, tls: str) -> None:
         """The all-red of ``tls`` ended: the next one starts unextended."""
         self._extended[tls] = 0
+
+    def carried_foes(self, agent: AgentState, target: int) -> frozenset[int]:
+        """Links green before and after a change to phase ``target`` that a vehicle still
+        inside the junction on a link losing its green yields to (a permissive turner
+        waiting at its point inside). They stop for the change as well (amber, then the
+        all-red), or the all-red could not clear that vehicle: it would wait for their
+        traffic until the hold ran out, then move off into the next phase's."""
+        now, nxt = agent.green_states[agent.phase], agent.green_states[target]
+        links, movements = agent.inter.tls_links, agent.inter.movements
+        chains = self._chain(agent.inter.tls_id)
+        count = self._api.lane.getLastStepVehicleNumber
+        trapped = [
+            links[k]
+            for k, (c, n) in enumerate(zip(now, nxt, strict=True))
+            if c in "Gg" and n not in "Gg" and k < len(links) and links[k] >= 0
+            and any(count(lane) > 0 for lane in chains[k])
+        ]  # fmt: skip
+        if not trapped:
+            return frozenset()
+        foes = set().union(*(movements[m].yields_to for m in trapped))
+        return frozenset(
+            k for k, (c, n) in enumerate(zip(now, nxt, strict=True))
+            if c in "Gg" and n in "Gg" and k < len(links) and links[k] in foes
+        )  # fmt: skip
 
 
 class ProgramClearance:
@@ -260,11 +286,13 @@ class SignalPhases:
             if agent.amber_left == ALL_RED:
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
             elif agent.amber_left == 0:
-                agent.phase, agent.green_for = agent.target, 0
+                agent.phase, agent.green_for, agent.stopping = agent.target, 0, frozenset()
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
         elif agent.action != agent.phase:
             agent.target = agent.action
             agent.amber_left = AMBER + ALL_RED
+            if self.clearance is not None:
+                agent.stopping = self.clearance.carried_foes(agent, agent.target)
             tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
         if agent.amber_left == 0:
             agent.green_for += 1  # the green shows for the coming second

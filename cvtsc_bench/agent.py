@@ -94,14 +94,18 @@ class AgentState:
         return (self.target if self.amber_left else self.phase), float(self.green_for)
 
     def amber_state(self, target: int) -> str:
-        """Amber from the current phase towards ``target``: links losing green go yellow."""
+        """Amber from the current phase towards ``target``: links losing green go yellow, and
+        so do the ``stopping`` ones."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join("y" if c in "Gg" and n == "r" else c for c, n in zip(now, nxt, strict=True))
+        return "".join("y" if c in "Gg" and (n == "r" or k in self.stopping) else c
+                       for k, (c, n) in enumerate(zip(now, nxt, strict=True)))  # fmt: skip
 
     def clearance_state(self, target: int) -> str:
-        """All-red clearance: links losing green are red, new greens not yet given."""
+        """All-red clearance: links losing green are red (the ``stopping`` ones too), new
+        greens not yet given."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join(c if c in "Gg" and n in "Gg" else "r" for c, n in zip(now, nxt, strict=True))
+        return "".join(c if c in "Gg" and n in "Gg" and k not in self.stopping else "r"
+                       for k, (c, n) in enumerate(zip(now, nxt, strict=True)))  # fmt: skip
 
     def info(self, released: list[tuple[str, float]], now: float) -> dict[str, Any]:
         """The agent's infos after a step (the env's idle agents get the same shape inline)."""
@@ -131,6 +135,9 @@ class AgentState:
         self.target = 0
         self.green_for = 0
         """Signalized variant: seconds the current green has been shown."""
+        self.stopping: frozenset[int] = frozenset()
+        """Signalized variant: links green before and after the change under way that stop
+        for it all the same (``actuators.JunctionClearance.carried_foes``)."""
 
 
 def check_actions(actions: dict[str, int], states: dict[str, AgentState], live: list[str]) -> None:

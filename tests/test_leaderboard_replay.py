@@ -18,6 +18,7 @@ REPLAYED = [  # (suite, controller, CAV rate, demand, episode index): courtesy, 
     ("tulla-real-v0", "tl", 0.5, "morning", 0),
     ("corridor-v1", "cvtsc", 0.5, "1000-2000", 1),
     ("corridor-v1", "actuated", 0.5, "1500-2500", 1),  # with the junction clearance
+    ("corridor-v1", "tl", 0.5, "1500-2500", 2),  # the clearance on the env's own phases
 ]
 
 

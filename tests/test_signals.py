@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from tests_support import strip_xml_comments
 
+from cvtsc_bench.actuators import JunctionClearance
 from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
 from cvtsc_bench.scenario import build_signals_net, get_scenario, shipped_scenarios
 
@@ -114,39 +115,51 @@ def test_program_phases_are_netconvert_s_greens_and_derived_stay_the_default() -
     assert sharing(program) and not sharing(derived)  # the two side approaches share a green
 
 
-def test_on_program_phases_a_trapped_permissive_turner_is_hit_once_the_clearance_gives_up() -> None:
-    """Why program phases are not the default: on the hand-made skewed pair under
-    fixed-time (seed 710000) junction B's first phase gives EB's left turn a permissive
-    green; a turner still at its point inside the junction when it ends yields to AB's
-    right turn into the same exit, whose green carries on through the change. So the
-    junction clearance's all-red cannot clear it: the clearance holds its 10 s (t = 1691 to
-    1700) and the next phase starts; the turner then moves off into the side road's left
-    turner entering on it (SUMO ignores a vehicle stuck inside the junction once cross
-    traffic has green, eclipse-sumo/sumo#2975). The derived phases have no such turn."""
+def _skewed_pair_under_fixed_time(until: float) -> tuple[list, list]:
+    """Junction B's collisions and the changes at which it stopped a carried-on green
+    (time, links), on the hand-made skewed pair, program phases, fixed-time, seed 710000."""
     from pathlib import Path
 
     from cvtsc_bench.controllers import load_controller
     from cvtsc_bench.scenario import custom_scenario, with_overrides
 
     net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "pair-skewed.net.xml"
-    found = {}
-    for phases in ("program", "derived"):
-        scenario = with_overrides(custom_scenario(net), light_phases=phases)
-        env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
-                               seed=710000, control="signals")  # fmt: skip
-        rule = load_controller("fixed-time")
-        found[phases] = []
-        try:
-            observations, infos = env.reset(seed=710000)
-            rule.reset(env)
-            while env.time < 1705:
-                observations, _, _, _, infos = env.step(rule.act(observations, infos))
-                found[phases] += [(env.time, c.lane, c.collider, c.victim)
-                                  for c in env.sumo.simulation.getCollisions()]  # fmt: skip
-        finally:
-            env.close()
-    assert found["program"] == [(1703.0, ":B_3_0", "v00663", "v00849")]
-    assert found["derived"] == []
+    scenario = with_overrides(custom_scenario(net), light_phases="program")
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
+                           seed=710000, control="signals")  # fmt: skip
+    rule = load_controller("fixed-time")
+    collisions, stops = [], []
+    try:
+        observations, infos = env.reset(seed=710000)
+        rule.reset(env)
+        while env.time < until:
+            observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            collisions += [(env.time, c.lane, c.collider, c.victim)
+                           for c in env.sumo.simulation.getCollisions()]  # fmt: skip
+            b = env._agents["B"]
+            if b.stopping and b.amber_left == AMBER + ALL_RED - 1:
+                stops.append((env.time, sorted(b.stopping)))
+    finally:
+        env.close()
+    return collisions, stops
+
+
+def test_the_clearance_stops_a_green_that_a_turner_trapped_inside_yields_to(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """On program phases junction B of the skewed pair gives EB's left turn a permissive
+    green. A turner still at its point inside the junction when it ends yields to AB's
+    right turn into the same exit, whose green carries on through the change: the
+    all-red alone cannot clear it. Without more, the clearance holds its 10 s, the next phase
+    starts and the turner moves off into the side road's left turner entering on it (t =
+    1703; SUMO ignores a vehicle stuck inside the junction once cross traffic has green,
+    eclipse-sumo/sumo#2975). So the clearance stops such a carried-on green for the change as
+    well (``JunctionClearance.carried_foes``): no collision."""
+    collisions, stops = _skewed_pair_under_fixed_time(1705)
+    assert collisions == [] and stops[0] == (587.0, [4])
+    monkeypatch.setattr(JunctionClearance, "carried_foes", lambda self, agent, target: frozenset())
+    collisions, stops = _skewed_pair_under_fixed_time(1705)
+    assert collisions == [(1703.0, ":B_3_0", "v00663", "v00849")] and stops == []
 
 
 def test_light_phases_in_a_declaration_is_checked(tmp_path) -> None:
