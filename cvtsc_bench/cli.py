@@ -433,6 +433,11 @@ def _cmd_submit(args: argparse.Namespace) -> int:
     rows = submit(evaluation, args.name, root, csv_path, replace=args.replace)
     print(format_ranking(rows, suite.id, None))
     print(f"added {args.name!r} to {csv_path}")
+    crashes = sum(int(r["collisions"]) for r in rows if r["name"] == args.name)
+    if crashes:
+        warning = (f"warning: {args.name!r} had {crashes} collision(s) on {suite.id}; each row "
+                   "with one ranks below every collision-free row of its setting")  # fmt: skip
+        print(warning, file=sys.stderr)
     return 0
 
 

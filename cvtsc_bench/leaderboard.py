@@ -140,9 +140,22 @@ def build_rows(root: Path) -> list[dict[str, Any]]:
                 row[f"{g}_travel_time_q3"] = gs["released_travel_time_q3"]
             rows.append(row)
 
+    return rank_rows(rows)
+
+
+def collided(row: dict[str, Any]) -> bool:
+    """A row whose episodes had a collision."""
+    return int(row["collisions"]) > 0
+
+
+def rank_rows(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Sort and rank rows per setting (suite, demand, CAV rate): every collision-free row
+    first, by score, then every row with a collision, by score (a collision never pays)."""
+
     def order(r: dict[str, Any]) -> tuple:
         demands = get_suite(r["suite"]).demands
-        return (r["suite"], demands.index(r["demand"]), r["cav_rate"], r["score"], r["name"])
+        return (r["suite"], demands.index(r["demand"]), float(r["cav_rate"]), collided(r),
+                float(r["score"]), r["name"])  # fmt: skip
 
     rows.sort(key=order)
     rank, previous = 0, None
@@ -252,11 +265,15 @@ def format_ranking(rows: list[dict[str, Any]], suite: str | None, cav_rate: floa
             lines.append("")
             lines.append(f"{r['suite']}  demand {r['demand']}  CAV rate {float(r['cav_rate']):g}")
             lines.append(f"{'rank':>4}  {'name':20}{'score':>9}{'through':>9}{'TT std':>9}"
-                         f"{'side TT':>9}{'episodes':>9}")  # fmt: skip
+                         f"{'side TT':>9}{'episodes':>9}{'coll.':>7}{'e-brakes':>9}")  # fmt: skip
             previous = setting
+        mark = " !" if collided(r) else ""
         lines.append(
             f"{r['rank']:>4}  {r['name']:20}{float(r['score']):9.1f}"
             f"{100 * float(r['throughput']):8.1f}%{float(r['travel_time_std']):9.1f}"
             f"{float(r['side_travel_time_median']):9.1f}{r['episodes']:>9}"
+            f"{r['collisions']:>7}{r['emergency_brakes']:>9}{mark}"
         )
+    if any(collided(r) for r in picked):
+        lines += ["", "! collided: ranked below every collision-free row of its setting"]
     return "\n".join(lines).lstrip("\n")

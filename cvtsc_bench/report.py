@@ -90,7 +90,9 @@ def _table(rows: list[dict[str, Any]], columns: list[tuple[str, str]]) -> str:
             else:
                 text = str(value)
             cells.append(f"<td>{html.escape(text)}</td>")
-        body.append("<tr>" + "".join(cells) + "</tr>")
+        collided = int(r.get("collisions", 0)) > 0
+        style = " class='collided' style='background:#fde2e2'" if collided else ""
+        body.append(f"<tr{style}>" + "".join(cells) + "</tr>")
     return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
 
 
@@ -102,7 +104,8 @@ def write_html(rows: list[dict[str, Any]], out: Path) -> Path:
         ("cav_rate", "CAV rate"), ("score", "score: mean TT all (s)"),
         ("throughput", "throughput"), ("travel_time_std", "TT std (s)"),
         ("side_travel_time_median", "side median (s)"), ("main_hv_throughput", "main HV thr."),
-        ("collisions", "collisions"), ("episodes", "episodes"), ("fingerprint", "fingerprint"),
+        ("collisions", "collisions"), ("emergency_brakes", "emergency brakes"),
+        ("episodes", "episodes"), ("fingerprint", "fingerprint"),
     ]  # fmt: skip
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>cvtsc-bench leaderboard</title>",
@@ -111,7 +114,8 @@ def write_html(rows: list[dict[str, Any]], out: Path) -> Path:
         "img{max-width:100%}</style></head><body>",
         "<h1>cvtsc-bench leaderboard</h1>",
         "<p>Score: mean travel time over all scheduled vehicles (s, lower is better); "
-        "vehicles not released count until the episode ends. Generated from the committed "
+        "vehicles not released count until the episode ends. A row with a collision (shaded) "
+        "ranks below every collision-free row of its setting. Generated from the committed "
         "evidence in <code>leaderboard/results/</code>.</p>",
     ]
     for suite_id in sorted({r["suite"] for r in rows}):

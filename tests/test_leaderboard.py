@@ -159,3 +159,66 @@ def test_submit_and_leaderboard_cli(tmp_path: Path) -> None:
     assert listed.returncode == 0 and "   1  rs" in listed.stdout
     rebuilt = run_cli("leaderboard", "--leaderboard", board, "--rebuild", cwd=tmp_path)
     assert rebuilt.returncode == 0 and "rebuilt" in rebuilt.stdout
+
+
+def _row(name: str, score: float, collisions: int) -> dict:
+    return {"suite": TINY.id, "demand": "1500-2500", "cav_rate": 0.5, "name": name,
+            "score": score, "collisions": collisions, "throughput": 0.9, "travel_time_std": 1.0,
+            "side_travel_time_median": 1.0, "episodes": 1, "emergency_brakes": 0}  # fmt: skip
+
+
+def test_a_row_with_a_collision_ranks_below_every_collision_free_row() -> None:
+    from cvtsc_bench.leaderboard import format_ranking, rank_rows
+
+    rows = rank_rows([_row("fast-but-crashes", 20.0, 1), _row("slow", 60.0, 0),
+                      _row("slower", 70.0, 0)])  # fmt: skip
+    assert [(r["name"], r["rank"]) for r in rows] == [
+        ("slow", 1),
+        ("slower", 2),
+        ("fast-but-crashes", 3),
+    ]
+    table = format_ranking(rows, TINY.id, None)
+    marked = [line for line in table.splitlines() if line.endswith(" !")]
+    assert len(marked) == 1 and "fast-but-crashes" in marked[0]
+    assert "ranked below every collision-free row" in table
+
+
+def test_the_page_shades_a_row_with_a_collision() -> None:
+    from cvtsc_bench.report import _table
+
+    page = _table([_row("crashes", 20.0, 2), _row("fine", 30.0, 0)],
+                  [("name", "name"), ("collisions", "collisions")])  # fmt: skip
+    assert page.count("class='collided'") == 1
+    assert page.index("class='collided'") < page.index("crashes") < page.index("fine")
+
+
+RECKLESS = '''
+from cvtsc_bench.controllers import Controller
+
+
+class Reckless(Controller):
+    """Road signs, but side-road drivers ignore right of way (SUMO's speed mode 0)."""
+
+    name = "reckless"
+
+    def reset(self, env):
+        self.env = env
+
+    def act(self, observations, infos):
+        api = self.env.sumo
+        for vid in api.edge.getLastStepVehicleIDs("S2C"):
+            api.vehicle.setSpeedMode(vid, 0)
+        return dict.fromkeys(observations, 0)
+'''
+
+
+def test_submit_warns_when_a_submission_collides(tmp_path: Path) -> None:
+    (tmp_path / "reckless.py").write_text(RECKLESS)
+    board = str(tmp_path / "board" / "leaderboard.csv")
+    done = run_cli("submit", "--controller", "reckless.py:Reckless", "--name", "reckless",
+                   "--suite", "quick", "--leaderboard", board, "--no-progress", "--workers", "1",
+                   cwd=tmp_path)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "warning: 'reckless' had" in done.stderr and "collision(s) on quick-v0" in done.stderr
+    listed = run_cli("leaderboard", "--leaderboard", board, "--suite", "quick", cwd=tmp_path)
+    assert "! collided" in listed.stdout
