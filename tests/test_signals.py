@@ -182,3 +182,42 @@ def test_program_phases_train_on_lights_as_a_users_net_has_them() -> None:
     assert lit.net_file == plain.net_file
     assert (plain.light_phases, plain.light_clearance) == ("derived", False)
     assert (lit.light_phases, lit.light_clearance) == ("program", True)
+
+
+def _green_runs(controller: str, duration: float = 400.0) -> list[tuple[int, int]]:
+    """(phase, seconds) of each green shown at t3's light in one episode, in order."""
+    from cvtsc_bench.controllers import load_controller
+
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", duration=duration, seed=5,
+                           control="signals")  # fmt: skip
+    rule = load_controller(controller)
+    runs: list[list[int]] = []
+    try:
+        observations, infos = env.reset(seed=5)
+        rule.reset(env)
+        while env.agents:
+            observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            state = env._agents["C"]
+            if state.amber_left == 0:  # this second shows a green
+                if runs and runs[-1][0] == state.phase and state.green_for > 1:
+                    runs[-1][1] += 1
+                else:
+                    runs.append([state.phase, 1])
+    finally:
+        env.close()
+    return [(phase, seconds) for phase, seconds in runs]
+
+
+def test_fixed_time_and_max_pressure_greens_last_what_their_docs_say() -> None:
+    """fixed-time: 30 s of green for the main road, 15 s for the other phases, the 5 s change
+    (``AMBER + ALL_RED``) on top; the first green also holds the first change's 5 s, the
+    last one is cut by the episode's end. max-pressure: every green lasts its 30 s minimum."""
+    from cvtsc_bench.baselines.signals import CHANGE
+
+    assert CHANGE == AMBER + ALL_RED == 5
+    runs = _green_runs("fixed-time")
+    assert runs[0] == (0, 30 + CHANGE)
+    assert {(p, s) for p, s in runs[1:-1]} == {(0, 30), (1, 15), (2, 15)}
+    assert [p for p, _ in runs[:7]] == [0, 1, 2, 0, 1, 2, 0]
+    pressured = _green_runs("max-pressure")
+    assert len(pressured) >= 3 and all(s >= 30 for _, s in pressured[:-1])
