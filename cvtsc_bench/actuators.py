@@ -275,7 +275,8 @@ class SignalPhases:
 
     def apply(self, agent: AgentState) -> None:
         """Signalized variant: the action is the wanted green phase; a change passes through
-        AMBER s of amber and ALL_RED s of clearance, during which actions are ignored."""
+        AMBER s of amber and ALL_RED s of clearance, during which actions are ignored, as
+        they are before the green has shown the scenario's ``min_green`` s."""
         tls = self._api.trafficlight
         if agent.amber_left > 0:
             if agent.amber_left == 1 and self.clearance is not None:
@@ -288,7 +289,7 @@ class SignalPhases:
             elif agent.amber_left == 0:
                 agent.phase, agent.green_for, agent.stopping = agent.target, 0, frozenset()
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
-        elif agent.action != agent.phase:
+        elif agent.action != agent.phase and agent.green_for >= agent.min_green:
             agent.target = agent.action
             agent.amber_left = AMBER + ALL_RED
             if self.clearance is not None:

@@ -32,10 +32,13 @@ class AgentState:
         observation: str = "slots",
         token_limits: TokenLimits | None = None,
         exit_queue: Callable[[str], float] | None = None,
+        min_green: float = 0.0,
     ) -> None:
         """``exit_queue``: for the token observation, how far a standing queue on an edge
-        reaches back (the env reads it from SUMO: ``zones.ExitQueues``)."""
+        reaches back (the env reads it from SUMO: ``zones.ExitQueues``); ``min_green``: s a
+        green of the env's lights shows before it may change (no decision is asked before)."""
         self.inter = inter
+        self.min_green = min_green
         self.zone_range = zone_range
         self.control = control
         self.signals = control == "signals"
@@ -113,7 +116,10 @@ class AgentState:
             "needs_action": (
                 self.has_cav
                 if not self.lights
-                else self.signals and bool(self.zone) and self.amber_left == 0
+                else self.signals
+                and bool(self.zone)
+                and self.amber_left == 0
+                and self.green_for >= self.min_green
             ),
             "released": released,
             "time": now,

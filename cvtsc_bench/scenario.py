@@ -102,6 +102,9 @@ class Scenario:
     included; faster, but a permissive turner trapped inside the junction can still be hit
     once the clearance's bound runs out: ``tests/test_signals.py``). The declaration's
     ``[control] light_phases``."""
+    min_green: float = 0.0
+    """s a green of the env's lights is shown before it may change (the declaration's
+    ``[control] min_green``; 0: none, the published behaviour of the shipped scenarios)."""
     notes: dict[str, str] = field(default_factory=dict)
     instance: str = ""
     """Which member of a generated family (its seed); empty for a single scenario."""
@@ -286,6 +289,7 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
         courtesy_clearance=bool(decl.get("control", {}).get("clearance", False)),
         light_clearance=bool(decl.get("control", {}).get("light_clearance", False)),
         light_phases=_light_phases(decl.get("control", {}), decl_path),
+        min_green=float(decl.get("control", {}).get("min_green", 0.0)),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),
         test_duration=float(episode.get("test", 3600)),
@@ -295,6 +299,8 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
     )
 
 
+USERS_NET_MIN_GREEN = 5.0
+"""s a green of the env's lights shows at least on a user's net (``Scenario.min_green``)."""
 LIGHT_PHASES = ("derived", "program")
 """The kinds of green phases of lights added at priority junctions (``light_phases``)."""
 
@@ -356,7 +362,8 @@ def custom_scenario(
 
     Courtesy controllers act on its priority junctions; light controllers on its own traffic
     lights where it has some, else on lights added at the priority junctions (phases derived
-    from the road's rules). Both clearances are on.
+    from the road's rules). Both clearances are on, and the env's lights hold each green at
+    least :data:`USERS_NET_MIN_GREEN` s.
     """
     net_path = Path(net_file)
     network = _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)
@@ -373,6 +380,7 @@ def custom_scenario(
         own_lights=network.light_junctions > 0,
         courtesy_clearance=True,
         light_clearance=True,
+        min_green=USERS_NET_MIN_GREEN,
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

@@ -36,6 +36,7 @@ from cvtsc_bench.generator import HELD_OUT_SEEDS
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import (
     LIGHT_PHASES,
+    USERS_NET_MIN_GREEN,
     Scenario,
     custom_scenario,
     get_scenario,
@@ -69,13 +70,16 @@ def real_nets(names: str) -> list[Path]:
     return found
 
 
-def held_out_scenarios(generated: int, real: str, phases: str = "derived") -> list[Scenario]:
-    """The held-out nets, every one with the junction clearance (as users' nets) and the
-    given ``light_phases``."""
+def held_out_scenarios(
+    generated: int, real: str, phases: str = "derived", min_green: float = 0.0
+) -> list[Scenario]:
+    """The held-out nets, every one with the junction clearance of users' nets and the
+    given ``light_phases`` and ``min_green`` (users' nets have ``USERS_NET_MIN_GREEN``)."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []
-    return [with_overrides(net, light_clearance=True, light_phases=phases) for net in nets]
+    return [with_overrides(net, light_clearance=True, light_phases=phases, min_green=min_green)
+            for net in nets]  # fmt: skip
 
 
 def changes_per_window(scenario: Scenario, agent: str, demand: str, duration: float) -> float:
@@ -94,6 +98,8 @@ def main(argv: list[str] | None = None) -> int:
         "--real", default="all", help="the package's lit nets: all, none, or names: cross,square"
     )
     parser.add_argument("--light-phases", choices=LIGHT_PHASES, default="derived")
+    held = f"s each green holds (users' nets: {USERS_NET_MIN_GREEN:g})"
+    parser.add_argument("--min-green", type=float, default=0.0, help=held)
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--demand", default="1000-2000")
@@ -107,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     controllers[AGENT] = (("agent_file", args.agent),)
     results = []
     real = "" if args.real == "none" else args.real
-    for scenario in held_out_scenarios(args.generated, real, args.light_phases):
+    for scenario in held_out_scenarios(args.generated, real, args.light_phases, args.min_green):
         row: dict = {"net": scenario.id}
         for name, options in controllers.items():
             if name == "rs" and scenario.own_lights:

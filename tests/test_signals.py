@@ -182,6 +182,8 @@ def test_program_phases_train_on_lights_as_a_users_net_has_them() -> None:
     assert lit.net_file == plain.net_file
     assert (plain.light_phases, plain.light_clearance) == ("derived", False)
     assert (lit.light_phases, lit.light_clearance) == ("program", True)
+    held = episode_scenario(TrainConfig(scenario="mixture", controller="tl", min_green=5.0), 5)
+    assert (plain.min_green, held.min_green) == (0.0, 5.0)
 
 
 def _green_runs(controller: str, duration: float = 400.0) -> list[tuple[int, int]]:
@@ -221,3 +223,38 @@ def test_fixed_time_and_max_pressure_greens_last_what_their_docs_say() -> None:
     assert [p for p, _ in runs[:7]] == [0, 1, 2, 0, 1, 2, 0]
     pressured = _green_runs("max-pressure")
     assert len(pressured) >= 3 and all(s >= 30 for _, s in pressured[:-1])
+
+
+def test_a_minimum_green_holds_every_green_and_asks_no_decision_before() -> None:
+    """``min_green``: a controller asking for another phase every second still gets greens
+    of at least that many seconds, and ``needs_action`` stays false until then; users' nets
+    hold 5 s, the shipped scenarios none (their published behaviour)."""
+    from pathlib import Path
+
+    from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, custom_scenario, with_overrides
+
+    net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "four-way-2lane.net.xml"
+    assert custom_scenario(net).min_green == USERS_NET_MIN_GREEN == 5.0
+    assert get_scenario("t3").min_green == 0.0
+    greens: dict[float, list[int]] = {}
+    for hold in (0.0, 8.0):
+        held = with_overrides(get_scenario("t3"), min_green=hold)
+        env = CvtscParallelEnv(held, cav_rate=0.5, demand="1500-2500", duration=200, seed=5,
+                               control="signals")  # fmt: skip
+        runs: list[int] = []
+        try:
+            _, infos = env.reset(seed=5)
+            while env.agents:
+                state = env._agents["C"]
+                if infos["C"]["needs_action"]:
+                    assert state.green_for >= hold
+                _, _, _, _, infos = env.step({"C": (state.phase + 1) % 3})  # always another
+                if state.amber_left == 0:
+                    if state.green_for == 1:
+                        runs.append(0)
+                    runs[-1] += 1
+        finally:
+            env.close()
+        greens[hold] = runs
+    assert set(greens[0.0]) == {1}  # every green cut after its first second
+    assert len(greens[8.0]) >= 5 and set(greens[8.0][:-1]) == {8}

@@ -118,6 +118,9 @@ class TrainConfig:
     """Every episode's lights show the greens of netconvert's program as phases
     (``Scenario.light_phases = "program"``: opposing approaches together, permissive turns
     included), with the junction clearance on. False: each scenario's own."""
+    min_green: float = 0.0
+    """s every episode's env lights hold a green before it may change
+    (``Scenario.min_green``); 0: each scenario's own."""
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: Any) -> TrainConfig:

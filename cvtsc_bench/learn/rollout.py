@@ -47,7 +47,8 @@ def layout_key(env: CvtscParallelEnv, agent: str) -> str:
 
 def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     """The scenario an episode plays: the config's (a scenario or a net file), or for a
-    mixture one drawn from the seed; with ``program_phases``, its lights on program phases."""
+    mixture one drawn from the seed; with ``program_phases``, its lights on program phases,
+    and with ``min_green``, their greens held that long."""
     if config.scenario != MIXTURE:
         if config.scenario.endswith((".xml", ".xml.gz")):
             scenario = custom_scenario(config.scenario)
@@ -60,7 +61,9 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
         else:
             scenario = get_scenario(f"random-junction:{int(rng.integers(0, TRAIN_JUNCTIONS))}")
     if config.program_phases:
-        return with_overrides(scenario, light_phases="program", light_clearance=True)
+        scenario = with_overrides(scenario, light_phases="program", light_clearance=True)
+    if config.min_green > 0:
+        scenario = with_overrides(scenario, min_green=config.min_green)
     return scenario
 
 
