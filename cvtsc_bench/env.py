@@ -139,10 +139,13 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
         limits = token_limits or TokenLimits.for_network(self.network.intersections)
         self._exit_queues = ExitQueues(self.scenario.vehicle_spacing)
-        settings = (self.scenario.zone_range, self.duration, control, observation, limits,
-                    self._exit_queues.share, self.scenario.min_green)  # fmt: skip
+        settings = {
+            "zone_range": self.scenario.zone_range, "duration": self.duration,
+            "control": control, "observation": observation, "token_limits": limits,
+            "exit_queue": self._exit_queues.share, "min_green": self.scenario.min_green,
+        }  # fmt: skip
         self._agents = {
-            inter.id: AgentState(inter, *settings) for inter in self.network.intersections
+            inter.id: AgentState(inter, **settings) for inter in self.network.intersections
         }
         self.possible_agents = list(self._agents)
         self.agents: list[str] = []

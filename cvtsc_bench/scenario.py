@@ -266,6 +266,7 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
         raise CvtscError(f"{decl_path}: [demand] arrivals must be one of {', '.join(ARRIVALS)}")
     episode = decl.get("episode", {})
     sumo = decl.get("sumo", {})
+    control = decl.get("control", {})
     return Scenario(
         name=decl["name"],
         version=int(decl["version"]),
@@ -286,10 +287,10 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
         default_demand=str(demand.get("default", "1000-2000")),
         arrivals=str(demand.get("arrivals", "poisson")),
         depart_speed=str(demand.get("depart_speed", "max")),
-        courtesy_clearance=bool(decl.get("control", {}).get("clearance", False)),
-        light_clearance=bool(decl.get("control", {}).get("light_clearance", False)),
-        light_phases=_light_phases(decl.get("control", {}), decl_path),
-        min_green=float(decl.get("control", {}).get("min_green", 0.0)),
+        courtesy_clearance=bool(control.get("clearance", False)),
+        light_clearance=bool(control.get("light_clearance", False)),
+        light_phases=_light_phases(control, decl_path),
+        min_green=float(control.get("min_green", 0.0)),
         counts_file=directory / demand["counts"] if demand.get("counts") else None,
         train_duration=float(episode.get("train", 1200)),
         test_duration=float(episode.get("test", 3600)),

@@ -21,19 +21,15 @@ import argparse
 from dataclasses import replace
 from pathlib import Path
 
+from cvtsc_bench.baselines.cvtsc import UNIVERSAL_OF
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.learn.config import TrainConfig
-from cvtsc_bench.learn.rollout import controls_of, episode_cav_rate, episode_scenario
+from cvtsc_bench.learn.rollout import episode_cav_rate, episode_scenario
 from cvtsc_bench.learn.trainer import EVAL_SEED
 from cvtsc_bench.runner import RunConfig, run
 
 AGENT = "agent"
-"""The agent's column; its controller is the run's universal one (:func:`universal_of`)."""
-
-
-def universal_of(cfg: TrainConfig) -> str:
-    """The universal controller that acts with a run's weights."""
-    return "tl-universal" if controls_of(cfg) == "signals" else "cvtsc-universal"
+"""The agent's column; its controller is the run's universal one (``UNIVERSAL_OF``)."""
 
 
 def main() -> None:
@@ -68,7 +64,7 @@ def main() -> None:
             scenario, rate = episode_scenario(cfg, seed), episode_cav_rate(cfg, seed)
             means = {}
             for name, options in ((AGENT, agent_options), (args.rule, ()), ("rs", ())):
-                controller = universal_of(cfg) if name == AGENT else name
+                controller = UNIVERSAL_OF[cfg.controller] if name == AGENT else name
                 config = RunConfig(scenario=scenario, controller=controller, cav_rate=rate,
                                    demand=demand, episodes=1, duration=cfg.eval_duration,
                                    seed=seed, controller_options=options,

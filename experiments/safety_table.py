@@ -24,6 +24,7 @@ from pathlib import Path
 from readme_block import update_block
 
 from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.suite import get_suite
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "leaderboard" / "leaderboard.csv"
@@ -114,11 +115,10 @@ def block(rows: list[dict[str, str]], results: Path) -> list[str]:
 
 
 def successor(suite: str, board: set[str]) -> str | None:
-    """The board's newest version of a retired suite (``corridor-v0`` -> ``corridor-v1``)."""
-    stem = suite.rsplit("-v", 1)[0]
-    newer = sorted((s for s in board if s.rsplit("-v", 1)[0] == stem),
-                   key=lambda s: int(s.rsplit("-v", 1)[1]))  # fmt: skip
-    return newer[-1] if newer else None
+    """The newest version of a retired suite (``corridor-v0`` -> ``corridor-v1``), if it is
+    on the board."""
+    newest = get_suite(get_suite(suite).name).id
+    return newest if newest != suite and newest in board else None
 
 
 def beside_successors(retired: list[dict[str, str]], board: list[dict[str, str]]) -> list[str]:
