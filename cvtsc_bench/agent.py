@@ -14,10 +14,11 @@ from gymnasium import spaces
 
 from cvtsc_bench.network import Intersection
 from cvtsc_bench.observation import ObservationEncoder, SlotObservation
-from cvtsc_bench.records import Tracked, ZoneLane, ZoneRow
+from cvtsc_bench.records import ZoneLane, ZoneRow
 
 if TYPE_CHECKING:
     from cvtsc_bench.tokens import TokenLimits
+    from cvtsc_bench.zone_tracking import ZoneTracker
 
 
 class AgentState:
@@ -76,6 +77,9 @@ class AgentState:
         self.observation_space = self.encoder.space
         self.offset = 0
         """where this agent's empty observation lies in a step's block of them (set by env)"""
+        self.zones: ZoneTracker | None = None
+        """the env's zone tracker, which holds this agent's zone as its ``index``-th"""
+        self.index = 0
         self.action_space = spaces.Discrete(n_actions[control])
         self.n_actions = n_actions[control]
         self.reset()
@@ -117,22 +121,27 @@ class AgentState:
                 self.has_cav
                 if not self.lights
                 else self.signals
-                and bool(self.zone)
+                and self.vehicles > 0
                 and self.amber_left == 0
                 and self.green_for >= self.min_green
             ),
             "released": released,
             "time": now,
             "halted": len(self.commanded),
-            "vehicles": len(self.zone),
+            "vehicles": self.vehicles,
         }
 
+    @property
+    def zone(self) -> list[ZoneRow]:
+        """The vehicles in the zone after the last step, sorted by (segment, distance)."""
+        if self.zones is None or not self.vehicles:
+            return []
+        return self.zones.rows(self.index)
+
     def reset(self) -> None:
-        self.tracked: dict[str, Tracked] = {}
-        """vehicle in the zone -> (time it entered, is CAV, movement index or -1)"""
         self.commanded: dict[str, tuple[str, float, int]] = {}
-        self.zone: list[ZoneRow] = []
-        """the vehicles in the zone, sorted by (segment, distance)"""
+        self.vehicles = 0
+        """vehicles in the zone after the last step"""
         self.has_cav = False
         self.action = 0
         self.phase = 0

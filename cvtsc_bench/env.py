@@ -35,7 +35,7 @@ from cvtsc_bench.demand import (
 from cvtsc_bench.episode import SumoEpisode
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
-from cvtsc_bench.observation import FEATURES, TIME_SCALE  # noqa: F401  (re-exported)
+from cvtsc_bench.observation import FEATURES, TIME_SCALE, SlotBlock  # noqa: F401  (re-exported)
 from cvtsc_bench.records import (
     EpisodeRecord,
     ZoneVehicle,
@@ -43,8 +43,8 @@ from cvtsc_bench.records import (
 from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession
 from cvtsc_bench.tokens import TokenLimits
-from cvtsc_bench.zone_tracking import observe_zone
-from cvtsc_bench.zones import ExitQueues, ZoneReader, agents_by_lane, make_zone_reader
+from cvtsc_bench.zone_tracking import ZoneTracker
+from cvtsc_bench.zones import ExitQueues, ZoneReader, make_zone_reader
 
 CONTROLS = ("cav", "signals", "actuated", "static")
 """What the agents act on: courtesy stops for CAVs, the phases of the signalized variant, or
@@ -149,11 +149,16 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         }
         self.possible_agents = list(self._agents)
         self.agents: list[str] = []
-        self._lane_agents = agents_by_lane({a: s.lanes for a, s in self._agents.items()})
-        """zone lane -> the agents whose zone holds it (zones may overlap)"""
         self._idle = IdleOutputs(self._agents)
-        self._active: list[str] = []
-        """agents with vehicles in their zone last step"""
+        states = list(self._agents.values())
+        self._zones = ZoneTracker(states)
+        """every agent's zone, read once per step"""
+        for k, state in enumerate(states):
+            state.zones, state.index = self._zones, k
+        self._slots = SlotBlock([s.encoder for s in states], [s.offset for s in states],
+                                self._zones.entry_agent, self._zones.entry_segment)  # fmt: skip
+        self._active: list[int] = []
+        """agents (by index) with vehicles in their zone after the last step"""
         self._session = SumoSession(backend=backend, gui=gui)
         self._episode = SumoEpisode(self.scenario, self.network, self.demand_spec, self.cav_rate,
                                     self.duration, fixed_routes, tuple(sumo_options),
@@ -189,6 +194,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._positions = {}
         for agent in self._agents.values():
             agent.reset()
+        self._zones.reset()
         self._active = []
         self._start_simulation()
         self.agents = list(self.possible_agents)
@@ -234,31 +240,37 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._exit_queues.step()
         if self.render_mode is not None:
             self._positions.clear()
-        reward = self.reward_config.of
-        lane_agents = self._lane_agents
-        busy: dict[str, list[str]] = {}
-        """agent -> its zone lanes that hold vehicles now"""
-        for lane in self._zone_reader.on_lane:
-            for agent_id in lane_agents.get(lane, ()):
-                busy.setdefault(agent_id, []).append(lane)
         now = self._time
-        # agents with vehicles in their zone now or a step ago; the others (most of a large
-        # net's) get an idle entry, made in bulk
-        active = [a for a in self._active if a not in busy and self._agents[a].tracked]
-        active = self._idle.in_order(active + list(busy))
-        observations, rewards, infos = self._idle.outputs(now, set(active))
-        for agent_id in active:
+        zones = self._zones
+        released = zones.refresh(self._zone_reader, self._episode.log, now, api)
+        counts = zones.count
+        # agents with vehicles in their zone or releases now get their own outputs; the
+        # others (most of a large net's) an idle entry, made in bulk
+        active = np.flatnonzero(counts).tolist()
+        if released:
+            active = sorted(set(active).union(released))
+        names = self.possible_agents
+        block, observations, rewards, infos = self._idle.outputs(now, {names[a] for a in active})
+        self._slots.write(block, zones, now)
+        has_cav = zones.has_cav()
+        for a in self._active:  # emptied since the last step
+            if not counts[a]:
+                self._agents[names[a]].vehicles = 0
+                self._agents[names[a]].has_cav = False
+        reward = self.reward_config.of
+        for a in active:
+            agent_id = names[a]
             state = self._agents[agent_id]
-            released = observe_zone(
-                state, busy.get(agent_id, []), self._zone_reader, self._episode.log, now,
-                self._api,
-            )  # fmt: skip
+            state.vehicles = int(counts[a])
+            state.has_cav = bool(has_cav[a])
             if self.render_mode is not None:
                 for row in state.zone:
-                    self._positions[row.id] = self._api.vehicle.getPosition(row.id)
-            observations[agent_id] = state.encoder.encode(state.zone, now)
-            rewards[agent_id] = reward(released)
-            infos[agent_id] = state.info(released, now)
+                    self._positions[row.id] = api.vehicle.getPosition(row.id)
+            if not state.encoder.size:  # tokens: encoded from the agent's rows
+                observations[agent_id] = state.encoder.encode(state.zone, now)
+            gone = released.get(a, [])
+            rewards[agent_id] = reward(gone)
+            infos[agent_id] = state.info(gone, now)
         self._active = active
         done = self._time >= self.duration - 1e-9
         terminations = dict.fromkeys(self.agents, False)
@@ -375,9 +387,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
 
 class IdleOutputs:
-    """One step's outputs for agents with nothing in their zone now nor a step ago (an
-    empty zone, no CAV, no stop), made in bulk; the active agents overwrite their entries,
-    so the keys keep the agents' order."""
+    """One step's outputs for agents with nothing in their zone and no release (an empty
+    zone, no CAV, no stop), made in bulk; the active agents overwrite their entries, so the
+    keys keep the agents' order. Slot observations are slices of one block per step."""
 
     def __init__(self, agents: dict[str, AgentState]) -> None:
         offset = 0
@@ -391,15 +403,11 @@ class IdleOutputs:
         """(agent, start, end) of each flat observation in the block"""
         self.others = [a for a, s in agents.items() if not s.encoder.size]
         """agents whose observation is no flat slice (tokens): each makes its empty one"""
-        self.order = {a: k for k, a in enumerate(agents)}
 
-    def in_order(self, names: list[str]) -> list[str]:
-        """``names`` in the agents' order (the order zones are read in)."""
-        return sorted(names, key=self.order.__getitem__)
-
-    def outputs(self, now: float, active: set[str]) -> tuple[dict, dict, dict]:
-        """(observations, rewards, infos) of every agent as if idle; the caller overwrites
-        the ``active`` ones (whose token observations are left as placeholders)."""
+    def outputs(self, now: float, active: set[str]) -> tuple[np.ndarray, dict, dict, dict]:
+        """(block, observations, rewards, infos) of every agent as if idle; the caller fills
+        the slot observations' ``block`` and overwrites the ``active`` agents' other outputs
+        (whose token observations are left as placeholders)."""
         block = np.zeros(self.total, dtype=np.float32)  # new data every step
         if not self.others:
             observations: dict[str, Any] = {a: block[i:j] for a, i, j in self.slices}
@@ -415,7 +423,7 @@ class IdleOutputs:
             a: {"needs_action": False, "released": [], "time": now, "halted": 0, "vehicles": 0}
             for a in self.agents
         }  # fmt: skip
-        return observations, rewards, infos
+        return block, observations, rewards, infos
 
 
 def _check_arguments(

@@ -107,3 +107,68 @@ class SlotObservation:
             if movement >= 0:
                 flat[i + first_movement + movement] = 1.0
         return np.frombuffer(flat, dtype=np.float32)
+
+
+class SlotBlock:
+    """Writes the slot observations of all agents with vehicles near into one step's block at
+    once, from a :class:`cvtsc_bench.zone_tracking.ZoneTracker`'s pairs: the same values as
+    :meth:`SlotObservation.encode` gives each agent (``tests/test_env_api.py``).
+
+    Per zone entry (an agent's lane) it keeps where that lane's slots lie in the block: the
+    agent's offset plus its segment's first slot. Entries of agents with another encoder
+    (tokens) are skipped; those agents encode their rows themselves.
+    """
+
+    def __init__(
+        self,
+        encoders: list[ObservationEncoder],
+        offsets: list[int],
+        entry_agent: np.ndarray,
+        entry_segment: np.ndarray,
+    ) -> None:
+        n = len(entry_agent)
+        self.writes = np.zeros(n, bool)
+        """entry -> its agent's observation is slots"""
+        self.first = np.zeros(n, np.int64)
+        self.capacity = np.zeros(n, np.int64)
+        self.n_features = np.ones(n, np.int64)
+        self.inv_range = np.zeros(n, np.float64)
+        self.cav_flag = np.zeros(n, bool)
+        for e, (a, seg) in enumerate(zip(entry_agent.tolist(), entry_segment.tolist(),
+                                         strict=True)):  # fmt: skip
+            encoder = encoders[a]
+            if not isinstance(encoder, SlotObservation):
+                continue
+            self.writes[e] = True
+            self.n_features[e] = encoder.n_features
+            self.first[e] = offsets[a] + encoder.slot_start[seg] * encoder.n_features
+            self.capacity[e] = encoder.capacity[seg]
+            self.inv_range[e] = encoder.inv_range
+            self.cav_flag[e] = encoder.cav_flag
+        self.any = bool(self.writes.any())
+
+    def write(self, block: np.ndarray, zones: Any, now: float) -> None:
+        """Fill ``block`` (zeroed) with this step's slot observations of ``zones``."""
+        entry = zones.entry
+        if not self.any or not len(entry):
+            return
+        # each pair's place in its lane (pairs come sorted by agent, lane, distance)
+        n = len(entry)
+        index = np.arange(n, dtype=np.int64)
+        new_lane = np.empty(n, bool)
+        new_lane[0] = True
+        np.not_equal(entry[1:], entry[:-1], out=new_lane[1:])
+        rank = index - np.maximum.accumulate(np.where(new_lane, index, 0))
+        # more vehicles than a jam holds (short vehicles): the farthest get no slot
+        keep = self.writes[entry] & (rank < self.capacity[entry])
+        entry, rank = entry[keep], rank[keep]
+        at = self.first[entry] + rank * self.n_features[entry]
+        block[at] = 1.0
+        block[at + 1] = zones.distance[keep] * self.inv_range[entry]
+        block[at + 2] = np.minimum(zones.speed[keep] * (1.0 / REFERENCE_SPEED), 2.0)
+        block[at + 3] = (now - zones.entered[keep]) * (1.0 / TIME_SCALE)
+        cav = zones.is_cav[keep] & self.cav_flag[entry]
+        block[at[cav] + 4] = 1.0
+        movement = zones.movement[keep]
+        moving = movement >= 0
+        block[at[moving] + len(FEATURES) + movement[moving]] = 1.0

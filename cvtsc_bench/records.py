@@ -21,15 +21,6 @@ class ZoneLane(NamedTuple):
     this junction's stop line (upstream lanes, the junction's inside)."""
 
 
-class Tracked(NamedTuple):
-    """What the env keeps of a vehicle while it is in a zone."""
-
-    entered: float
-    is_cav: bool
-    movement: int
-    """Index in the junction's movements; -1 if its route does not pass the junction."""
-
-
 class ZoneRow(NamedTuple):
     """One vehicle of an agent's zone snapshot this step (built per vehicle per step, so a
     tuple with names rather than a dataclass)."""

@@ -7,7 +7,7 @@ backend and the net's size (:func:`make_zone_reader`); all give the same answers
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from typing import Any, Protocol
 
 # traci constants (plain ints, identical for libsumo)
@@ -126,15 +126,6 @@ class ZoneReader(Protocol):
     def position(self, vid: str) -> float: ...
 
     def speed(self, vid: str) -> float: ...
-
-
-def agents_by_lane(lanes: dict[str, Iterable[str]]) -> dict[str, tuple[str, ...]]:
-    """Zone lane -> the agents whose zone holds it, from agent -> its zone lanes."""
-    found: dict[str, list[str]] = {}
-    for agent, agent_lanes in lanes.items():
-        for lane in agent_lanes:
-            found.setdefault(lane, []).append(agent)
-    return {lane: tuple(agents) for lane, agents in found.items()}
 
 
 def make_zone_reader(
