@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from gymnasium import spaces
@@ -18,7 +18,12 @@ from cvtsc_bench.records import ZoneLane, ZoneRow
 
 if TYPE_CHECKING:
     from cvtsc_bench.tokens import TokenLimits
-    from cvtsc_bench.zone_tracking import ZoneTracker
+
+
+class ZoneRows(Protocol):
+    """Where an agent's zone rows live (a zone tracker of :mod:`cvtsc_bench.zone_tracking`)."""
+
+    def rows(self, a: int) -> list[ZoneRow]: ...
 
 
 class AgentState:
@@ -75,9 +80,7 @@ class AgentState:
         else:
             self.encoder = SlotObservation(inter, zone_range, duration, cav_flag=not self.lights)
         self.observation_space = self.encoder.space
-        self.offset = 0
-        """where this agent's empty observation lies in a step's block of them (set by env)"""
-        self.zones: ZoneTracker | None = None
+        self.zones: ZoneRows | None = None
         """the env's zone tracker, which holds this agent's zone as its ``index``-th"""
         self.index = 0
         self.action_space = spaces.Discrete(n_actions[control])

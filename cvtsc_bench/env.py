@@ -35,7 +35,8 @@ from cvtsc_bench.demand import (
 from cvtsc_bench.episode import SumoEpisode
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.network import Intersection, Network
-from cvtsc_bench.observation import FEATURES, TIME_SCALE, SlotBlock  # noqa: F401  (re-exported)
+from cvtsc_bench.observation import FEATURES, TIME_SCALE  # noqa: F401  (re-exported)
+from cvtsc_bench.outputs import StepOutputs
 from cvtsc_bench.records import (
     EpisodeRecord,
     ZoneVehicle,
@@ -43,7 +44,6 @@ from cvtsc_bench.records import (
 from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sim import SumoSession
 from cvtsc_bench.tokens import TokenLimits
-from cvtsc_bench.zone_tracking import ZoneTracker
 from cvtsc_bench.zones import ExitQueues, ZoneReader, make_zone_reader
 
 CONTROLS = ("cav", "signals", "actuated", "static")
@@ -149,16 +149,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         }
         self.possible_agents = list(self._agents)
         self.agents: list[str] = []
-        self._idle = IdleOutputs(self._agents)
-        states = list(self._agents.values())
-        self._zones = ZoneTracker(states)
-        """every agent's zone, read once per step"""
-        for k, state in enumerate(states):
-            state.zones, state.index = self._zones, k
-        self._slots = SlotBlock([s.encoder for s in states], [s.offset for s in states],
-                                self._zones.entry_agent, self._zones.entry_segment)  # fmt: skip
-        self._active: list[int] = []
-        """agents (by index) with vehicles in their zone after the last step"""
+        self._outputs = StepOutputs(self._agents, backend, self.reward_config.of)
+        """reads the zones after each step and makes every agent's outputs"""
+        self._order = {a: k for k, a in enumerate(self.possible_agents)}
+        self._acting: set[str] = set()
+        """courtesy agents halting CAVs or with stops to cancel (the others are at action 0)"""
         self._session = SumoSession(backend=backend, gui=gui)
         self._episode = SumoEpisode(self.scenario, self.network, self.demand_spec, self.cav_rate,
                                     self.duration, fixed_routes, tuple(sumo_options),
@@ -194,8 +189,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._positions = {}
         for agent in self._agents.values():
             agent.reset()
-        self._zones.reset()
-        self._active = []
+        self._outputs.reset()
+        self._outputs.positions = self._positions if self.render_mode is not None else None
+        self._acting = set()
         self._start_simulation()
         self.agents = list(self.possible_agents)
         self._time = float(self._api.simulation.getTime())
@@ -221,12 +217,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         if not self.agents:
             raise ValueError("step() called before reset() or after the episode ended")
         self.check_actions(actions)
-        actuator = self._actuator
-        for agent_id, state in self._agents.items():
-            state.action = int(actions[agent_id])
-            # courtesy at action 0 with no stop to cancel: the road signs rule, nothing to do
-            if actuator is not None and (state.lights or state.action or state.commanded):
-                actuator.apply(state)
+        self._apply(actions)
         api = self._api
         try:
             api.simulationStep()
@@ -240,38 +231,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._exit_queues.step()
         if self.render_mode is not None:
             self._positions.clear()
-        now = self._time
-        zones = self._zones
-        released = zones.refresh(self._zone_reader, self._episode.log, now, api)
-        counts = zones.count
-        # agents with vehicles in their zone or releases now get their own outputs; the
-        # others (most of a large net's) an idle entry, made in bulk
-        active = np.flatnonzero(counts).tolist()
-        if released:
-            active = sorted(set(active).union(released))
-        names = self.possible_agents
-        block, observations, rewards, infos = self._idle.outputs(now, {names[a] for a in active})
-        self._slots.write(block, zones, now)
-        has_cav = zones.has_cav()
-        for a in self._active:  # emptied since the last step
-            if not counts[a]:
-                self._agents[names[a]].vehicles = 0
-                self._agents[names[a]].has_cav = False
-        reward = self.reward_config.of
-        for a in active:
-            agent_id = names[a]
-            state = self._agents[agent_id]
-            state.vehicles = int(counts[a])
-            state.has_cav = bool(has_cav[a])
-            if self.render_mode is not None:
-                for row in state.zone:
-                    self._positions[row.id] = api.vehicle.getPosition(row.id)
-            if not state.encoder.size:  # tokens: encoded from the agent's rows
-                observations[agent_id] = state.encoder.encode(state.zone, now)
-            gone = released.get(a, [])
-            rewards[agent_id] = reward(gone)
-            infos[agent_id] = state.info(gone, now)
-        self._active = active
+        observations, rewards, infos = self._outputs.after_step(
+            self._zone_reader, self._episode.log, self._time, api
+        )
         done = self._time >= self.duration - 1e-9
         terminations = dict.fromkeys(self.agents, False)
         truncations = dict.fromkeys(self.agents, done)
@@ -281,6 +243,30 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             )
             self.agents = []
         return observations, rewards, terminations, truncations, infos
+
+    def _apply(self, actions: dict[str, int]) -> None:
+        """Hand each agent's action to the actuator. Lights step every agent each second; a
+        courtesy agent at action 0 with no stop to cancel has nothing to do (the road signs
+        rule), so only those halting now or a step ago are visited, in the agents' order."""
+        actuator = self._actuator
+        if actuator is None:
+            return
+        if self.control != "cav":
+            for agent_id, state in self._agents.items():
+                state.action = int(actions[agent_id])
+                actuator.apply(state)
+            return
+        acting = self._acting
+        acting.update(a for a, action in actions.items() if action)
+        still: set[str] = set()
+        for agent_id in sorted(acting, key=self._order.__getitem__):
+            state = self._agents[agent_id]
+            state.action = int(actions[agent_id])
+            if state.action or state.commanded:
+                actuator.apply(state)
+            if state.action or state.commanded:
+                still.add(agent_id)
+        self._acting = still
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
@@ -379,51 +365,11 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._zone_reader = make_zone_reader(
             self._api,
             self._session.backend,
-            {lane for agent in self._agents.values() for lane in agent.lanes},
+            self._outputs.zones.lanes,
             list(self._agents),
             self.scenario.zone_range + 1.0,
         )
         self._exit_queues.start(self._api)
-
-
-class IdleOutputs:
-    """One step's outputs for agents with nothing in their zone and no release (an empty
-    zone, no CAV, no stop), made in bulk; the active agents overwrite their entries, so the
-    keys keep the agents' order. Slot observations are slices of one block per step."""
-
-    def __init__(self, agents: dict[str, AgentState]) -> None:
-        offset = 0
-        for state in agents.values():  # each agent's place in one step's empty block
-            state.offset = offset
-            offset += state.encoder.size
-        self.total = offset
-        self.agents = agents
-        self.slices = [(a, s.offset, s.offset + s.encoder.size)
-                       for a, s in agents.items() if s.encoder.size]  # fmt: skip
-        """(agent, start, end) of each flat observation in the block"""
-        self.others = [a for a, s in agents.items() if not s.encoder.size]
-        """agents whose observation is no flat slice (tokens): each makes its empty one"""
-
-    def outputs(self, now: float, active: set[str]) -> tuple[np.ndarray, dict, dict, dict]:
-        """(block, observations, rewards, infos) of every agent as if idle; the caller fills
-        the slot observations' ``block`` and overwrites the ``active`` agents' other outputs
-        (whose token observations are left as placeholders)."""
-        block = np.zeros(self.total, dtype=np.float32)  # new data every step
-        if not self.others:
-            observations: dict[str, Any] = {a: block[i:j] for a, i, j in self.slices}
-        else:  # placeholders first, so that the keys keep the agents' order
-            observations = dict.fromkeys(self.agents)
-            for a, i, j in self.slices:
-                observations[a] = block[i:j]
-            for agent in self.others:
-                if agent not in active:
-                    observations[agent] = self.agents[agent].encoder.empty(block, 0)
-        rewards = dict.fromkeys(self.agents, 0.0)
-        infos = {
-            a: {"needs_action": False, "released": [], "time": now, "halted": 0, "vehicles": 0}
-            for a in self.agents
-        }  # fmt: skip
-        return block, observations, rewards, infos
 
 
 def _check_arguments(

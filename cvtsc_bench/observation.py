@@ -114,21 +114,18 @@ class SlotBlock:
     once, from a :class:`cvtsc_bench.zone_tracking.ZoneTracker`'s pairs: the same values as
     :meth:`SlotObservation.encode` gives each agent (``tests/test_env_api.py``).
 
-    Per zone entry (an agent's lane) it keeps where that lane's slots lie in the block: the
-    agent's offset plus its segment's first slot. Entries of agents with another encoder
+    Per zone entry (an agent's lane) it keeps where that lane's slots lie in the agent's
+    observation: its segment's first slot. Entries of agents with another encoder
     (tokens) are skipped; those agents encode their rows themselves.
     """
 
     def __init__(
-        self,
-        encoders: list[ObservationEncoder],
-        offsets: list[int],
-        entry_agent: np.ndarray,
-        entry_segment: np.ndarray,
+        self, encoders: list[ObservationEncoder], entry_agent: np.ndarray, entry_segment: np.ndarray
     ) -> None:
         n = len(entry_agent)
         self.writes = np.zeros(n, bool)
         """entry -> its agent's observation is slots"""
+        self.agent = entry_agent
         self.first = np.zeros(n, np.int64)
         self.capacity = np.zeros(n, np.int64)
         self.n_features = np.ones(n, np.int64)
@@ -141,14 +138,15 @@ class SlotBlock:
                 continue
             self.writes[e] = True
             self.n_features[e] = encoder.n_features
-            self.first[e] = offsets[a] + encoder.slot_start[seg] * encoder.n_features
+            self.first[e] = encoder.slot_start[seg] * encoder.n_features
             self.capacity[e] = encoder.capacity[seg]
             self.inv_range[e] = encoder.inv_range
             self.cav_flag[e] = encoder.cav_flag
         self.any = bool(self.writes.any())
 
-    def write(self, block: np.ndarray, zones: Any, now: float) -> None:
-        """Fill ``block`` (zeroed) with this step's slot observations of ``zones``."""
+    def write(self, block: np.ndarray, place: np.ndarray, zones: Any, now: float) -> None:
+        """Fill ``block`` (zeroed) with this step's slot observations of ``zones``, agent
+        ``a``'s from ``place[a]`` on."""
         entry = zones.entry
         if not self.any or not len(entry):
             return
@@ -162,7 +160,7 @@ class SlotBlock:
         # more vehicles than a jam holds (short vehicles): the farthest get no slot
         keep = self.writes[entry] & (rank < self.capacity[entry])
         entry, rank = entry[keep], rank[keep]
-        at = self.first[entry] + rank * self.n_features[entry]
+        at = place[self.agent[entry]] + self.first[entry] + rank * self.n_features[entry]
         block[at] = 1.0
         block[at + 1] = zones.distance[keep] * self.inv_range[entry]
         block[at + 2] = np.minimum(zones.speed[keep] * (1.0 / REFERENCE_SPEED), 2.0)

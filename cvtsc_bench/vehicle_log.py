@@ -42,26 +42,30 @@ class VehicleLog:
     def close(self, intersections: Iterable[Intersection]) -> tuple[VehicleRecord, ...]:
         """Give each vehicle still on its way the passage it was due at (unreleased); the
         records in order of scheduled time."""
-        inters = tuple(intersections)
+        passing: dict[tuple[str, str], list[tuple[str, int]]] = {}
+        """(from edge, to edge) -> each (junction, movement) it is, in the junctions' order"""
+        for inter in intersections:
+            for edges, movement in inter.movement_by_edges.items():
+                passing.setdefault(edges, []).append((inter.id, movement))
         for record in self.records.values():
-            pending = _pending_passage(record, inters)
+            pending = _pending_passage(record, passing)
             if pending is not None:
                 record.passages.append(pending)
         return tuple(sorted(self.records.values(), key=lambda r: (r.scheduled, r.id)))
 
 
-def _pending_passage(record: VehicleRecord, inters: tuple[Intersection, ...]) -> Passage | None:
-    """The intersection a vehicle was due at but had not passed when the episode ended."""
+def _pending_passage(
+    record: VehicleRecord, passing: dict[tuple[str, str], list[tuple[str, int]]]
+) -> Passage | None:
+    """The intersection a vehicle was due at but had not passed when the episode ended: the
+    first on its route it has no passage at (``passing``: see :meth:`VehicleLog.close`)."""
     if record.arrival is not None:
         return None
     passed = {p.junction for p in record.passages}
     t_ref = record.last_release if record.last_release is not None else record.scheduled
-    for a, b in itertools.pairwise(record.route):
-        for inter in inters:
-            movement = inter.movement_index(a, b)
-            if movement is None:
-                continue
-            if inter.id in passed:
+    for edges in itertools.pairwise(record.route):
+        for junction, movement in passing.get(edges, ()):
+            if junction in passed:
                 break
-            return Passage(inter.id, movement, t_ref)
+            return Passage(junction, movement, t_ref)
     return None

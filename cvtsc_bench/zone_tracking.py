@@ -1,12 +1,18 @@
-"""Reading every agent's zone after a step, in one pass: who is in each zone, who entered,
-who was released.
+"""Reading every agent's zone after a step: who is in each zone, who entered, who was released.
 
-:class:`ZoneTracker` keeps one step's zones of all agents as arrays with one entry per
-(agent, vehicle) pair, sorted by agent, segment and distance to the stop line. The paper's
-slot observations are written from these arrays for all agents at once
-(:class:`cvtsc_bench.observation.SlotBlock`); an agent's rows (:class:`ZoneRow`) are made from
-them only when something asks (a courtesy actuator, the token encoder, ``zone_vehicles``).
-Python runs per vehicle only to read SUMO and for the pairs that entered or left a zone.
+Two trackers give the same zones, rewards and passages (``tests/test_real_nets.py`` runs a
+net through both), each paired with its kind of zone reader (:mod:`cvtsc_bench.zones`):
+
+* :class:`AgentZones` (small nets): agent by agent in Python, each zone a sorted list of
+  rows; cheapest where a few agents hold a few dozen vehicles.
+* :class:`ZoneTracker` (large nets): all agents at once, one step's (agent, vehicle) pairs as
+  arrays; the slot observations are written from them in one go
+  (:class:`cvtsc_bench.observation.SlotBlock`) and an agent's rows are made only when asked.
+  numpy's cost per call makes this dearer than the Python loop on a single junction and
+  cheaper with hundreds (``python benchmarks/large_net.py``).
+
+Both call a vehicle *released* by a junction when it leaves the zone onto one of the
+junction's exits, record its passage and hand (vehicle, travel time τ) to the reward.
 """
 
 from __future__ import annotations
@@ -18,33 +24,190 @@ from typing import Any
 import numpy as np
 
 from cvtsc_bench.agent import AgentState
-from cvtsc_bench.records import Passage, ZoneRow
+from cvtsc_bench.network import Intersection
+from cvtsc_bench.records import Passage, VehicleRecord, ZoneRow
 from cvtsc_bench.vehicle_log import VehicleLog
-from cvtsc_bench.zones import ZoneReader
+from cvtsc_bench.zones import FlatReader, LaneReader, agents_by_lane
 
 _VEHICLE_BITS = 32
 """A pair's key is its agent's index shifted by this, plus its vehicle's number."""
 
 
-def movement_for(agent: AgentState, vid: str, lane: str, log: VehicleLog, api: Any) -> int:
-    """Index of the movement a vehicle takes through ``agent`` (-1 if none)."""
-    inter = agent.inter
-    movement = inter.internal_movement.get(lane, -1)
-    if movement >= 0:
-        return movement
+class RouteMovements:
+    """The movement a vehicle takes through each junction, from its route (each vehicle's
+    route scanned once for all junctions)."""
+
+    def __init__(self, agents: Sequence[AgentState]) -> None:
+        self.agents = list(agents)
+        self._passing: dict[tuple[str, str], list[tuple[int, int]]] = {}
+        """(from edge, to edge) -> each (agent, movement) it is"""
+        for a, state in enumerate(self.agents):
+            for edges, movement in state.inter.movement_by_edges.items():
+                self._passing.setdefault(edges, []).append((a, movement))
+        self.reset()
+
+    def reset(self) -> None:
+        self._found: dict[str, dict[int, int]] = {}
+        """vehicle -> agent -> the movement its route takes there"""
+
+    def of(self, a: int, vid: str, lane: str, record: VehicleRecord | None, api: Any) -> int:
+        """Index of the movement vehicle ``vid`` on zone lane ``lane`` takes through agent
+        ``a`` (-1 if none)."""
+        inter = self.agents[a].inter
+        movement = inter.internal_movement.get(lane, -1)
+        if movement >= 0:
+            return movement
+        if record is None:  # not scheduled by the env: ask SUMO each time
+            for edges in itertools.pairwise(api.vehicle.getRoute(vid)):
+                found = inter.movement_by_edges.get(edges)
+                if found is not None:
+                    return found
+            return -1
+        by_agent = self._found.get(vid)
+        if by_agent is None:
+            if not record.route:  # a trip: SUMO chose the route
+                record.route = tuple(api.vehicle.getRoute(vid))
+            by_agent = self._found[vid] = {}
+            for edges in itertools.pairwise(record.route):
+                for agent, m in self._passing.get(edges, ()):
+                    by_agent.setdefault(agent, m)
+        return by_agent.get(a, -1)
+
+
+def _release(
+    inter: Intersection, vid: str, movement: int, log: VehicleLog, now: float, api: Any
+) -> float | None:
+    """τ of a vehicle that left the zone of ``inter``, if it left onto one of the exits
+    (recording its passage); None if it did not (or arrived, or is unknown)."""
     record = log.get(vid)
-    if record is not None and not record.route:  # a trip: SUMO chose the route
-        record.route = tuple(api.vehicle.getRoute(vid))
-    route = record.route if record else tuple(api.vehicle.getRoute(vid))
-    for a, b in itertools.pairwise(route):
-        found = inter.movement_index(a, b)  # None unless a -> b passes this junction
-        if found is not None:
-            return found
-    return -1
+    if record is None or record.arrival is not None:
+        return None
+    if road_of(api, vid) not in inter.outgoing_edges:
+        return None
+    t_ref = record.scheduled if record.last_release is None else record.last_release
+    record.passages.append(Passage(inter.id, movement, t_ref, now))
+    record.last_release = now
+    return now - t_ref
+
+
+class AgentZones:
+    """Small nets' zones, agent by agent, from a lane reader (see the module docstring)."""
+
+    writes_block = False
+    """observations are encoded agent by agent from the rows"""
+
+    def __init__(self, agents: Sequence[AgentState]) -> None:
+        self.agents = list(agents)
+        self.lanes = list(dict.fromkeys(lane for s in self.agents for lane in s.lanes))
+        """the zone lanes"""
+        self._lane_agents = agents_by_lane({a: s.lanes for a, s in enumerate(self.agents)})
+        """zone lane -> the agents (by index) whose zone holds it (zones may overlap)"""
+        self._movements = RouteMovements(self.agents)
+        self.reset()
+
+    def reset(self) -> None:
+        """A new episode: every zone empty."""
+        n = len(self.agents)
+        self._tracked: list[dict[str, tuple[float, bool, int]]] = [{} for _ in range(n)]
+        """per agent: vehicle in the zone -> (time it entered, is CAV, movement or -1)"""
+        self._zones: list[list[ZoneRow]] = [[] for _ in range(n)]
+        self._has_cav = [False] * n
+        self.count = [0] * n
+        self.active: list[int] = []
+        """agents with vehicles in their zone after the last step"""
+        self._movements.reset()
+
+    def refresh(
+        self, reader: LaneReader, log: VehicleLog, now: float, api: Any
+    ) -> dict[int, list[tuple[str, float]]]:
+        """Read the zones after a step; return the agents (by index) that vehicles left,
+        each with the (vehicle, τ) pairs it released, and record the passages."""
+        busy: dict[int, list[str]] = {}
+        """agent -> its zone lanes that hold vehicles now"""
+        lane_agents = self._lane_agents
+        for lane in reader.on_lane:
+            for a in lane_agents.get(lane, ()):
+                busy.setdefault(a, []).append(lane)
+        visit = set(busy).union(a for a in self.active if self._tracked[a])
+        released: dict[int, list[tuple[str, float]]] = {}
+        active = []
+        for a in sorted(visit):
+            gone = self._observe(a, busy.get(a, []), reader, log, now, api)
+            if gone is not None:
+                released[a] = gone
+            if self.count[a]:
+                active.append(a)
+        self.active = active
+        return released
+
+    def _observe(
+        self, a: int, busy_lanes: list[str], reader: LaneReader, log: VehicleLog, now: float,
+        api: Any,
+    ) -> list[tuple[str, float]] | None:  # fmt: skip
+        """Refresh agent ``a``'s zone from its ``busy_lanes``; return the vehicles it released
+        with τ, or None if no vehicle left its zone.
+
+        Runs every second for every agent with vehicles near, so rows are made with
+        ``tuple.__new__``. Lanes are read in segment order and each lane's vehicles nearest to
+        the stop line first, so the rows come out sorted by (segment, distance), and reading
+        a lane stops at the first vehicle beyond the zone.
+        """
+        agent = self.agents[a]
+        on_lane, position, speed = reader.on_lane, reader.position, reader.speed
+        tracked = self._tracked[a]
+        zone: list[ZoneRow] = []
+        row = tuple.__new__
+        new: list[tuple[str, str, int]] = []
+        """vehicles that entered this step: (id, lane, place in the zone)"""
+        has_cav = False
+        lanes = agent.lanes
+        if len(busy_lanes) > 1:
+            busy_lanes.sort(key=lambda lane: lanes[lane][0])
+        for lane in busy_lanes:
+            seg, base, limit, _stop_at = lanes[lane]
+            for vid in on_lane[lane]:
+                distance = base - position(vid)
+                if distance > limit:
+                    break  # beyond the zone, and so is everyone behind it
+                static = tracked.get(vid)
+                if static is None:  # entered this step: completed below
+                    new.append((vid, lane, len(zone)))
+                    zone.append((seg, distance, vid, speed(vid)))
+                    continue
+                has_cav = has_cav or static[1]
+                zone.append(row(ZoneRow, (seg, distance, vid, speed(vid), *static, lane)))
+        # by id: the order the vectorised tracker releases them in (rewards sum alike)
+        for vid, lane, place in sorted(new):
+            record = log.get(vid)
+            static = tracked[vid] = (
+                now, bool(record and record.is_cav), self._movements.of(a, vid, lane, record, api)
+            )  # fmt: skip
+            has_cav = has_cav or static[1]
+            zone[place] = row(ZoneRow, (*zone[place], *static, lane))
+        self._zones[a] = zone
+        self._has_cav[a] = has_cav
+        self.count[a] = len(zone)
+        if len(tracked) == len(zone):
+            return None
+        inside = {z.id for z in zone}
+        released: list[tuple[str, float]] = []
+        for vid in [v for v in tracked if v not in inside]:  # in the order they entered
+            tau = _release(agent.inter, vid, tracked.pop(vid)[2], log, now, api)
+            if tau is not None:
+                released.append((vid, tau))
+        return released
+
+    def rows(self, a: int) -> list[ZoneRow]:
+        """Agent ``a``'s zone after the last step, sorted by (segment, distance)."""
+        return self._zones[a]
+
+    def has_cav(self) -> list[bool]:
+        """Per agent: a CAV is in its zone."""
+        return self._has_cav
 
 
 class ZoneTracker:
-    """All agents' zones, refreshed once per step from the zone reader.
+    """Large nets' zones, all agents at once, from a flat reader (see the module docstring).
 
     Each zone lane has one *entry* per agent whose zone holds it (zones may overlap): the
     agent, the lane's segment in that agent's layout and where the zone ends on it. One
@@ -59,8 +222,8 @@ class ZoneTracker:
         for a, state in enumerate(self.agents):
             for lane, place in state.lanes.items():
                 by_lane.setdefault(lane, []).append((a, place.segment, place.base, place.limit))
-        self.lane_row = {lane: k for k, lane in enumerate(by_lane)}
-        """zone lane -> its row in the lane table"""
+        self.lanes = list(by_lane)
+        """the zone lanes, in the order the zone reader numbers them"""
         entries = [entry for found in by_lane.values() for entry in found]
         counts = np.array([len(found) for found in by_lane.values()], dtype=np.int64)
         self._lane_entries = counts
@@ -73,7 +236,16 @@ class ZoneTracker:
         width = max((len(s.inter.segments) for s in self.agents), default=0) + 1
         self._order_key = self.entry_agent * width + self.entry_segment
         """entry -> rank of its (agent, segment): the zone's sort order before distance"""
+        self._movements = RouteMovements(self.agents)
         self.reset()
+
+    writes_block = True
+    """the slot observations are written from the pairs (:class:`SlotBlock`)"""
+
+    @property
+    def active(self) -> list[int]:
+        """Agents with vehicles in their zone after the last step."""
+        return np.flatnonzero(self.count).tolist()
 
     def reset(self) -> None:
         """A new episode: every zone empty, no vehicle known."""
@@ -91,31 +263,23 @@ class ZoneTracker:
         self._key_order = empty_i
         """position in the zone order of each sorted key"""
         self._rows: dict[int, list[ZoneRow]] = {}
+        self._movements.reset()
 
     def refresh(
-        self, reader: ZoneReader, log: VehicleLog, now: float, api: Any
+        self, reader: FlatReader, log: VehicleLog, now: float, api: Any
     ) -> dict[int, list[tuple[str, float]]]:
         """Read the zones after a step; return the agents (by index) that released
         vehicles, each with its (vehicle, travel time τ) pairs, and record the passages.
 
-        An agent's pairs come lane by lane in segment order, and each lane's vehicles nearest
-        to the stop line first (a lane holds one segment), so the snapshot is sorted by
-        (segment, distance) as the observation and the actuators expect.
+        An agent's pairs are sorted by segment, then by distance to the stop line (equal
+        distances in the reader's order), as the observation and the actuators expect.
         """
-        on_lane, lane_row = reader.on_lane, self.lane_row
-        lanes = [lane for lane in on_lane if lane in lane_row]
-        groups = [on_lane[lane] for lane in lanes]
-        ids = list(itertools.chain.from_iterable(groups))
+        ids, position = reader.ids, reader.position
         n = len(ids)
-        position = np.fromiter(map(reader.position, ids), np.float64, n)
-        vehicle_lane = np.repeat(
-            np.fromiter(map(lane_row.__getitem__, lanes), np.int64, len(lanes)),
-            np.fromiter(map(len, groups), np.int64, len(groups)),
-        )
         # one pair per vehicle and agent whose zone holds its lane
-        per_vehicle = self._lane_entries[vehicle_lane]
+        per_vehicle = self._lane_entries[reader.lane]
         vehicle = np.repeat(np.arange(n, dtype=np.int64), per_vehicle)
-        first = np.repeat(self._lane_first[vehicle_lane], per_vehicle)
+        first = np.repeat(self._lane_first[reader.lane], per_vehicle)
         rank = np.arange(len(vehicle), dtype=np.int64) - np.repeat(
             np.cumsum(per_vehicle) - per_vehicle, per_vehicle
         )
@@ -123,7 +287,7 @@ class ZoneTracker:
         distance = self._entry_base[entry] - position[vehicle]
         inside = distance <= self._entry_limit[entry]
         vehicle, entry, distance = vehicle[inside], entry[inside], distance[inside]
-        order = np.argsort(self._order_key[entry], kind="stable")
+        order = np.lexsort((distance, self._order_key[entry]))
         vehicle, entry, distance = vehicle[order], entry[order], distance[order]
         agent = self.entry_agent[entry]
         # speeds, asked once per vehicle in a zone
@@ -131,8 +295,7 @@ class ZoneTracker:
         needed[vehicle] = True
         asked = np.flatnonzero(needed)
         speeds = np.zeros(n, np.float64)
-        speeds[asked] = np.fromiter(map(reader.speed, map(ids.__getitem__, asked.tolist())),
-                                    np.float64, len(asked))  # fmt: skip
+        speeds[asked] = reader.speeds(list(map(ids.__getitem__, asked.tolist())))
         # which pairs were there a step ago: keys by vehicle number
         numbers = self._numbers(ids)
         keys = (agent << _VEHICLE_BITS) + numbers[vehicle]
@@ -152,11 +315,10 @@ class ZoneTracker:
         movement[where] = self.movement[from_old]
         for z in key_order[~stayed].tolist():  # entered this step
             vid = ids[vehicle[z]]
-            state = self.agents[agent[z]]
             record = log.get(vid)
             entered[z] = now
             is_cav[z] = bool(record and record.is_cav)
-            movement[z] = movement_for(state, vid, self.entry_lane[entry[z]], log, api)
+            movement[z] = self._movements.of(agent[z], vid, self.entry_lane[entry[z]], record, api)
         released = self._releases(old, sorted_keys, log, now, api)
         self.ids, self.vehicle, self.entry, self.agent = ids, vehicle, entry, agent
         self.distance, self.speed = distance, speeds[vehicle]
@@ -197,15 +359,9 @@ class ZoneTracker:
         released: dict[int, list[tuple[str, float]]] = {}
         for a, _entered, vid, movement in left:
             found = released.setdefault(a, [])
-            record = log.get(vid)
-            if record is None or record.arrival is not None:
-                continue
-            inter = self.agents[a].inter
-            if road_of(api, vid) in inter.outgoing_edges:
-                t_ref = record.scheduled if record.last_release is None else record.last_release
-                record.passages.append(Passage(inter.id, movement, t_ref, now))
-                record.last_release = now
-                found.append((vid, now - t_ref))
+            tau = _release(self.agents[a].inter, vid, movement, log, now, api)
+            if tau is not None:
+                found.append((vid, tau))
         return released
 
     def rows(self, a: int) -> list[ZoneRow]:
@@ -233,6 +389,7 @@ class ZoneTracker:
 
 
 def road_of(api: Any, vid: str) -> str:
+    """The edge a vehicle is on ("" once it is gone)."""
     try:
         return str(api.vehicle.getRoadID(vid))
     except Exception:  # vehicle gone (collision removal)

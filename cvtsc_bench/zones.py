@@ -1,14 +1,25 @@
 """Reading where the vehicles near each junction are, once per step: the zone readers.
 
-Each reader answers, after a simulation step, which vehicles are on each zone lane (nearest
-to the lane's end first) and their lane position and speed. Which one runs depends on the
-backend and the net's size (:func:`make_zone_reader`); all give the same answers (tested).
+Each reader answers, after a simulation step, where the vehicles on the zone lanes are. Two
+kinds, each paired with its zone tracker (:mod:`cvtsc_bench.zone_tracking`):
+
+* :class:`LaneReader` (small nets; :class:`LaneListReader` for libsumo, :class:`ContextReader`
+  for traci): each zone lane's vehicles, nearest to the lane's end first, with getters for
+  lane position and speed, read agent by agent;
+* :class:`FlatReader` (large nets, libsumo; :class:`VehicleReader`): every vehicle on a zone
+  lane with its lane and position as arrays, read for all agents at once.
+
+Which one runs depends on the backend and the net's size (:func:`make_zone_reader`); all give
+the same zones (tested).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import itertools
+from collections.abc import Iterable, Sequence
 from typing import Any, Protocol
+
+import numpy as np
 
 # traci constants (plain ints, identical for libsumo)
 _CMD_GET_VEHICLE_VARIABLE = 0xA4
@@ -16,6 +27,44 @@ _VAR_LANE_ID = 0x51
 _VAR_LANEPOSITION = 0x56
 _VAR_SPEED = 0x40
 _VAR_LAST_STEP_VEHICLE_ID_LIST = 0x12
+
+_NO_LANE = -1
+
+
+class LaneReader(Protocol):
+    """A zone reader answering lane by lane (small nets)."""
+
+    on_lane: dict[str, Sequence[str]]
+    """zone lane holding vehicles -> its vehicles, the one nearest the lane's end first"""
+
+    def refresh(self) -> None: ...
+
+    def position(self, vid: str) -> float: ...
+
+    def speed(self, vid: str) -> float: ...
+
+
+class FlatReader(Protocol):
+    """A zone reader answering with arrays over all zone vehicles (large nets)."""
+
+    ids: list[str]
+    """the vehicles on zone lanes, in no particular order"""
+    lane: np.ndarray
+    """each one's lane, as its index in the reader's lane list"""
+    position: np.ndarray
+    """each one's position on its lane (m from the lane's start)"""
+
+    def refresh(self) -> None: ...
+
+    def speeds(self, ids: list[str]) -> np.ndarray: ...
+
+
+ZoneReader = LaneReader | FlatReader
+
+
+def _compiled(api: Any, name: str, fallback: Any) -> Any:
+    """The compiled function behind a libsumo Python wrapper, when it is there."""
+    return getattr(getattr(api, "_libsumo", None), name, fallback)
 
 
 class LaneListReader:
@@ -45,35 +94,33 @@ class LaneListReader:
 
 class VehicleReader:
     """Where the zones' vehicles are, for libsumo on a large net: every vehicle's lane by
-    getter, then lane position (and speed, when asked) of those on a zone lane. Its cost
-    grows with the vehicles in the net, not with the zone lanes, of which a large net has
-    thousands, mostly empty (``python benchmarks/large_net.py``); getters cost less than
-    subscribing every vehicle."""
+    getter, then the lane position of those on a zone lane. Its cost grows with the vehicles
+    in the net, not with the zone lanes, of which a large net has thousands, mostly empty
+    (``python benchmarks/large_net.py``); getters cost less than subscribing every vehicle."""
 
-    def __init__(self, api: Any, lanes: set[str]) -> None:
-        self._lanes = lanes
-        compiled = getattr(api, "_libsumo", None)
-        self._ids = getattr(compiled, "vehicle_getIDList", api.vehicle.getIDList)
-        self._lane = getattr(compiled, "vehicle_getLaneID", api.vehicle.getLaneID)
-        self._position = getattr(compiled, "vehicle_getLanePosition", api.vehicle.getLanePosition)
-        self.speed = getattr(compiled, "vehicle_getSpeed", api.vehicle.getSpeed)
-        self._positions: dict[str, float] = {}
-        self.on_lane: dict[str, Sequence[str]] = {}
-
-    def position(self, vid: str) -> float:
-        return self._positions[vid]
+    def __init__(self, api: Any, lanes: Sequence[str]) -> None:
+        self.row = {lane: k for k, lane in enumerate(lanes)}
+        self.ids: list[str] = []
+        self.lane = np.zeros(0, np.int64)
+        self.position = np.zeros(0, np.float64)
+        self._ids = _compiled(api, "vehicle_getIDList", api.vehicle.getIDList)
+        self._lane = _compiled(api, "vehicle_getLaneID", api.vehicle.getLaneID)
+        self._position = _compiled(api, "vehicle_getLanePosition", api.vehicle.getLanePosition)
+        self._speed = _compiled(api, "vehicle_getSpeed", api.vehicle.getSpeed)
 
     def refresh(self) -> None:
-        lanes, lane_of, position_of = self._lanes, self._lane, self._position
-        positions: dict[str, float] = {}
-        by_lane: dict[str, list[tuple[float, str]]] = {}
-        for vid in self._ids():
-            lane = lane_of(vid)
-            if lane in lanes:
-                at = positions[vid] = position_of(vid)
-                by_lane.setdefault(lane, []).append((-at, vid))
-        self._positions = positions
-        self.on_lane = {lane: [vid for _, vid in sorted(found)] for lane, found in by_lane.items()}
+        every = list(self._ids())
+        rows = np.fromiter(
+            map(self.row.get, map(self._lane, every), itertools.repeat(_NO_LANE)),
+            np.int64, len(every),
+        )  # fmt: skip
+        near = rows != _NO_LANE
+        self.ids = ids = list(itertools.compress(every, near.tolist()))
+        self.lane = rows[near]
+        self.position = np.fromiter(map(self._position, ids), np.float64, len(ids))
+
+    def speeds(self, ids: list[str]) -> np.ndarray:
+        return np.fromiter(map(self._speed, ids), np.float64, len(ids))
 
 
 class ContextReader:
@@ -112,31 +159,33 @@ class ContextReader:
 
 
 LANE_READER_MAX_LANES = 200
-"""Zones of more lanes than this (large nets) are read vehicle by vehicle (libsumo)."""
+"""Zones of more lanes than this (large nets) are read all at once (libsumo)."""
 
 
-class ZoneReader(Protocol):
-    """What the env asks of a zone reader."""
+def agents_by_lane(lanes: dict[str, Iterable[str]]) -> dict[str, tuple[str, ...]]:
+    """Zone lane -> the agents whose zone holds it, from agent -> its zone lanes."""
+    found: dict[str, list[str]] = {}
+    for agent, agent_lanes in lanes.items():
+        for lane in agent_lanes:
+            found.setdefault(lane, []).append(agent)
+    return {lane: tuple(agents) for lane, agents in found.items()}
 
-    on_lane: dict[str, Sequence[str]]
-    """zone lane holding vehicles -> its vehicles, the one nearest the lane's end first"""
 
-    def refresh(self) -> None: ...
-
-    def position(self, vid: str) -> float: ...
-
-    def speed(self, vid: str) -> float: ...
+def is_large(backend: str, lanes: Sequence[str]) -> bool:
+    """Whether a net's zones are read all at once (:class:`FlatReader`) rather than lane by
+    lane: libsumo and more zone lanes than :data:`LANE_READER_MAX_LANES`."""
+    return backend == "libsumo" and len(lanes) > LANE_READER_MAX_LANES
 
 
 def make_zone_reader(
-    api: Any, backend: str, lanes: set[str], junctions: list[str], radius: float
+    api: Any, backend: str, lanes: Sequence[str], junctions: list[str], radius: float
 ) -> ZoneReader:
     """The reader that suits the backend and the number of zone lanes."""
     if backend != "libsumo":
         return ContextReader(api, junctions, radius)
-    if len(lanes) > LANE_READER_MAX_LANES:
+    if is_large(backend, lanes):
         return VehicleReader(api, lanes)
-    return LaneListReader(api, lanes)
+    return LaneListReader(api, set(lanes))
 
 
 class ExitQueues:
