@@ -105,16 +105,17 @@ class AgentState:
 
     def amber_state(self, target: int) -> str:
         """Amber from the current phase towards ``target``: links losing green go yellow, and
-        so do the ``stopping`` ones."""
+        so do the ``stopping`` ones and those losing their priority (a protected turn ``G``
+        going on permissive ``g``, as a yellow arrow does: their vehicles, coming on at speed
+        with the right of way, would meet the foes that the new phase lets go)."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join("y" if c in "Gg" and (n == "r" or k in self.stopping) else c
+        return "".join("y" if c in "Gg" and _stops(c, n, k in self.stopping) else c
                        for k, (c, n) in enumerate(zip(now, nxt, strict=True)))  # fmt: skip
 
     def clearance_state(self, target: int) -> str:
-        """All-red clearance: links losing green are red (the ``stopping`` ones too), new
-        greens not yet given."""
+        """All-red clearance: links that went yellow are red, new greens not yet given."""
         now, nxt = self.green_states[self.phase], self.green_states[target]
-        return "".join(c if c in "Gg" and n in "Gg" and k not in self.stopping else "r"
+        return "".join(c if c in "Gg" and not _stops(c, n, k in self.stopping) else "r"
                        for k, (c, n) in enumerate(zip(now, nxt, strict=True)))  # fmt: skip
 
     def info(self, released: list[tuple[str, float]], now: float) -> dict[str, Any]:
@@ -156,6 +157,12 @@ class AgentState:
         self.stopping: frozenset[int] = frozenset()
         """Signalized variant: links green before and after the change under way that stop
         for it all the same (``actuators.JunctionClearance.carried_foes``)."""
+
+
+def _stops(now: str, nxt: str, stopping: bool) -> bool:
+    """Whether a link green now (``G`` or ``g``) stops for a change to a phase where it shows
+    ``nxt``: it loses green, loses its priority (``G`` to ``g``), or is ``stopping``."""
+    return nxt == "r" or (now == "G" and nxt == "g") or stopping
 
 
 def check_actions(actions: dict[str, int], states: dict[str, AgentState], live: list[str]) -> None:

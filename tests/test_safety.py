@@ -12,7 +12,7 @@ from cvtsc_bench.actuators import ALL_RED, CLEARANCE_EXTENSION_MAX
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, trip_rows
-from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.runner import RunConfig, control_of, observation_of, run
 from cvtsc_bench.scenario import (
     ACTUATED_ALL_RED,
     Scenario,
@@ -20,6 +20,7 @@ from cvtsc_bench.scenario import (
     get_scenario,
     with_overrides,
 )
+from cvtsc_bench.sumo_home import ensure_sumo_home
 
 DURATION = 80.0
 
@@ -295,3 +296,46 @@ def test_corridor_v1_replays_the_collided_episodes_without_a_collision(
     config = RunConfig(get_scenario("corridor-v1"), controller, cav_rate=cav_rate, demand=demand,
                        episodes=1, duration=3600.0, seed=seed)  # fmt: skip
     assert run(config, progress=False).summary["collisions"] == 0
+
+
+CROSS = Path(ensure_sumo_home() or ".") / "tools" / "game" / "cross" / "cross.net.xml"
+LIGHT_AGENT = Path(__file__).parent.parent / "training" / "tl-universal-s0" / "best.pt"
+
+
+def _cross_collisions(until: float) -> list[tuple[float, list[str]]]:
+    """(time, colliding vehicles) of the layout-free light agent on SUMO's game/cross with its
+    own program's phases and a 5 s minimum green, as ``experiments/lights_zero_shot.py --real
+    game/cross --light-phases program --min-green 5`` ran its second episode (seed 710001)."""
+    scenario = with_overrides(custom_scenario(CROSS), light_clearance=True,
+                              light_phases="program", min_green=5.0)  # fmt: skip
+    agent = load_controller("tl-universal", agent_file=str(LIGHT_AGENT))
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
+                           seed=710001, control=control_of(agent, scenario),
+                           observation=observation_of(agent, scenario))  # fmt: skip
+    found = []
+    try:
+        observations, infos = env.reset(seed=710001)
+        agent.reset(env)
+        while env.time < until:
+            observations, _, _, _, infos = env.step(agent.act(observations, infos))
+            colliding = list(env.sumo.simulation.getCollidingVehiclesIDList())
+            if colliding:
+                found.append((env.time, sorted(colliding)))
+    finally:
+        env.close()
+    return found
+
+
+def test_a_protected_turn_losing_its_priority_shows_amber_and_all_red(monkeypatch) -> None:
+    """From the protected lefts (phase 3, ``rrrrrGrrrrrG``) to the through phase (2,
+    ``rrrGGgrrrGGg``) the lefts stayed green through the change and turned permissive just as
+    the oncoming through traffic got its green: a left turner coming on at speed met a
+    through car at t = 2823 s. A protected turn now goes yellow, then red, like a yellow
+    arrow, when it loses its priority."""
+    import cvtsc_bench.agent as agent
+
+    fixed = _cross_collisions(2830.0)
+    monkeypatch.setattr(agent, "_stops", lambda now, nxt, stopping: nxt == "r" or stopping)
+    before = _cross_collisions(2830.0)
+    assert before == [(2824.0, ["v01085", "v01100"])]  # the step from 2823 s
+    assert fixed == []

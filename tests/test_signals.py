@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from tests_support import strip_xml_comments
 
@@ -258,3 +260,28 @@ def test_a_minimum_green_holds_every_green_and_asks_no_decision_before() -> None
         greens[hold] = runs
     assert set(greens[0.0]) == {1}  # every green cut after its first second
     assert len(greens[8.0]) >= 5 and set(greens[8.0][:-1]) == {8}
+
+
+def test_a_protected_turn_losing_its_priority_goes_yellow_then_red() -> None:
+    """SUMO's game/cross under its own program's phases: from the protected lefts (phase 3)
+    to the through phase (2) the left arrows (links 5 and 11) turn from G to g; they show
+    amber, then red during the all-red, and only the new phase makes them permissive. From
+    the through phase to the protected lefts the lefts lose nothing: they stay permissive
+    through the change."""
+    from cvtsc_bench.scenario import custom_scenario, with_overrides
+    from cvtsc_bench.sumo_home import ensure_sumo_home
+
+    cross = Path(ensure_sumo_home() or ".") / "tools" / "game" / "cross" / "cross.net.xml"
+    scenario = with_overrides(custom_scenario(cross), light_phases="program")
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, control="signals", duration=10)
+    try:
+        state = env._agents[env.possible_agents[0]]
+        assert state.green_states[3] == "rrrrrGrrrrrG" and state.green_states[2] == "rrrGGgrrrGGg"
+        state.phase = 3
+        assert state.amber_state(2) == "rrrrryrrrrry"
+        assert state.clearance_state(2) == "rrrrrrrrrrrr"
+        state.phase = 2
+        assert state.amber_state(3) == "rrryygrrryyg"
+        assert state.clearance_state(3) == "rrrrrgrrrrrg"
+    finally:
+        env.close()
