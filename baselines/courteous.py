@@ -48,6 +48,10 @@ class RuleCourteous(Controller):
         actions = {}
         now = self.env.time
         for agent in observations:
+            if not infos[agent]["vehicles"]:  # an empty zone: nothing to serve
+                self.serving[agent] = None
+                actions[agent] = 0
+                continue
             halt_for = self.halt_for[agent]
             near = [
                 z

@@ -263,6 +263,8 @@ class ZoneTracker:
         self._key_order = empty_i
         """position in the zone order of each sorted key"""
         self._rows: dict[int, list[ZoneRow]] = {}
+        self._columns: list[tuple] | None = None
+        """every pair's row values, made when rows are first asked for in a step"""
         self._movements.reset()
 
     def refresh(
@@ -327,6 +329,7 @@ class ZoneTracker:
         self.count = np.bincount(agent, minlength=len(self.agents))
         self.start = np.cumsum(self.count) - self.count
         self._rows = {}
+        self._columns = None
         return released
 
     def _numbers(self, ids: list[str]) -> np.ndarray:
@@ -365,22 +368,24 @@ class ZoneTracker:
         return released
 
     def rows(self, a: int) -> list[ZoneRow]:
-        """Agent ``a``'s zone snapshot as rows, sorted by (segment, distance)."""
+        """Agent ``a``'s zone snapshot as rows, sorted by (segment, distance). The first ask
+        in a step turns the arrays into lists once for every agent."""
+        if self._columns is None:
+            lane, segment, ids = self.entry_lane, self.entry_segment.tolist(), self.ids
+            entry = self.entry.tolist()
+            self._columns = list(zip(
+                [segment[e] for e in entry], self.distance.tolist(),
+                [ids[v] for v in self.vehicle.tolist()], self.speed.tolist(),
+                self.entered.tolist(), self.is_cav.tolist(), self.movement.tolist(),
+                [lane[e] for e in entry], strict=True,
+            ))  # fmt: skip
         found = self._rows.get(a)
         if found is None:
             i = int(self.start[a])
-            j = i + int(self.count[a])
-            entry = self.entry[i:j].tolist()
-            segment, lane = self.entry_segment, self.entry_lane
             row = tuple.__new__
             found = self._rows[a] = [
-                row(ZoneRow, (int(segment[e]), d, self.ids[v], s, t, c, m, lane[e]))
-                for e, d, v, s, t, c, m in zip(
-                    entry, self.distance[i:j].tolist(), self.vehicle[i:j].tolist(),
-                    self.speed[i:j].tolist(), self.entered[i:j].tolist(),
-                    self.is_cav[i:j].tolist(), self.movement[i:j].tolist(), strict=True,
-                )
-            ]  # fmt: skip
+                row(ZoneRow, r) for r in self._columns[i : i + int(self.count[a])]
+            ]
         return found
 
     def has_cav(self) -> np.ndarray:
