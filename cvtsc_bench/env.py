@@ -8,6 +8,7 @@ stay with SUMO's driver models. The env knows nothing about which scenario it ru
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -68,7 +69,7 @@ class RewardConfig:
     eta_a: float = 0.0027
     eta_b: float = 0.946
 
-    def of(self, released: list[tuple[str, float]]) -> float:
+    def of(self, released: Sequence[tuple[str, float]]) -> float:
         """The reward for this step's released (vehicle, travel time) pairs."""
         if not released:
             return 0.0

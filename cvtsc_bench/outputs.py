@@ -7,6 +7,7 @@ a release get their own; the others (most of a large net's) an idle entry, made 
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -21,7 +22,12 @@ from cvtsc_bench.zones import ZoneReader, is_large
 class StepOutputs:
     """Every agent's observation, reward and infos after each step."""
 
-    def __init__(self, agents: dict[str, AgentState], backend: str, reward: Any) -> None:
+    def __init__(
+        self,
+        agents: dict[str, AgentState],
+        backend: str,
+        reward: Callable[[Sequence[tuple[str, float]]], float],
+    ) -> None:
         """``reward``: (vehicle, τ) pairs released -> the reward (``RewardConfig.of``)."""
         self.agents = agents
         self.names = list(agents)
