@@ -265,8 +265,8 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             state.action = int(actions[agent_id])
             if state.action or state.commanded:
                 actuator.apply(state)
-            if state.action or state.commanded:
-                still.add(agent_id)
+                if state.action or state.commanded:  # halting, or a stop still to cancel
+                    still.add(agent_id)
         self._acting = still
 
     def render(self) -> np.ndarray | None:

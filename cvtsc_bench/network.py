@@ -17,6 +17,7 @@ from __future__ import annotations
 import gzip
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Literal
@@ -182,6 +183,19 @@ class Intersection:
         return [
             "(" + ", ".join(self.movements[i].name for i in sorted(a)) + ")" for a in self.actions
         ]
+
+
+def movements_by_edges(
+    intersections: Iterable[Intersection],
+) -> dict[tuple[str, str], list[tuple[int, int]]]:
+    """(from edge, to edge) -> each (intersection's place in ``intersections``, movement
+    index) that pair of edges is, in the intersections' order: a route's pairs name every
+    movement it takes, junction by junction."""
+    found: dict[tuple[str, str], list[tuple[int, int]]] = {}
+    for k, inter in enumerate(intersections):
+        for edges, movement in inter.movement_by_edges.items():
+            found.setdefault(edges, []).append((k, movement))
+    return found
 
 
 @dataclass(frozen=True)

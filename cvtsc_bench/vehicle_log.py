@@ -5,7 +5,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable
 
-from cvtsc_bench.network import Intersection
+from cvtsc_bench.network import Intersection, movements_by_edges
 from cvtsc_bench.records import Collision, Passage, VehicleRecord
 
 
@@ -42,11 +42,9 @@ class VehicleLog:
     def close(self, intersections: Iterable[Intersection]) -> tuple[VehicleRecord, ...]:
         """Give each vehicle still on its way the passage it was due at (unreleased); the
         records in order of scheduled time."""
-        passing: dict[tuple[str, str], list[tuple[str, int]]] = {}
-        """(from edge, to edge) -> each (junction, movement) it is, in the junctions' order"""
-        for inter in intersections:
-            for edges, movement in inter.movement_by_edges.items():
-                passing.setdefault(edges, []).append((inter.id, movement))
+        inters = tuple(intersections)
+        passing = {edges: [(inters[k].id, m) for k, m in found]
+                   for edges, found in movements_by_edges(inters).items()}  # fmt: skip
         for record in self.records.values():
             pending = _pending_passage(record, passing)
             if pending is not None:
@@ -58,7 +56,8 @@ def _pending_passage(
     record: VehicleRecord, passing: dict[tuple[str, str], list[tuple[str, int]]]
 ) -> Passage | None:
     """The intersection a vehicle was due at but had not passed when the episode ended: the
-    first on its route it has no passage at (``passing``: see :meth:`VehicleLog.close`)."""
+    first on its route it has no passage at (``passing``: (from edge, to edge) -> each
+    (junction, movement) it is, in the junctions' order)."""
     if record.arrival is not None:
         return None
     passed = {p.junction for p in record.passages}

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from cvtsc_bench.agent import AgentState
-from cvtsc_bench.network import Intersection
+from cvtsc_bench.network import Intersection, movements_by_edges
 from cvtsc_bench.records import Passage, VehicleRecord, ZoneRow
 from cvtsc_bench.vehicle_log import VehicleLog
 from cvtsc_bench.zones import FlatReader, LaneReader, agents_by_lane
@@ -39,11 +39,8 @@ class RouteMovements:
 
     def __init__(self, agents: Sequence[AgentState]) -> None:
         self.agents = list(agents)
-        self._passing: dict[tuple[str, str], list[tuple[int, int]]] = {}
+        self._passing = movements_by_edges(s.inter for s in self.agents)
         """(from edge, to edge) -> each (agent, movement) it is"""
-        for a, state in enumerate(self.agents):
-            for edges, movement in state.inter.movement_by_edges.items():
-                self._passing.setdefault(edges, []).append((a, movement))
         self.reset()
 
     def reset(self) -> None:
@@ -92,9 +89,6 @@ def _release(
 
 class AgentZones:
     """Small nets' zones, agent by agent, from a lane reader (see the module docstring)."""
-
-    writes_block = False
-    """observations are encoded agent by agent from the rows"""
 
     def __init__(self, agents: Sequence[AgentState]) -> None:
         self.agents = list(agents)
@@ -239,9 +233,6 @@ class ZoneTracker:
         self._movements = RouteMovements(self.agents)
         self.reset()
 
-    writes_block = True
-    """the slot observations are written from the pairs (:class:`SlotBlock`)"""
-
     @property
     def active(self) -> list[int]:
         """Agents with vehicles in their zone after the last step."""
@@ -250,8 +241,7 @@ class ZoneTracker:
     def reset(self) -> None:
         """A new episode: every zone empty, no vehicle known."""
         self._number: dict[str, int] = {}
-        """vehicle id -> its number in this episode"""
-        self._names: list[str] = []
+        """vehicle id -> its number in this episode (the order it was first seen in)"""
         self.ids: list[str] = []
         empty_i, empty_f = np.zeros(0, np.int64), np.zeros(0, np.float64)
         self.agent = self.entry = self.movement = self.vehicle = empty_i
@@ -339,8 +329,7 @@ class ZoneTracker:
         if None in found:
             for k, vid in enumerate(ids):
                 if found[k] is None:
-                    found[k] = number[vid] = len(self._names)
-                    self._names.append(vid)
+                    found[k] = number[vid] = len(number)
         return np.array(found, dtype=np.int64)
 
     def _releases(

@@ -77,10 +77,8 @@ class LaneListReader:
         self._api = api
         for lane in sorted(lanes):
             api.lane.subscribe(lane, [_VAR_LAST_STEP_VEHICLE_ID_LIST])
-        # the compiled functions behind libsumo's Python wrappers, when they are there
-        compiled = getattr(api, "_libsumo", None)
-        self.position = getattr(compiled, "vehicle_getLanePosition", api.vehicle.getLanePosition)
-        self.speed = getattr(compiled, "vehicle_getSpeed", api.vehicle.getSpeed)
+        self.position = _compiled(api, "vehicle_getLanePosition", api.vehicle.getLanePosition)
+        self.speed = _compiled(api, "vehicle_getSpeed", api.vehicle.getSpeed)
         self.on_lane: dict[str, Sequence[str]] = {}
         """zone lane -> its vehicles, the one nearest the lane's end first"""
 
