@@ -166,7 +166,9 @@ class JunctionClearance:
                 via = link[0][2] if link else ""
                 while via.startswith(":") and via not in lanes:
                     lanes.append(via)
-                    nexts = [n[0] for n in self._api.lane.getLinks(via) if n[0].startswith(":")]
+                    # a link's via lane (n[4]) is the next internal lane a vehicle takes;
+                    # its lane (n[0]) is the one after the junction
+                    nexts = [n[4] for n in self._api.lane.getLinks(via) if n[4].startswith(":")]
                     via = nexts[0] if nexts else ""
                 chains.append(tuple(lanes))
             self._chains[tls] = chains

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from conftest import T3_NET, route_file
 
-from cvtsc_bench.actuators import ALL_RED, CLEARANCE_EXTENSION_MAX
+from cvtsc_bench.actuators import ALL_RED, CLEARANCE_EXTENSION_MAX, JunctionClearance
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, trip_rows
@@ -304,9 +304,12 @@ LIGHT_AGENT = Path(__file__).parent.parent / "training" / "tl-universal-s0" / "b
 
 def _cross_collisions(until: float) -> list[tuple[float, list[str]]]:
     """(time, colliding vehicles) of the layout-free light agent on SUMO's game/cross with its
-    own program's phases and a 5 s minimum green, as ``experiments/lights_zero_shot.py --real
-    game/cross --light-phases program --min-green 5`` ran its second episode (seed 710001)."""
-    scenario = with_overrides(custom_scenario(CROSS), light_clearance=True,
+    own program's phases and a 5 s minimum green, the second episode (seed 710001) of
+    ``experiments/lights_zero_shot.py --real game/cross --light-phases program --min-green
+    5``, without the junction clearance: the collision below needs no vehicle trapped inside,
+    and the clearance's holds (since its chains follow a turn's every internal lane) change the
+    traffic enough that this seed no longer meets it."""
+    scenario = with_overrides(custom_scenario(CROSS), light_clearance=False,
                               light_phases="program", min_green=5.0)  # fmt: skip
     agent = load_controller("tl-universal", agent_file=str(LIGHT_AGENT))
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
@@ -339,3 +342,43 @@ def test_a_protected_turn_losing_its_priority_shows_amber_and_all_red(monkeypatc
     before = _cross_collisions(2830.0)
     assert before == [(2824.0, ["v01085", "v01100"])]  # the step from 2823 s
     assert fixed == []
+
+
+KUEHNE = Path(ensure_sumo_home() or ".") / "tools" / "game" / "kuehne" / "kuehne.net.xml"
+
+
+def _kuehne_collisions(until: float) -> list[tuple[float, str]]:
+    """(time, lane) of each collision under max-pressure on SUMO's game/kuehne, its own
+    program's phases, a 5 s minimum green and the junction clearance, seed 710000: the first
+    episode of ``experiments/lights_zero_shot.py --real kuehne --light-phases program
+    --min-green 5``."""
+    scenario = with_overrides(custom_scenario(KUEHNE), light_clearance=True,
+                              light_phases="program", min_green=5.0)  # fmt: skip
+    rule = load_controller("max-pressure")
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
+                           seed=710000, control="signals")  # fmt: skip
+    found = []
+    try:
+        observations, infos = env.reset(seed=710000)
+        rule.reset(env)
+        while env.time < until:
+            observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            found += [(env.time, c.lane) for c in env.sumo.simulation.getCollisions()]
+    finally:
+        env.close()
+    return found
+
+
+def test_the_junction_clearance_sees_a_turner_on_every_internal_lane_of_its_turn(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A left turn that waits inside the junction crosses it on two internal lanes: up to its
+    waiting point and beyond it (SUMO's internal junction). The clearance must follow a
+    link's via lane to the second. Watching the first alone, the all-red at kuehne's B1 ended
+    once a trapped turner had passed its waiting point and was still crossing, and the next
+    phase's traffic met it (t = 2885 s)."""
+    assert _kuehne_collisions(2890.0) == []
+    chains = JunctionClearance._chain
+    first_lane_only = lambda self, tls: [chain[:1] for chain in chains(self, tls)]  # noqa: E731
+    monkeypatch.setattr(JunctionClearance, "_chain", first_lane_only)
+    assert _kuehne_collisions(2890.0) == [(2885.0, ":B1_2_0")]

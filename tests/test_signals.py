@@ -119,7 +119,7 @@ def test_program_phases_are_netconvert_s_greens_and_derived_stay_the_default() -
 
 def _skewed_pair_under_fixed_time(until: float) -> tuple[list, list]:
     """Junction B's collisions and the changes at which it stopped a carried-on green
-    (time, links), on the hand-made skewed pair, program phases, fixed-time, seed 710000."""
+    (time, links), on the hand-made skewed pair, program phases, fixed-time, seed 710003."""
     from pathlib import Path
 
     from cvtsc_bench.controllers import load_controller
@@ -128,11 +128,11 @@ def _skewed_pair_under_fixed_time(until: float) -> tuple[list, list]:
     net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "pair-skewed.net.xml"
     scenario = with_overrides(custom_scenario(net), light_phases="program")
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
-                           seed=710000, control="signals")  # fmt: skip
+                           seed=710003, control="signals")  # fmt: skip
     rule = load_controller("fixed-time")
     collisions, stops = [], []
     try:
-        observations, infos = env.reset(seed=710000)
+        observations, infos = env.reset(seed=710003)
         rule.reset(env)
         while env.time < until:
             observations, _, _, _, infos = env.step(rule.act(observations, infos))
@@ -153,15 +153,15 @@ def test_the_clearance_stops_a_green_that_a_turner_trapped_inside_yields_to(
     green. A turner still at its point inside the junction when it ends yields to AB's
     right turn into the same exit, whose green carries on through the change: the
     all-red alone cannot clear it. Without more, the clearance holds its 10 s, the next phase
-    starts and the turner moves off into the side road's left turner entering on it (t =
-    1703; SUMO ignores a vehicle stuck inside the junction once cross traffic has green,
-    eclipse-sumo/sumo#2975). So the clearance stops such a carried-on green for the change as
-    well (``JunctionClearance.carried_foes``): no collision."""
-    collisions, stops = _skewed_pair_under_fixed_time(1705)
-    assert collisions == [] and stops[0] == (587.0, [4])
+    starts and the turner moves off into the traffic entering on it (t = 1593; SUMO ignores a
+    vehicle stuck inside the junction once cross traffic has green, eclipse-sumo/sumo#2975).
+    So the clearance stops such a carried-on green for the change as well
+    (``JunctionClearance.carried_foes``): no collision."""
+    collisions, stops = _skewed_pair_under_fixed_time(1595)
+    assert collisions == [] and stops == [(1577.0, [4])]
     monkeypatch.setattr(JunctionClearance, "carried_foes", lambda self, agent, target: frozenset())
-    collisions, stops = _skewed_pair_under_fixed_time(1705)
-    assert collisions == [(1703.0, ":B_3_0", "v00663", "v00849")] and stops == []
+    collisions, stops = _skewed_pair_under_fixed_time(1595)
+    assert collisions == [(1593.0, ":B_3_0", "v00396", "v00609")] and stops == []
 
 
 def test_light_phases_in_a_declaration_is_checked(tmp_path) -> None:
