@@ -125,13 +125,16 @@ def summarize(
     """Figures over every row given (one episode, or many pooled)."""
     summary: dict[str, Any] = {"vehicles": len(trips)}
     summary.update(_passage_figures(passages))
-    summary["groups"] = {
-        g: _passage_figures([r for r in passages if r["group"] == g]) for g in GROUPS
-    }
-    junctions = sorted({r["junction"] for r in passages})
-    if len(junctions) > 1:
+    by_group: dict[str, list[dict[str, Any]]] = {g: [] for g in GROUPS}
+    by_junction: dict[str, list[dict[str, Any]]] = {}
+    for row in passages:  # one pass: nets have hundreds of junctions
+        if row["group"] in by_group:
+            by_group[row["group"]].append(row)
+        by_junction.setdefault(row["junction"], []).append(row)
+    summary["groups"] = {g: _passage_figures(rows) for g, rows in by_group.items()}
+    if len(by_junction) > 1:
         summary["intersections"] = {
-            j: _passage_figures([r for r in passages if r["junction"] == j]) for j in junctions
+            j: _passage_figures(by_junction[j]) for j in sorted(by_junction)
         }
     trip_tt = _stats([float(t["trip_time"]) for t in trips])
     summary["trip_time_mean"] = trip_tt["mean"]

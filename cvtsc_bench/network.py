@@ -19,8 +19,9 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
-from typing import IO, Literal
+from typing import IO, Any, Literal
 
 from cvtsc_bench.errors import CvtscError
 
@@ -212,7 +213,6 @@ class Network:
 
     path: Path
     intersections: tuple[Intersection, ...]
-    routes: tuple[Route, ...]
     edge_ids: frozenset[str]
     lane_shapes: dict[str, list[tuple[float, float]]]
     lane_widths: dict[str, float]
@@ -225,6 +225,15 @@ class Network:
     """Traffic lights that span several junctions: they keep their own programs."""
     edge_junctions: dict[str, str] = field(default_factory=dict)
     """Edge id -> the junction it leads into."""
+
+    @cached_property
+    def routes(self) -> tuple[Route, ...]:
+        """The origin-destination routes generated demand uses (:func:`_od_routes`), found
+        when first asked for (the net parsed again): a run on the user's own route file
+        never pays for them, and the parse is not kept in memory meanwhile."""
+        import sumolib
+
+        return _od_routes(sumolib.net.readNet(str(self.path), withInternal=True))
 
     def junction_of_lane(self, lane: str) -> str:
         """The junction a lane belongs to: the one it is inside (``:J_0_0``) or leads into."""
@@ -320,7 +329,6 @@ def load_network(
     return Network(
         path=path,
         intersections=intersections,
-        routes=_od_routes(net),
         edge_ids=frozenset(e.getID() for e in net.getEdges(withInternal=False)),
         lane_shapes={lane.getID(): list(lane.getShape()) for lane in lanes},
         lane_widths={lane.getID(): lane.getWidth() for lane in lanes},
@@ -384,12 +392,32 @@ def _is_controllable(node) -> bool:
     return any("1" in response for response in node._prohibits.values())
 
 
-def _normal_connections(node) -> list:
-    return [
-        c
+def _link_indices(node) -> dict[Any, int]:
+    """Connection -> its link index at ``node`` (the bit of the junction's foe strings), all
+    in one pass: what sumolib's ``Connection.getJunctionIndex`` finds by a scan per call."""
+    indices: dict[Any, int] = {}
+    incoming = {e.getID(): e for e in node.getIncoming()}
+    for lane_id in node._incLanes:
+        edge_id, _, lane_index = lane_id.rpartition("_")
+        if not edge_id or edge_id not in incoming:
+            continue
+        for conn in incoming[edge_id].getLane(int(lane_index)).getOutgoing():
+            source = conn.getFromLane().getEdge().getFunction()
+            target = conn.getToLane().getEdge().getFunction()
+            if target == "walkingarea" or (source == "walkingarea" and target != "crossing"):
+                continue
+            indices[conn] = len(indices)
+    return indices
+
+
+def _normal_connections(node) -> dict[Any, int]:
+    """The node's connections from normal edges -> their link indices (sumolib's order)."""
+    indices = _link_indices(node)
+    return {
+        c: indices[c]
         for c in node.getConnections()
-        if c.getFrom().getFunction() != "internal" and c.getJunctionIndex() >= 0
-    ]
+        if c.getFrom().getFunction() != "internal" and c in indices
+    }
 
 
 def _end_node(edge, upstream: bool, agent_ids: set[str]):
@@ -470,7 +498,7 @@ def _build_intersection(
         names.append(name)
     index_of = {pair: i for i, pair in enumerate(pairs)}
     link_movement = {
-        c.getJunctionIndex(): index_of[(c.getFrom().getID(), c.getTo().getID())] for c in conns
+        link: index_of[(c.getFrom().getID(), c.getTo().getID())] for c, link in conns.items()
     }
     yields: dict[int, set[int]] = {i: set() for i in range(len(pairs))}
     for link, response in node._prohibits.items():
@@ -510,7 +538,7 @@ def _build_intersection(
     for c in conns:
         if c.getTLSID():
             tls_id = c.getTLSID()
-            tls_links[c.getTLLinkIndex()] = link_movement[c.getJunctionIndex()]
+            tls_links[c.getTLLinkIndex()] = link_movement[conns[c]]
     n_links = 0
     if tls_id:  # the light's state string covers all its links, crossings included
         links = [link for *_, link in net.getTLS(tls_id).getConnections()]
@@ -525,8 +553,8 @@ def _build_intersection(
                 net, lane, 0.0, centre_offset, zone_range, spacing, agent_ids, segments, walked
             )
     # internal lanes of the junction itself, one segment per lane, following via chains
-    for c in sorted(conns, key=lambda c: c.getJunctionIndex()):
-        movement = link_movement[c.getJunctionIndex()]
+    for c in sorted(conns, key=conns.__getitem__):
+        movement = link_movement[conns[c]]
         via = c.getViaLaneID()
         offset = 0.0
         seen: set[str] = set()
