@@ -17,6 +17,7 @@ below fixed-time and max-pressure, within 1.1x of actuated) and its phase change
     python experiments/lights_zero_shot.py --agent training/tl-universal-s0/best.pt
     python experiments/lights_zero_shot.py --agent A.pt --generated 3 --real \
         game/cross,game/square,game/kuehne --episodes 2 --light-phases program
+    python experiments/lights_zero_shot.py --agent B.pt ... --baselines A.json  # agent only
 
 Results go to ``experiments/lights-zero-shot.json`` (``--out``), one entry per net.
 """
@@ -105,9 +106,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=HERE / "lights-zero-shot.json")
+    parser.add_argument(
+        "--baselines", type=Path,
+        help="an earlier --out of the same settings: its rule rows are reused, only the agent runs",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     if not Path(args.agent).is_file():
         print(f"lights_zero_shot: no agent file {args.agent}", file=sys.stderr)
+        return 2
+    try:
+        earlier = earlier_baselines(args.baselines, vars(args)) if args.baselines else {}
+    except CvtscError as exc:
+        print(f"lights_zero_shot: {exc}", file=sys.stderr)
         return 2
     controllers = {name: () for name in ("rs", *LIGHTS)}
     controllers[AGENT] = (("agent_file", args.agent),)
@@ -118,6 +128,9 @@ def main(argv: list[str] | None = None) -> int:
         for name, options in controllers.items():
             if name == "rs" and scenario.own_lights:
                 continue  # no priority junction to leave to road signs
+            if name in earlier.get(scenario.id, {}):
+                row[name] = earlier[scenario.id][name]
+                continue
             config = RunConfig(scenario=scenario, controller=name, cav_rate=0.5,
                                demand=args.demand, episodes=args.episodes,
                                duration=args.duration, seed=SEED, workers=args.workers,
@@ -138,6 +151,23 @@ def main(argv: list[str] | None = None) -> int:
                                    indent=1) + "\n")  # fmt: skip
     print_table(results)
     return 0
+
+
+SAME_SETTINGS = ("generated", "real", "light_phases", "min_green", "episodes", "duration", "demand")
+"""The settings a reused baseline must share with this run (the rule rows depend on them)."""
+
+
+def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
+    """net -> rule controller -> its row, from an earlier run's JSON with the same settings."""
+    try:
+        earlier = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise CvtscError(f"cannot read baselines {path}: {exc}") from None
+    differ = [k for k in SAME_SETTINGS if earlier.get("settings", {}).get(k) != settings[k]]
+    if differ or earlier.get("seed") != SEED:
+        raise CvtscError(f"baselines {path} ran other settings: {', '.join(differ) or 'seed'}")
+    rules = ("rs", *LIGHTS)
+    return {row["net"]: {n: row[n] for n in rules if n in row} for row in earlier["nets"]}
 
 
 def print_table(results: list[dict]) -> None:

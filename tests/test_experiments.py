@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import csv
+import json
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
+
+from cvtsc_bench.errors import CvtscError
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,3 +54,18 @@ def test_zero_shot_ratios_take_each_controller_by_name() -> None:
     row = {"rs": {"travel_time_mean": 150.0}, "courteous": {"travel_time_mean": 50.0},
            "cvtsc-universal": {"travel_time_mean": 60.0}}  # fmt: skip
     assert ratios(row) == {"vs_courteous": 1.2, "vs_rs": 0.4}
+
+
+def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        from lights_zero_shot import SAME_SETTINGS, SEED, earlier_baselines
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+    settings = dict.fromkeys(SAME_SETTINGS, 1) | {"agent": "a.pt"}
+    row = {"net": "n", "rs": {"travel_time_mean": 9.0}, "tl-universal": {"travel_time_mean": 1.0}}
+    earlier = tmp_path / "earlier.json"
+    earlier.write_text(json.dumps({"settings": settings, "seed": SEED, "nets": [row]}))
+    assert earlier_baselines(earlier, settings | {"agent": "b.pt"}) == {"n": {"rs": row["rs"]}}
+    with pytest.raises(CvtscError, match="ran other settings: min_green"):
+        earlier_baselines(earlier, settings | {"min_green": 5.0})
