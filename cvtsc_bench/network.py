@@ -55,6 +55,15 @@ def parse_xml(path: Path, what: str) -> ET.ElementTree:
         raise CvtscError(f"{what} {path} is not valid XML: {exc}") from None
 
 
+def _root_attribute(path: Path, name: str, default: str) -> str:
+    """An attribute of a (possibly gzipped) XML file's root element, read without parsing
+    the rest of the file."""
+    with open_xml(path) as fh:
+        for _event, element in ET.iterparse(fh, events=("start",)):
+            return element.get(name, default)
+    return default
+
+
 @dataclass(frozen=True)
 class Movement:
     """One way through an intersection: from an incoming edge to an outgoing edge."""
@@ -286,12 +295,12 @@ def load_network(
     path = Path(net_path)
     if not path.is_file():
         raise CvtscError(f"net file not found: {path}")
-    root = parse_xml(path, "net file").getroot()  # a well-formedness check: a readable error
-    lefthand = root.get("lefthand", "false").lower() == "true"
     try:
         net = sumolib.net.readNet(str(path), withInternal=True, withPrograms=own_programs)
     except Exception as exc:
+        parse_xml(path, "net file")  # a damaged file: the XML parser's readable line
         raise CvtscError(f"cannot read net file {path}: {exc}") from None
+    lefthand = _root_attribute(path, "lefthand", "false").lower() == "true"
     if not net.getEdges(withInternal=False):
         raise CvtscError(f"net file {path} has no edges: is it a SUMO .net.xml?")
 
