@@ -297,8 +297,12 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def zone_vehicles(self, agent: str) -> list[ZoneVehicle]:
         """Vehicles in an agent's zone after the last step, by segment and distance."""
         state = self._agent(agent)
-        lanes = state.lanes
-        return [ZoneVehicle.of(row, on_approach=lanes[row.lane].stop_at >= 0) for row in state.zone]
+        lanes, make = state.lanes, tuple.__new__
+        return [
+            make(ZoneVehicle, (r.id, r.segment, r.lane, r.distance, r.speed, r.entered,
+                               r.is_cav, r.movement, lanes[r.lane].stop_at >= 0))
+            for r in state.zone
+        ]  # fmt: skip
 
     def halted_vehicles(self, agent: str) -> list[str]:
         """CAVs currently holding a courtesy stop from this agent."""

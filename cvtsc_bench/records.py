@@ -63,9 +63,9 @@ class VehicleRecord:
     """Removed from the network by a collision: it never arrives (``arrival`` stays None)."""
 
 
-@dataclass(frozen=True)
-class ZoneVehicle:
-    """A vehicle inside an intersection's zone this step."""
+class ZoneVehicle(NamedTuple):
+    """A vehicle inside an intersection's zone this step (a named tuple: controllers ask
+    for every agent's every step, and it is built per vehicle)."""
 
     id: str
     segment: int
@@ -78,12 +78,6 @@ class ZoneVehicle:
     movement: int
     on_approach: bool
     """True on a lane that ends at this junction's stop line (where a stop can be set)."""
-
-    @classmethod
-    def of(cls, row: ZoneRow, on_approach: bool) -> ZoneVehicle:
-        """From a zone snapshot row."""
-        return cls(row.id, row.segment, row.lane, row.distance, row.speed, row.entered,
-                   row.is_cav, row.movement, on_approach)  # fmt: skip
 
 
 @dataclass(frozen=True)
