@@ -13,7 +13,11 @@ the largest resident memory of each.
 scenario (net, routes, route file), the env's reset, its 3600 steps, and libsumo alone
 stepping the same files without reading anything.
 
+``--parts CONTROLLER`` times the parts of the env's step (SUMO's step, reading the vehicles,
+the zone tracker, the idle agents' outputs, the controller) over one episode in this process.
+
     python benchmarks/large_net.py [--period 2] [--seed 42] [--repeats 3] [--phases]
+    python benchmarks/large_net.py --repeats 0 --parts courteous
 """
 
 from __future__ import annotations
@@ -90,12 +94,64 @@ def phases(net: Path, routes: Path, folder: Path) -> None:
           f"on the same files {done - alone:.2f} s ({agents} agents)")  # fmt: skip
 
 
+def parts(net: Path, routes: Path, controller: str) -> None:
+    """Seconds of each part of the env's step over one episode of ``controller``, in this
+    process: timers wrapped around the env's parts (they add a little time of their own)."""
+    from collections import Counter
+
+    import libsumo
+
+    from cvtsc_bench import outputs, zone_tracking, zones
+    from cvtsc_bench.controllers import load_controller
+    from cvtsc_bench.env import CvtscParallelEnv
+    from cvtsc_bench.observation import SlotBlock
+    from cvtsc_bench.scenario import custom_scenario
+
+    spent: Counter[str] = Counter()
+
+    def timed_call(owner: object, name: str, label: str) -> None:
+        inner = getattr(owner, name)
+
+        def timer(*args: object, **kwargs: object) -> object:
+            start = time.perf_counter()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                spent[label] += time.perf_counter() - start
+
+        setattr(owner, name, timer)
+
+    timed_call(libsumo, "simulationStep", "SUMO's step (libsumo)")
+    timed_call(zones.VehicleReader, "refresh", "reading every vehicle's lane and position")
+    timed_call(zone_tracking.ZoneTracker, "refresh", "zone tracker (speeds, entries, releases)")
+    timed_call(outputs.IdleOutputs, "outputs", "idle agents' outputs")
+    timed_call(SlotBlock, "write", "slot observations")
+    timed_call(CvtscParallelEnv, "check_actions", "action checks")
+    timed_call(CvtscParallelEnv, "zone_vehicles", "zone_vehicles (asked by the controller)")
+    env = CvtscParallelEnv(custom_scenario(net, routes), cav_rate=0.5, duration=DURATION, seed=0)
+    rule = load_controller(controller)
+    observations, infos = env.reset(seed=0)
+    rule.reset(env)
+    start = time.perf_counter()
+    while env.agents:
+        before = time.perf_counter()
+        actions = rule.act(observations, infos)
+        spent["the controller (zone_vehicles included)"] += time.perf_counter() - before
+        observations, _, _, _, infos = env.step(actions)
+    total = time.perf_counter() - start
+    env.close()
+    print(f"parts of a {controller} episode's {DURATION} steps ({total:.2f} s in all):")
+    for label, seconds in spent.most_common():
+        print(f"  {label:45s} {seconds:6.2f} s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--period", type=float, default=2.0, help="s between trips (2: 1800)")
     parser.add_argument("--seed", type=int, default=42)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--phases", action="store_true", help="where an rs run's time goes")
+    parser.add_argument("--parts", metavar="CONTROLLER", help="time the env's parts under it")
     args = parser.parse_args()
 
     net = Path(ensure_sumo_home() or "") / "tools" / "game" / "DRT" / "osm.net.xml"
@@ -123,17 +179,20 @@ def main() -> None:
                 seconds, mib = timed(cmd)
                 wall[name].append(seconds)
                 memory[name] = max(memory[name], mib)
-        base = statistics.median(wall["sumo"])
         print(f"DRT osm.net.xml, {trips} trips from randomTrips.py (period {args.period:g} s, "
               f"seed {args.seed}), {DURATION} s, SUMO {sumo_version()}, "
               f"median of {args.repeats}")  # fmt: skip
-        print("| run | wall s | x sumo | peak memory MiB |")
-        print("|---|---|---|---|")
-        for name in commands:
-            median = statistics.median(wall[name])
-            print(f"| {name} | {median:.2f} | {median / base:.2f} | {memory[name]:.0f} |")
+        if args.repeats > 0:
+            base = statistics.median(wall["sumo"])
+            print("| run | wall s | x sumo | peak memory MiB |")
+            print("|---|---|---|---|")
+            for name in commands:
+                median = statistics.median(wall[name])
+                print(f"| {name} | {median:.2f} | {median / base:.2f} | {memory[name]:.0f} |")
         if args.phases:
             phases(net, routes, folder)
+        if args.parts:
+            parts(net, routes, args.parts)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
