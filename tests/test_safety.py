@@ -315,15 +315,24 @@ def _cross_collisions(until: float) -> list[tuple[float, list[str]]]:
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
                            seed=710001, control=control_of(agent, scenario),
                            observation=observation_of(agent, scenario))  # fmt: skip
-    found = []
+
+    def colliding(env: CvtscParallelEnv) -> list[tuple[float, list[str]]]:
+        found = sorted(env.sumo.simulation.getCollidingVehiclesIDList())
+        return [(env.time, found)] if found else []
+
+    return _play_until(env, agent, 710001, until, colliding)
+
+
+def _play_until(env: CvtscParallelEnv, controller, seed: int, until: float, seen) -> list:
+    """Play ``controller`` from ``reset(seed)`` until ``until`` s; ``seen(env)`` -> what to
+    keep of each step; the env closed at the end."""
+    found: list = []
     try:
-        observations, infos = env.reset(seed=710001)
-        agent.reset(env)
+        observations, infos = env.reset(seed=seed)
+        controller.reset(env)
         while env.time < until:
-            observations, _, _, _, infos = env.step(agent.act(observations, infos))
-            colliding = list(env.sumo.simulation.getCollidingVehiclesIDList())
-            if colliding:
-                found.append((env.time, sorted(colliding)))
+            observations, _, _, _, infos = env.step(controller.act(observations, infos))
+            found += seen(env)
     finally:
         env.close()
     return found
@@ -357,16 +366,11 @@ def _kuehne_collisions(until: float) -> list[tuple[float, str]]:
     rule = load_controller("max-pressure")
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
                            seed=710000, control="signals")  # fmt: skip
-    found = []
-    try:
-        observations, infos = env.reset(seed=710000)
-        rule.reset(env)
-        while env.time < until:
-            observations, _, _, _, infos = env.step(rule.act(observations, infos))
-            found += [(env.time, c.lane) for c in env.sumo.simulation.getCollisions()]
-    finally:
-        env.close()
-    return found
+
+    def collisions(env: CvtscParallelEnv) -> list[tuple[float, str]]:
+        return [(env.time, c.lane) for c in env.sumo.simulation.getCollisions()]
+
+    return _play_until(env, rule, 710000, until, collisions)
 
 
 def test_the_junction_clearance_sees_a_turner_on_every_internal_lane_of_its_turn(
