@@ -50,6 +50,8 @@ HAND_MADE = ("four-way-2lane", "pair-skewed")
 SEED = 710_000
 AGENT = "tl-universal"
 LIGHTS = ("fixed-time", "max-pressure", "actuated")
+RULES = ("rs", *LIGHTS)
+"""The rule baselines run beside the agent (road signs where a net has priority junctions)."""
 CHANGE_WINDOW = 20.0
 """s: the issue's bound is one phase change per this many seconds, on average."""
 
@@ -119,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
     except CvtscError as exc:
         print(f"lights_zero_shot: {exc}", file=sys.stderr)
         return 2
-    controllers = {name: () for name in ("rs", *LIGHTS)}
+    controllers = {name: () for name in RULES}
     controllers[AGENT] = (("agent_file", args.agent),)
     results = []
     real = "" if args.real == "none" else args.real
@@ -166,12 +168,11 @@ def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
     differ = [k for k in SAME_SETTINGS if earlier.get("settings", {}).get(k) != settings[k]]
     if differ or earlier.get("seed") != SEED:
         raise CvtscError(f"baselines {path} ran other settings: {', '.join(differ) or 'seed'}")
-    rules = ("rs", *LIGHTS)
-    return {row["net"]: {n: row[n] for n in rules if n in row} for row in earlier["nets"]}
+    return {row["net"]: {n: row[n] for n in RULES if n in row} for row in earlier["nets"]}
 
 
 def print_table(results: list[dict]) -> None:
-    names = ("rs", *LIGHTS, AGENT)
+    names = (*RULES, AGENT)
     print("\n| net | " + " | ".join(names) + " | agent / fixed-time | agent / max-pressure "
           "| agent / actuated | changes per 20 s | agent collisions |")  # fmt: skip
     print("|---" * (len(names) + 6) + "|")
