@@ -24,11 +24,16 @@ from pathlib import Path
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.rollout import make_env
-from cvtsc_bench.learn.trainer import EVAL_SEED, Trainer
+
+# The trainer (and torch, which it imports) is imported inside the functions: spawned rollout
+# workers import this script again, and with torch at its top each of them would spend seconds
+# importing what `cvtsc-bench train`'s workers never load.
 
 
 def train(config: TrainConfig) -> dict[str, float]:
     """Wall time of a whole run and its parts, from the run's own progress log."""
+    from cvtsc_bench.learn.trainer import Trainer
+
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         trainer = Trainer(config, Path(tmp))
@@ -46,6 +51,7 @@ def train(config: TrainConfig) -> dict[str, float]:
 
 def env_only(config: TrainConfig, iterations: int, evaluations: int) -> tuple[float, float]:
     """Seconds to run the run's training episodes, and its evaluation episodes, with action 0."""
+    from cvtsc_bench.learn.trainer import EVAL_SEED
 
     def play(duration: float, demand: str, seed: int) -> None:
         env = make_env(config, duration, demand, seed)
