@@ -19,7 +19,9 @@ below fixed-time and max-pressure, within 1.1x of actuated) and its phase change
         game/cross,game/square,game/kuehne --episodes 2 --light-phases program
     python experiments/lights_zero_shot.py --agent B.pt ... --baselines A.json  # agent only
 
-Results go to ``experiments/lights-zero-shot.json`` (``--out``), one entry per net.
+Results go to ``experiments/lights-zero-shot.json`` (``--out``), one entry per net, with
+each controller's figures pooled over the episodes and episode by episode (``episodes``: a
+jam shows as one episode's low throughput).
 """
 
 from __future__ import annotations
@@ -137,15 +139,21 @@ def main(argv: list[str] | None = None) -> int:
                                demand=args.demand, episodes=args.episodes,
                                duration=args.duration, seed=SEED, workers=args.workers,
                                controller_options=options)  # fmt: skip
-            summary = run(config, progress=False).summary
-            row[name] = {k: summary[k] for k in ("travel_time_mean", "throughput", "collisions")}
+            result = run(config, progress=False)
+            row[name] = {k: result.summary[k]
+                         for k in ("travel_time_mean", "throughput", "collisions")}  # fmt: skip
+            row[name]["episodes"] = [  # a jam shows as one episode's low throughput
+                {"seed": e.seed, **{k: e.summary[k] for k in ("travel_time_mean", "throughput")}}
+                for e in result.episodes
+            ]
         agent = row[AGENT]["travel_time_mean"]
         row["ratios"] = {name: agent / row[name]["travel_time_mean"] for name in LIGHTS}
         row["changes_per_20s"] = changes_per_window(scenario, args.agent, args.demand,
                                                     args.duration)  # fmt: skip
         results.append(row)
         ratios = "  ".join(f"x{v:.2f} of {k}" for k, v in row["ratios"].items())
-        print(f"{scenario.id:40s} agent {agent:7.1f} s  {ratios}  "
+        each = "/".join(f"{e['travel_time_mean']:.1f}" for e in row[AGENT]["episodes"])
+        print(f"{scenario.id:40s} agent {agent:7.1f} s ({each})  {ratios}  "
               f"{row['changes_per_20s']:.2f} changes per 20 s  "
               f"collisions {row[AGENT]['collisions']}", flush=True)  # fmt: skip
     settings = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()}

@@ -134,3 +134,6 @@ def test_the_zero_shot_light_table_compares_the_agent_with_each_light_baseline(
             assert row["ratios"][name] == pytest.approx(agent / row[name]["travel_time_mean"])
         assert 0.0 <= row["changes_per_20s"] <= 20.0 / 6  # a change takes 5 s and a green 1 s
         assert ("rs" in row) != (row["net"] == "custom:cross-v0")  # cross has lights of its own
+        (episode,) = row["tl-universal"]["episodes"]  # and episode by episode
+        assert episode["seed"] == 710_000
+        assert episode["travel_time_mean"] == pytest.approx(agent)
