@@ -16,8 +16,13 @@ stepping the same files without reading anything.
 ``--parts CONTROLLER`` times the parts of the env's step (SUMO's step, reading the vehicles,
 the zone tracker, the idle agents' outputs, the controller) over one episode in this process.
 
+``--floor`` times what any env that reads every vehicle's lane, position and speed each
+second, and hands back PettingZoo's per-agent dicts, must spend beyond libsumo's own steps
+(on this net nearly every vehicle is inside some junction's zone).
+
     python benchmarks/large_net.py [--period 2] [--seed 42] [--repeats 3] [--phases]
     python benchmarks/large_net.py --repeats 0 --parts courteous
+    python benchmarks/large_net.py --repeats 3 --floor
 """
 
 from __future__ import annotations
@@ -94,6 +99,76 @@ def phases(net: Path, routes: Path, folder: Path) -> None:
           f"on the same files {done - alone:.2f} s ({agents} agents)")  # fmt: skip
 
 
+def floor(net: Path, routes: Path, repeats: int) -> None:
+    """What any env reading every vehicle's lane, position and speed each second through
+    libsumo's getters must spend, in this process, against libsumo stepping alone: (a)
+    libsumo alone; (b) plus those reads; (c) plus the per-agent entries a PettingZoo
+    parallel env hands back each step (an observation view of one fresh zeroed block, a
+    reward, termination and truncation, an info dict). Interleaved, median of ``repeats``."""
+    import libsumo
+    import numpy as np
+    from libsumo import _libsumo as compiled
+
+    from cvtsc_bench.env import CvtscParallelEnv
+    from cvtsc_bench.scenario import custom_scenario
+
+    env = CvtscParallelEnv(custom_scenario(net, routes), cav_rate=0.5, duration=DURATION, seed=0)
+    names = list(env.possible_agents)
+    sizes = [int(np.prod(env.observation_space(a).shape)) for a in names]
+    zone_lanes = {lane for agent in names for lane in env._agent(agent).lanes}
+    env.close()
+    counted = {"vehicles": 0, "in a zone": 0, "samples": 0}
+    cuts = np.cumsum([0, *sizes]).tolist()
+    slices = [(a, cuts[k], cuts[k + 1]) for k, a in enumerate(names)]
+    command = [sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *PINNED_SUMO_OPTIONS,
+               "--seed", "0", "--end", str(DURATION), "--no-step-log", "true",
+               "--no-warnings", "true"]  # fmt: skip
+
+    def episode(reads: bool, outputs: bool) -> float:
+        libsumo.start(command)
+        ids, lane = compiled.vehicle_getIDList, compiled.vehicle_getLaneID
+        position, speed = compiled.vehicle_getLanePosition, compiled.vehicle_getSpeed
+        start = time.perf_counter()
+        while libsumo.simulation.getTime() < DURATION:
+            libsumo.simulationStep()
+            if reads:
+                every = ids()
+                lanes = list(map(lane, every))
+                list(map(position, every)), list(map(speed, every))
+                if not outputs and int(libsumo.simulation.getTime()) % 100 == 0:
+                    counted["samples"] += 1
+                    counted["vehicles"] += len(lanes)
+                    counted["in a zone"] += sum(found in zone_lanes for found in lanes)
+            if outputs:
+                block = np.zeros(cuts[-1], np.float32)
+                {a: block[i:j] for a, i, j in slices}
+                dict.fromkeys(names, 0.0), dict.fromkeys(names, False), dict.fromkeys(names, False)
+                idle = {"needs_action": False, "released": (), "time": 0.0}
+                {a: idle.copy() for a in names}
+        elapsed = time.perf_counter() - start
+        libsumo.close()
+        return elapsed
+
+    ways = {
+        "(a) libsumo alone": (False, False),
+        "(b) + every vehicle's lane, position, speed": (True, False),
+        "(c) + per-agent outputs (PettingZoo's dicts)": (True, True),
+    }
+    seconds: dict[str, list[float]] = {k: [] for k in ways}
+    for _ in range(repeats):
+        for name, (reads, outputs) in ways.items():
+            seconds[name].append(episode(reads, outputs))
+    base = statistics.median(seconds["(a) libsumo alone"])
+    samples = max(counted["samples"], 1)
+    print(f"the floor of an env reading every vehicle each second ({len(names)} agents; "
+          f"{counted['vehicles'] / samples:.0f} vehicles in the net, "
+          f"{counted['in a zone'] / samples:.0f} of them on a zone lane, every 100 s on "
+          f"average), {DURATION} steps, median of {repeats}:")  # fmt: skip
+    for name, found in seconds.items():
+        median = statistics.median(found)
+        print(f"  {name:48s} {median:6.2f} s  {median / base:.2f}x libsumo alone")
+
+
 def parts(net: Path, routes: Path, controller: str) -> None:
     """Seconds of each part of the env's step over one episode of ``controller``, in this
     process: timers wrapped around the env's parts (they add a little time of their own)."""
@@ -152,6 +227,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--phases", action="store_true", help="where an rs run's time goes")
     parser.add_argument("--parts", metavar="CONTROLLER", help="time the env's parts under it")
+    parser.add_argument("--floor", action="store_true", help="what reading every vehicle costs")
     args = parser.parse_args()
 
     net = Path(ensure_sumo_home() or "") / "tools" / "game" / "DRT" / "osm.net.xml"
@@ -193,6 +269,8 @@ def main() -> None:
             phases(net, routes, folder)
         if args.parts:
             parts(net, routes, args.parts)
+        if args.floor:
+            floor(net, routes, max(args.repeats, 1))
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
 
-from cvtsc_bench import shipped
+from cvtsc_bench import grids, shipped
 from cvtsc_bench.demand import (
     ARRIVALS,
     VEHICLE_SPACING,
@@ -329,11 +329,14 @@ def shipped_scenarios() -> dict[str, Scenario]:
 
 
 def get_scenario(name: str) -> Scenario:
-    """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version), or a
-    generated junction (``random-junction:SEED``)."""
+    """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version), a
+    generated junction (``random-junction:SEED``) or a generated grid (``random-grid:SEED``)."""
     seed = parse_instance(name)
     if seed is not None:
         return generated_scenario(seed)
+    seed = grids.parse_grid(name)
+    if seed is not None:
+        return generated_grid_scenario(seed)
     return pick(name, shipped_scenarios(), "scenario")
 
 
@@ -349,6 +352,25 @@ def generated_scenario(seed: int) -> Scenario:
         f"{legs} legs, {layout.main_lanes}-lane main road",
         net_file=generated_net(seed),
         instance=str(seed),
+        notes={"held_out": str(seed >= HELD_OUT_SEEDS).lower()},
+    )
+
+
+@cache
+def generated_grid_scenario(seed: int) -> Scenario:
+    """Member ``seed`` of ``random-grid-v0`` (see :mod:`cvtsc_bench.grids`): a new family, so
+    it runs as a user's net does (both clearances on, the users' minimum green)."""
+    layout = grids.draw_grid(seed)
+    return Scenario(
+        name=grids.FAMILY,
+        version=grids.VERSION,
+        title=f"generated grid, seed {seed}: {layout.columns} x {layout.rows} junctions, "
+        f"{layout.main_lanes}-lane roads with priority",
+        net_file=grids.generated_grid(seed),
+        instance=str(seed),
+        courtesy_clearance=True,
+        light_clearance=True,
+        min_green=USERS_NET_MIN_GREEN,
         notes={"held_out": str(seed >= HELD_OUT_SEEDS).lower()},
     )
 

@@ -21,6 +21,10 @@ class TrainConfig:
     scenario: str = "t3"
     """Scenario id or name the agent is trained on; ``mixture``: each episode draws a
     generated junction (seeds 0-999) or, one time in four, a shipped scenario."""
+    grid_share: float = 0.0
+    """Mixtures only: share of the generated episodes played on a generated grid
+    (``random-grid``, seeds 0-999: roads that form loops) instead of a chain; 0 leaves every
+    episode's net as before."""
     observation: str = "slots"
     """``slots`` (the paper's vector, an MLP per junction layout) or ``tokens`` (the
     layout-free observation and its attention policy: one network for every junction)."""

@@ -33,7 +33,8 @@ a scenario gets a new version."""
 MIXTURE_SHIPPED_SHARE = 0.25
 """Share of a mixture's episodes on the shipped scenarios; the rest on generated junctions."""
 TRAIN_JUNCTIONS = 1000
-"""A mixture draws generated junctions from seeds 0-999 (far from the held-out seeds)."""
+"""A mixture draws generated nets (chains, or grids: ``grid_share``) from seeds 0-999, far from
+the held-out seeds."""
 
 
 def layout_key(env: CvtscParallelEnv, agent: str) -> str:
@@ -59,7 +60,10 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
         if rng.random() < MIXTURE_SHIPPED_SHARE:
             scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED)))
         else:
-            scenario = get_scenario(f"random-junction:{int(rng.integers(0, TRAIN_JUNCTIONS))}")
+            member = int(rng.integers(0, TRAIN_JUNCTIONS))
+            # a stream of its own, so that grid_share = 0 draws every net as before
+            grid = np.random.default_rng([seed, 3]).random() < config.grid_share
+            scenario = get_scenario(f"random-{'grid' if grid else 'junction'}:{member}")
     if config.program_phases:
         scenario = with_overrides(scenario, light_phases="program", light_clearance=True)
     if config.min_green > 0:

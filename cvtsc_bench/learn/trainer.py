@@ -22,6 +22,8 @@ import torch
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.generator import HELD_OUT_SEEDS, parse_instance
+from cvtsc_bench.grids import parse_grid
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
@@ -32,6 +34,7 @@ from cvtsc_bench.learn.ppo import (
     ppo_update,
 )
 from cvtsc_bench.learn.rollout import (
+    MIXTURE,
     TOKENS,
     collect_episode,
     controls_of,
@@ -396,6 +399,13 @@ def _check_settings(config: TrainConfig) -> None:
         raise CvtscError("teacher_iterations or teacher_coef is set but no teacher is named")
     if config.policy_learning_rate and config.observation != TOKENS:
         raise CvtscError("policy_learning_rate is for token policies (observation = 'tokens')")
+    if not 0.0 <= config.grid_share <= 1.0 or (config.grid_share and config.scenario != MIXTURE):
+        raise CvtscError("grid_share is a share (0 to 1) of a mixture's generated episodes")
+    seed = parse_instance(config.scenario)
+    seed = parse_grid(config.scenario) if seed is None else seed
+    if seed is not None and seed >= HELD_OUT_SEEDS:
+        raise CvtscError(f"{config.scenario} is held out for zero-shot results (seeds from "
+                         f"{HELD_OUT_SEEDS} on); train on a seed below it")  # fmt: skip
 
 
 class _Logger:

@@ -1,0 +1,104 @@
+"""random-grid-v0: a seed picks a grid (roads that form loops), the same seed the same file;
+grids run under both controls and join a training mixture only when asked."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+import sumolib
+
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.generator import build_plain_net
+from cvtsc_bench.grids import HELD_OUT_SEEDS, draw_grid, generated_grid, grid_sources
+from cvtsc_bench.learn.config import TrainConfig
+from cvtsc_bench.learn.rollout import MIXTURE, episode_scenario
+from cvtsc_bench.learn.trainer import Trainer
+from cvtsc_bench.runner import control_of, observation_of
+from cvtsc_bench.scenario import get_scenario
+
+
+@pytest.fixture(autouse=True)
+def _cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
+
+
+def test_the_same_seed_gives_the_same_grid_file(tmp_path: Path) -> None:
+    first = build_plain_net(*grid_sources(draw_grid(4)), tmp_path / "a.net.xml", "a").read_bytes()
+    again = build_plain_net(*grid_sources(draw_grid(4)), tmp_path / "b.net.xml", "b").read_bytes()
+    assert first == again
+    assert generated_grid(4).read_bytes() == first and generated_grid(5).read_bytes() != first
+
+
+def test_seeds_cover_the_family() -> None:
+    layouts = [draw_grid(seed) for seed in range(100)]
+    assert {la.columns for la in layouts} == {2, 3} and {la.rows for la in layouts} == {2}
+    assert {la.main_lanes for la in layouts} == {1, 2} and {la.side_lanes for la in layouts} == {
+        1,
+        2,
+    }
+    assert len({round(la.block_x / 10) for la in layouts}) > 10  # varied blocks, not a few
+
+
+def test_grid_names_and_bad_ones() -> None:
+    scenario = get_scenario("random-grid:5")
+    assert scenario.id == "random-grid-v0:5" and get_scenario("random-grid-v0:5") is scenario
+    assert scenario.notes["held_out"] == "false"
+    assert scenario.courtesy_clearance and scenario.light_clearance and scenario.min_green > 0
+    assert get_scenario(f"random-grid:{HELD_OUT_SEEDS}").notes["held_out"] == "true"
+    for bad, says in (("random-grid:x", "seed"), ("random-grid-v3:1", "does not exist")):
+        with pytest.raises(CvtscError, match=says):
+            get_scenario(bad)
+
+
+def test_a_grid_has_a_loop_and_one_agent_per_junction() -> None:
+    seed = next(s for s in range(50) if draw_grid(s).columns == 3)
+    scenario = get_scenario(f"random-grid:{seed}")
+    net = sumolib.net.readNet(str(scenario.net_file))
+    junctions = {f"J{c}_{r}" for c in range(3) for r in range(2)}
+    inner = [e for e in net.getEdges()
+             if {e.getFromNode().getID(), e.getToNode().getID()} <= junctions]  # fmt: skip
+    assert len(inner) == 2 * 7  # 3 x 2 junctions joined by 7 roads, both ways: loops
+    for controller in ("rs", "max-pressure"):
+        rule = load_controller(controller)
+        env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=300,
+                               seed=3, control=control_of(rule, scenario),
+                               observation=observation_of(rule, scenario))  # fmt: skip
+        try:
+            observations, infos = env.reset(seed=3)
+            rule.reset(env)
+            assert set(env.possible_agents) == junctions
+            while env.agents:
+                observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            record = env.episode_record()
+        finally:
+            env.close()
+        assert sum(v.arrival is not None for v in record.vehicles) > 30, controller
+
+
+def test_a_mixture_draws_grids_only_when_asked() -> None:
+    base = TrainConfig(scenario=MIXTURE)
+    seeds = range(40)
+    plain = [episode_scenario(base, s).id for s in seeds]
+    assert not any(name.startswith("random-grid") for name in plain)
+    some = [episode_scenario(replace(base, grid_share=0.5), s).id for s in seeds]
+    grids = [k for k, name in enumerate(some) if name.startswith("random-grid")]
+    assert 5 < len(grids) < 25
+    for k, name in enumerate(some):  # every other episode keeps its net; a grid takes the seed
+        expected = plain[k].replace("random-junction", "random-grid") if k in grids else plain[k]
+        assert name == expected
+    every = [episode_scenario(replace(base, grid_share=1.0), s).id for s in seeds]
+    assert all(name.startswith(("random-grid", "t3", "tulla", "corridor")) for name in every)
+
+
+def test_training_refuses_held_out_seeds_and_a_grid_share_outside_a_mixture(
+    tmp_path: Path,
+) -> None:
+    for scenario in (f"random-grid:{HELD_OUT_SEEDS + 2}", f"random-junction:{HELD_OUT_SEEDS}"):
+        with pytest.raises(CvtscError, match="held out"):
+            Trainer(TrainConfig(scenario=scenario), tmp_path)
+    with pytest.raises(CvtscError, match="grid_share"):
+        Trainer(TrainConfig(scenario="t3", grid_share=0.5), tmp_path)
