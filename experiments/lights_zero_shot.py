@@ -2,7 +2,8 @@
 tuning saw (issue 15).
 
 The nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999) on their
-signalized variant, the hand-made nets in ``experiments/nets/`` (signalized the same way), and
+signalized variant (with ``--grids N``, ``random-grid-v0`` seeds the same way), the
+hand-made nets in ``experiments/nets/`` (signalized the same way), and
 the signalized real-world nets that ship in the installed SUMO package (their own lights:
 there ``fixed-time`` is the net's own program and the agent drives its phases). Each net runs
 road signs (where it has priority junctions), ``fixed-time``, ``max-pressure``, ``actuated``
@@ -76,11 +77,12 @@ def real_nets(names: str) -> list[Path]:
 
 
 def held_out_scenarios(
-    generated: int, real: str, phases: str = "derived", min_green: float = 0.0
+    generated: int, real: str, phases: str = "derived", min_green: float = 0.0, grids: int = 0
 ) -> list[Scenario]:
     """The held-out nets, every one with the junction clearance of users' nets and the
     given ``light_phases`` and ``min_green`` (users' nets have ``USERS_NET_MIN_GREEN``)."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []
     return [with_overrides(net, light_clearance=True, light_phases=phases, min_green=min_green)
@@ -99,6 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", required=True, help="a layout-free light agent file (.pt)")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
+    parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
     parser.add_argument(
         "--real", default="all", help="the package's lit nets: all, none, or names: cross,square"
     )
@@ -127,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
     controllers[AGENT] = (("agent_file", args.agent),)
     results = []
     real = "" if args.real == "none" else args.real
-    for scenario in held_out_scenarios(args.generated, real, args.light_phases, args.min_green):
+    nets = held_out_scenarios(args.generated, real, args.light_phases, args.min_green, args.grids)
+    for scenario in nets:
         row: dict = {"net": scenario.id}
         for name, options in controllers.items():
             if name == "rs" and scenario.own_lights:
@@ -163,8 +167,11 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-SAME_SETTINGS = ("generated", "real", "light_phases", "min_green", "episodes", "duration", "demand")
+SAME_SETTINGS = ("generated", "real", "light_phases", "min_green", "episodes", "duration", "demand",
+                 "grids")  # fmt: skip
 """The settings a reused baseline must share with this run (the rule rows depend on them)."""
+SETTING_DEFAULTS = {"grids": 0}
+"""Settings that runs before them did not write down, as those runs had them."""
 
 
 def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
@@ -173,7 +180,8 @@ def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
         earlier = json.loads(path.read_text())
     except (OSError, ValueError) as exc:
         raise CvtscError(f"cannot read baselines {path}: {exc}") from None
-    differ = [k for k in SAME_SETTINGS if earlier.get("settings", {}).get(k) != settings[k]]
+    ran = {**SETTING_DEFAULTS, **earlier.get("settings", {})}
+    differ = [k for k in SAME_SETTINGS if ran.get(k) != settings[k]]
     if differ or earlier.get("seed") != SEED:
         raise CvtscError(f"baselines {path} ran other settings: {', '.join(differ) or 'seed'}")
     return {row["net"]: {n: row[n] for n in RULES if n in row} for row in earlier["nets"]}
