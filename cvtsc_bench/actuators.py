@@ -156,6 +156,8 @@ class JunctionClearance:
         self._chains: dict[str, list[tuple[str, ...]]] = {}
         """light -> per link index, the internal lanes a vehicle crosses the junction on"""
         self._extended: dict[str, int] = {}
+        self._internal_foes: dict[str, frozenset[str]] = {}
+        """internal lane -> the internal lanes whose ways cross or merge with it"""
 
     def _chain(self, tls: str) -> list[tuple[str, ...]]:
         chains = self._chains.get(tls)
@@ -194,6 +196,27 @@ class JunctionClearance:
     def done(self, tls: str) -> None:
         """The all-red of ``tls`` ended: the next one starts unextended."""
         self._extended[tls] = 0
+
+    def crossing(self, tls: str, state: str) -> frozenset[int]:
+        """Links green in ``state`` whose way through the junction crosses an internal lane
+        on which a vehicle of a red link still stands: one stuck inside past the all-red's
+        bound (its exit full, say). The env's phases keep them red while it does, and the
+        rest of the green goes (SUMO's foes of each internal lane, ``lane.getInternalFoes``)."""
+        chains = self._chain(tls)
+        count = self._api.lane.getLastStepVehicleNumber
+        stuck = [lane for signal, lanes in zip(state, chains, strict=True) if signal in "rR"
+                 for lane in lanes if count(lane) > 0]  # fmt: skip
+        if not stuck:
+            return frozenset()
+        foes = set().union(*(self._foes(lane) for lane in stuck))
+        return frozenset(k for k, (signal, lanes) in enumerate(zip(state, chains, strict=True))
+                         if signal in "Gg" and foes.intersection(lanes))  # fmt: skip
+
+    def _foes(self, lane: str) -> frozenset[str]:
+        found = self._internal_foes.get(lane)
+        if found is None:
+            found = self._internal_foes[lane] = frozenset(self._api.lane.getInternalFoes(lane))
+        return found
 
     def carried_foes(self, agent: AgentState, target: int) -> frozenset[int]:
         """Links green before and after a change to phase ``target`` that a vehicle still
@@ -290,15 +313,34 @@ class SignalPhases:
                 tls.setRedYellowGreenState(agent.inter.tls_id, agent.clearance_state(agent.target))
             elif agent.amber_left == 0:
                 agent.phase, agent.green_for, agent.stopping = agent.target, 0, frozenset()
-                tls.setRedYellowGreenState(agent.inter.tls_id, agent.green_states[agent.phase])
+                self._show_green(agent)
         elif agent.action != agent.phase and agent.green_for >= agent.min_green:
             agent.target = agent.action
             agent.amber_left = AMBER + ALL_RED
             if self.clearance is not None:
                 agent.stopping = self.clearance.carried_foes(agent, agent.target)
-            tls.setRedYellowGreenState(agent.inter.tls_id, agent.amber_state(agent.target))
+            amber = agent.amber_state(agent.target)
+            if agent.held:  # those links were red: they stay red
+                amber = "".join("r" if k in agent.held else c for k, c in enumerate(amber))
+                agent.held = frozenset()
+            tls.setRedYellowGreenState(agent.inter.tls_id, amber)
+        elif agent.held:
+            self._show_green(agent)  # is the stuck vehicle out yet?
         if agent.amber_left == 0:
             agent.green_for += 1  # the green shows for the coming second
+
+    def _show_green(self, agent: AgentState) -> None:
+        """Show the agent's green phase, but for the links that cross a vehicle stuck inside
+        the junction (:meth:`JunctionClearance.crossing`), which stay red while it is there."""
+        green = agent.green_states[agent.phase]
+        held = frozenset() if self.clearance is None else self.clearance.crossing(
+            agent.inter.tls_id, green
+        )  # fmt: skip
+        if held == agent.held and agent.green_for > 0:
+            return  # shown already
+        agent.held = held
+        state = "".join("r" if k in held else c for k, c in enumerate(green))
+        self._api.trafficlight.setRedYellowGreenState(agent.inter.tls_id, state)
 
 
 Actuator = CourtesyStops | SignalPhases | ProgramClearance

@@ -157,6 +157,9 @@ class AgentState:
         self.stopping: frozenset[int] = frozenset()
         """Signalized variant: links green before and after the change under way that stop
         for it all the same (``actuators.JunctionClearance.carried_foes``)."""
+        self.held: frozenset[int] = frozenset()
+        """Signalized variant: links of the green shown that stay red while a vehicle stuck
+        inside the junction is in their way (``actuators.JunctionClearance.crossing``)."""
 
 
 def _stops(now: str, nxt: str, stopping: bool) -> bool:

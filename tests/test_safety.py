@@ -245,8 +245,9 @@ def test_the_junction_clearance_holds_the_all_red_until_the_trapped_turner_is_ou
 def test_the_envs_own_all_red_waits_for_a_vehicle_inside_the_junction() -> None:
     """The env's phases (``signals``) get the same clearance: a vehicle held inside the
     junction as its link goes amber keeps the all-red on, up to the bound; without the
-    clearance the all-red lasts its ALL_RED s."""
-    lengths = {}
+    clearance the all-red lasts its ALL_RED s. Past the bound, with the vehicle still
+    there, the next green keeps red the links whose way crosses it."""
+    lengths, held = {}, {}
     for clearance in (False, True):
         scenario = with_overrides(get_scenario("t3-v0"), light_clearance=clearance)
         env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="2000-3000", seed=3,
@@ -256,10 +257,12 @@ def test_the_envs_own_all_red_waits_for_a_vehicle_inside_the_junction() -> None:
             api, (light,) = env._api, env.possible_agents
             links = api.trafficlight.getControlledLinks(light)
             states: list[str] = []
+            changing: list[bool] = []
             held_at = None
             while env.agents and (held_at is None or len(states) < held_at + 20):
                 env.step({light: int(env.time // 30) % 2})
                 states.append(api.trafficlight.getRedYellowGreenState(light))
+                changing.append(env._agents[light].amber_left > 0)
                 if held_at is None and "y" in states[-1]:  # hold one on a link going amber
                     inside = [v for link, sig in zip(links, states[-1], strict=True)
                               if sig == "y" and link
@@ -270,11 +273,13 @@ def test_the_envs_own_all_red_waits_for_a_vehicle_inside_the_junction() -> None:
         finally:
             env.close()
         assert held_at is not None
-        after = states[held_at:]
-        begins = next(k for k, st in enumerate(after) if "y" not in st)
-        red = after[begins]
-        lengths[clearance] = len(list(takewhile(red.__eq__, after[begins:])))
+        after = list(zip(states[held_at:], changing[held_at:], strict=True))
+        begins = next(k for k, (st, _) in enumerate(after) if "y" not in st)
+        all_red = (after[begins][0], True)  # the all-red shown, the change still under way
+        lengths[clearance] = len(list(takewhile(all_red.__eq__, after[begins:])))
+        held[clearance] = env._agents[light].held
     assert lengths == {False: ALL_RED, True: ALL_RED + CLEARANCE_EXTENSION_MAX}
+    assert not held[False] and held[True]
 
 
 COLLIDED = [  # every corridor-v0 board episode with a collision, and the first v1 run's one

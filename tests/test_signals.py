@@ -156,10 +156,15 @@ def test_the_clearance_stops_a_green_that_a_turner_trapped_inside_yields_to(
     starts and the turner moves off into the traffic entering on it (t = 1593; SUMO ignores a
     vehicle stuck inside the junction once cross traffic has green, eclipse-sumo/sumo#2975).
     So the clearance stops such a carried-on green for the change as well
-    (``JunctionClearance.carried_foes``): no collision."""
+    (``JunctionClearance.carried_foes``): no collision. Keeping the next green's links red
+    across a vehicle still inside once the hold has run out (``JunctionClearance.crossing``)
+    is a second guard: it alone also avoids this collision."""
     collisions, stops = _skewed_pair_under_fixed_time(1595)
     assert collisions == [] and stops == [(1577.0, [4])]
     monkeypatch.setattr(JunctionClearance, "carried_foes", lambda self, agent, target: frozenset())
+    collisions, stops = _skewed_pair_under_fixed_time(1595)
+    assert collisions == [] and stops == []
+    monkeypatch.setattr(JunctionClearance, "crossing", lambda self, tls, state: frozenset())
     collisions, stops = _skewed_pair_under_fixed_time(1595)
     assert collisions == [(1593.0, ":B_3_0", "v00396", "v00609")] and stops == []
 
@@ -285,3 +290,49 @@ def test_a_protected_turn_losing_its_priority_goes_yellow_then_red() -> None:
         assert state.clearance_state(3) == "rrrrrgrrrrrg"
     finally:
         env.close()
+
+
+def test_links_crossing_a_vehicle_stuck_inside_stay_red_until_it_is_out(closing: list) -> None:
+    """A vehicle that stands inside the junction on a link gone red (its exit full) beyond
+    the all-red's bound: the next green shows, but its links whose way crosses the stuck
+    vehicle's lane stay red until it is out (``JunctionClearance.crossing``); then the whole
+    green shows. Without it the next phase's traffic drives into the stuck vehicle (random
+    grids under fixed-time: a left turner 16 s inside, hit after 12 s of all-red)."""
+    from cvtsc_bench.actuators import CLEARANCE_EXTENSION_MAX
+    from cvtsc_bench.scenario import with_overrides
+
+    scenario = with_overrides(get_scenario("t3"), light_clearance=True)
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="0-100", duration=200, seed=1,
+                           control="signals")  # fmt: skip
+    closing.append(env)
+    env.reset(seed=1)
+    api, agent = env.sumo, env._agents["C"]
+    clearance = env._actuator.clearance
+    chains = clearance._chain("C")
+    main, side = agent.green_states[0], agent.green_states[2]
+    # a link green on the main road's phase, red on the side road's, crossing its greens
+    lane, link = next(
+        (lanes[0], k) for k, lanes in enumerate(chains)
+        if main[k] in "Gg" and side[k] == "r" and lanes
+        and any(clearance._foes(lanes[0]).intersection(chains[j])
+                for j, c in enumerate(side) if c in "Gg")
+    )  # fmt: skip
+    start, end = api.trafficlight.getControlledLinks("C")[link][0][:2]
+    api.route.add("stuck-route", [start.rsplit("_", 1)[0], end.rsplit("_", 1)[0]])
+    api.vehicle.add("stuck", "stuck-route", departSpeed="0")
+    env.step({"C": 0})
+    api.vehicle.moveTo("stuck", lane, 1.0)
+    api.vehicle.setSpeed("stuck", 0.0)
+    env.step({"C": 0})
+    states = []
+    for _ in range(AMBER + ALL_RED + CLEARANCE_EXTENSION_MAX + 3):
+        env.step({"C": 2})
+        states.append(api.trafficlight.getRedYellowGreenState("C"))
+    held = agent.held
+    shown = states[-1]
+    assert held and link not in held and agent.phase == 2
+    assert all(shown[k] == "r" for k in held)  # kept red across the stuck vehicle's way
+    assert all(shown[k] == side[k] for k in range(len(side)) if k not in held)
+    api.vehicle.remove("stuck")
+    env.step({"C": 2})
+    assert api.trafficlight.getRedYellowGreenState("C") == side and not agent.held
