@@ -69,3 +69,13 @@ def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_pat
     assert earlier_baselines(earlier, settings | {"agent": "b.pt"}) == {"n": {"rs": row["rs"]}}
     with pytest.raises(CvtscError, match="ran other settings: min_green"):
         earlier_baselines(earlier, settings | {"min_green": 5.0})
+
+
+def test_the_board_replay_names_a_missing_entry_in_one_line() -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "experiments" / "replay_board.py"), "--suite", "corridor-v1",
+         "--controllers", "no-such-controller"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.count("\n") == 1 and "no committed episodes" in done.stderr
