@@ -1,5 +1,8 @@
 """How a light controller uses its phases: phase changes and seconds of green per phase, per
-junction, over one episode (a diagnostic for learned or rule-based signal controllers).
+junction, over one episode (a diagnostic for learned or rule-based signal controllers). For
+the env's phases the phases are the controller's actions; for a program SUMO runs itself
+(``actuated``) they are the program's phases that show green (its amber and all-red ones
+left out).
 
 python experiments/phase_usage.py --scenario corridor --controller tl --demand 500-1500 \
     --seed 300000
@@ -29,23 +32,37 @@ def phase_usage(
     controller object (e.g. one loaded with options)."""
     ctrl = load_controller(controller) if isinstance(controller, str) else controller
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
-    if control_of(ctrl, scenario) != "signals":
-        raise SystemExit(f"phase_usage: {ctrl.name} does not drive the signalized variant")
+    control = control_of(ctrl, scenario)
+    if control == "cav":
+        raise SystemExit(f"phase_usage: {ctrl.name} drives no lights")
     env = CvtscParallelEnv(scenario, cav_rate=cav_rate, demand=demand, seed=seed,
-                           duration=duration, control="signals",
+                           duration=duration, control=control,
                            observation=observation_of(ctrl, scenario))  # fmt: skip
     try:
         observations, infos = env.reset(seed=seed)
         ctrl.reset(env)
         changes = dict.fromkeys(env.agents, 0)
         green: dict[str, dict[int, int]] = {a: {} for a in env.agents}
+        shown: dict[str, int] = {}
+        """a program's last green phase, per agent"""
         while env.agents:
             actions = ctrl.act(observations, infos)
             for agent in env.agents:
-                state = env._agents[agent]
-                if state.amber_left == 0:
-                    green[agent][state.phase] = green[agent].get(state.phase, 0) + 1
-                    changes[agent] += int(actions[agent] != state.phase)
+                if control == "signals":  # the env's phases
+                    state = env._agents[agent]
+                    if state.amber_left == 0:
+                        green[agent][state.phase] = green[agent].get(state.phase, 0) + 1
+                        changes[agent] += int(actions[agent] != state.phase)
+                    continue
+                # SUMO runs the program (actuated): its phases with a green and no amber
+                tls = env.intersection(agent).tls_id
+                lights = env.sumo.trafficlight.getRedYellowGreenState(tls)
+                if "y" in lights.lower() or not any(c in "Gg" for c in lights):
+                    continue
+                phase = env.sumo.trafficlight.getPhase(tls)
+                green[agent][phase] = green[agent].get(phase, 0) + 1
+                changes[agent] += int(shown.get(agent, phase) != phase)
+                shown[agent] = phase
             observations, _, _, _, infos = env.step(actions)
     finally:
         env.close()

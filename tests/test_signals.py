@@ -90,6 +90,18 @@ def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
     assert changes >= 3 and green + changes * (AMBER + ALL_RED) <= 200 + AMBER + ALL_RED
 
 
+def test_phase_usage_reads_a_program_that_sumo_runs_itself() -> None:
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
+    from phase_usage import phase_usage
+
+    ((changes, green),) = phase_usage("t3", "actuated", "1000-2000", 300_000, 300.0).values()
+    assert changes >= 2 and len(green) >= 2  # the program's green phases, by their index
+    assert sum(green.values()) + changes * (AMBER + ALL_RED) <= 300 + AMBER + ALL_RED
+
+
 def test_program_phases_are_netconvert_s_greens_and_derived_stay_the_default() -> None:
     """``light_phases = "program"``: the added lights' phases are the greens of the program
     netconvert builds (opposing approaches together, permissive turns included); every
