@@ -83,7 +83,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="run a controller on a scenario for some episodes")
     where = run.add_mutually_exclusive_group(required=True)
-    where.add_argument("--scenario", help="shipped scenario id or name (t3, tulla, corridor)")
+    where.add_argument(
+        "--scenario",
+        help="shipped scenario id or name (t3, tulla, corridor), or a generated net "
+        "(random-junction:SEED, random-grid:SEED)",
+    )
     where.add_argument("--net", type=Path, help="your own SUMO .net.xml")
     run.add_argument("--routes", type=Path, help="route file for --net (default: generated)")
     run.add_argument(
@@ -539,6 +543,8 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
         for sid, scenario in shipped_scenarios().items():
             net = scenario.network()
             print(f"{sid:14}{len(net.intersections):>7}{len(net.routes):>7}  {scenario.title}")
+        print("generated, a net per seed: random-junction:SEED (1-3 junctions on a road), "
+              "random-grid:SEED (4 or 6 in a grid); seeds from 1000000 on held out")  # fmt: skip
         return 0
     if args.net is not None:
         scenario = custom_scenario(args.net)

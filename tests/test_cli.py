@@ -124,6 +124,7 @@ def test_scenarios_list_and_show(capsys) -> None:
     assert main(["scenarios"]) == 0
     listing = capsys.readouterr().out
     assert {"t3-v0", "tulla-v0", "corridor-v0"} <= set(listing.split())
+    assert "random-junction:SEED" in listing and "random-grid:SEED" in listing
     assert main(["scenarios", "show", "t3"]) == 0
     shown = capsys.readouterr().out
     assert "action 3: halt CAVs on (E-S, E-W, W-E)" in shown
