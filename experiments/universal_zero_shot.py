@@ -1,8 +1,9 @@
 """Zero-shot results of a layout-free agent on nets no training or tuning saw (issue 14).
 
-The held-out nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999)
-and the hand-made nets in ``experiments/nets/`` (a four-way with a two-lane main road; a
-four-way and a skewed T 260 m apart). Each net runs road signs, the ``courteous`` rule and the
+The held-out nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999;
+with ``--grids N``, ``random-grid-v0`` seeds the same way) and the hand-made nets in
+``experiments/nets/`` (a four-way with a two-lane main road; a four-way and a skewed T 260 m
+apart). Each net runs road signs, the ``courteous`` rule and the
 agent on the same one-hour episodes (50 % CAVs, 1000-2000 v/h, seeds 700000+), and the table
 gives mean travel time over all vehicles, throughput and collisions, with the agent's ratios
 to the rule and to road signs (the issue's targets: <= 0.8x and <= 0.4x).
@@ -38,10 +39,11 @@ def ratios(row: dict) -> dict[str, float]:
             "vs_rs": agent / row["rs"]["travel_time_mean"]}  # fmt: skip
 
 
-def held_out_scenarios(generated: int) -> list:
+def held_out_scenarios(generated: int, grids: int = 0) -> list:
     """The held-out nets, every one with the courtesy clearance (users' nets have it; the
     generated family's v0 does not, so it is set here: one rule for every net compared)."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     return [with_overrides(net, courtesy_clearance=True) for net in nets]
 
@@ -50,6 +52,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", required=True, help="a layout-free agent file (.pt)")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
+    parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--demand", default="1000-2000")
@@ -63,7 +66,7 @@ def main() -> None:
         AGENT: (("agent_file", args.agent),),
     }
     results = []
-    for scenario in held_out_scenarios(args.generated):
+    for scenario in held_out_scenarios(args.generated, args.grids):
         row = {"net": scenario.id}
         for name, options in controllers.items():
             config = RunConfig(scenario=scenario, controller=name, cav_rate=args.cav_rate,
