@@ -246,21 +246,37 @@ class JunctionClearance:
 class ProgramClearance:
     """The junction clearance on lights that run their own programs (``actuated``,
     ``static``): a phase without amber before one that gives a red link green is the
-    all-red; its end waits while :meth:`JunctionClearance.hold` says so."""
+    all-red; its end waits while :meth:`JunctionClearance.hold` says so. If the hold runs
+    out with a vehicle still inside, the next green shows with the links crossing it kept
+    red (:meth:`JunctionClearance.crossing`): the light leaves its program for those
+    seconds and goes back to it, in that green, once the vehicle is out."""
 
     def __init__(self, api: Any) -> None:
         self._api = api
         self.clearance = JunctionClearance(api)
         self._all_red: dict[str, dict[int, str]] = {}
         """light -> its program's all-red phases (index -> state)"""
+        self._logic: dict[str, tuple[str, list[str], list[float | None]]] = {}
+        """light -> (its program, each phase's state, each phase's fixed duration or None
+        where the program times it itself, an actuated phase)"""
+        self._masked: dict[str, tuple[int, float]] = {}
+        """light -> (the program's green phase shown masked, when it began)"""
 
-    def _phases(self, tls: str) -> dict[int, str]:
-        found = self._all_red.get(tls)
+    def _program(self, tls: str) -> tuple[str, list[str], list[float | None]]:
+        found = self._logic.get(tls)
         if found is None:
             tl = self._api.trafficlight
             program = tl.getProgram(tls)
             logic = next(x for x in tl.getAllProgramLogics(tls) if x.programID == program)
-            states = [phase.state for phase in logic.phases]
+            fixed = [float(ph.duration) if ph.minDur == ph.maxDur else None
+                     for ph in logic.phases]  # fmt: skip
+            found = self._logic[tls] = (program, [ph.state for ph in logic.phases], fixed)
+        return found
+
+    def _phases(self, tls: str) -> dict[int, str]:
+        found = self._all_red.get(tls)
+        if found is None:
+            states = self._program(tls)[1]
             found = {
                 k: state
                 for k, state in enumerate(states)
@@ -271,14 +287,48 @@ class ProgramClearance:
 
     def apply(self, agent: AgentState) -> None:
         tls_id = agent.inter.tls_id
+        if tls_id in self._masked:
+            self._unmask_when_clear(tls_id)
+            return
         tl = self._api.trafficlight
-        state = self._phases(tls_id).get(tl.getPhase(tls_id))
+        phase = tl.getPhase(tls_id)
+        state = self._phases(tls_id).get(phase)
         if state is None:
             self.clearance.done(tls_id)
             return
         ends_now = tl.getNextSwitch(tls_id) - self._api.simulation.getTime() <= 1.0
-        if ends_now and self.clearance.hold(tls_id, state):
+        if not ends_now:
+            return
+        if self.clearance.hold(tls_id, state):
             tl.setPhaseDuration(tls_id, 2.0)  # the switch one s later than it was due
+            return
+        states = self._program(tls_id)[1]
+        following = (phase + 1) % len(states)
+        held = self.clearance.crossing(tls_id, states[following])
+        if held:  # the hold ran out with a vehicle inside: its crossing links stay red
+            shown = "".join("r" if k in held else c for k, c in enumerate(states[following]))
+            tl.setRedYellowGreenState(tls_id, shown)
+            self._masked[tls_id] = (following, self._api.simulation.getTime())
+
+    def _unmask_when_clear(self, tls: str) -> None:
+        """Back to the program, in the green that was masked, once nothing crosses it (a
+        fixed green for what is left of it; an actuated one times itself from there)."""
+        program, states, fixed = self._program(tls)
+        phase, began = self._masked[tls]
+        held = self.clearance.crossing(tls, states[phase])
+        tl = self._api.trafficlight
+        if held:
+            tl.setRedYellowGreenState(
+                tls, "".join("r" if k in held else c for k, c in enumerate(states[phase]))
+            )
+            return
+        del self._masked[tls]
+        tl.setProgram(tls, program)
+        tl.setPhase(tls, phase)
+        duration = fixed[phase]
+        if duration is not None:
+            shown = self._api.simulation.getTime() - began
+            tl.setPhaseDuration(tls, max(duration - shown, 1.0))
 
 
 def _gives_green(state: str, following: str) -> bool:

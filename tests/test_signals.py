@@ -348,3 +348,57 @@ def test_links_crossing_a_vehicle_stuck_inside_stay_red_until_it_is_out(closing:
     api.vehicle.remove("stuck")
     env.step({"C": 2})
     assert api.trafficlight.getRedYellowGreenState("C") == side and not agent.held
+
+
+def test_a_program_leaves_its_plan_while_a_stuck_vehicle_is_in_its_next_greens_way(
+    closing: list,
+) -> None:
+    """The same for a program SUMO runs itself (actuated; its all-red is a phase of the
+    program): once the all-red's hold has run out, the next green shows with the links
+    crossing the stuck vehicle red (the light leaves its program), and the program comes
+    back in that green once the vehicle is out."""
+    from cvtsc_bench.actuators import CLEARANCE_EXTENSION_MAX, ProgramClearance
+    from cvtsc_bench.scenario import with_overrides
+
+    scenario = with_overrides(get_scenario("t3"), light_clearance=True)
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="0-100", duration=400, seed=1,
+                           control="actuated")  # fmt: skip
+    closing.append(env)
+    env.reset(seed=1)
+    api, actuator = env.sumo, env._actuator
+    assert isinstance(actuator, ProgramClearance)
+    tls = env.intersection("C").tls_id
+    program, states, _ = actuator._program(tls)
+    chains, clearance = actuator.clearance._chain(tls), actuator.clearance
+    all_reds = actuator._phases(tls)
+    red_at = min(all_reds)  # an all-red phase and the green after it
+    green_at = (red_at + 1) % len(states)
+    green = states[green_at]
+
+    def crosses_the_green(lanes: tuple[str, ...]) -> bool:
+        foes = clearance._foes(lanes[0])
+        return any(foes.intersection(chains[j]) for j, c in enumerate(green) if c in "Gg")
+
+    lane = next(lanes[0] for k, lanes in enumerate(chains)
+                if green[k] == "r" and lanes and crosses_the_green(lanes))  # fmt: skip
+    link = next(k for k, lanes in enumerate(chains) if lanes and lanes[0] == lane)
+    start, end = api.trafficlight.getControlledLinks(tls)[link][0][:2]
+    api.route.add("stuck-route", [start.rsplit("_", 1)[0], end.rsplit("_", 1)[0]])
+    api.vehicle.add("stuck", "stuck-route", departSpeed="0")
+    env.step({"C": 0})
+    api.vehicle.moveTo("stuck", lane, 1.0)
+    api.vehicle.setSpeed("stuck", 0.0)
+    masked = None
+    for _ in range(300 + CLEARANCE_EXTENSION_MAX):
+        env.step({"C": 0})
+        if tls in actuator._masked:
+            masked = api.trafficlight.getRedYellowGreenState(tls)
+            break
+    assert masked is not None and masked != green
+    assert all(m == g or (m == "r" and g in "Gg") for m, g in zip(masked, green, strict=True))
+    api.vehicle.remove("stuck")
+    env.step({"C": 0})  # the vehicle is gone after this step: the next one unmasks
+    env.step({"C": 0})
+    assert tls not in actuator._masked
+    assert api.trafficlight.getProgram(tls) == program  # back in its plan, in that green,
+    assert api.trafficlight.getPhase(tls) in (green_at, green_at + 1)  # timed by it again
