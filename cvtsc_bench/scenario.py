@@ -99,9 +99,10 @@ class Scenario:
     ``derived`` from the road's rules (``Intersection.signal_phases``: no permissive
     main-road turn, one phase per side-road approach), or ``program``: the green states of
     the program netconvert builds for them (opposing approaches together, permissive turns
-    included; faster, but a permissive turner trapped inside the junction can still be hit
-    once the clearance's bound runs out: ``tests/test_signals.py``). The declaration's
-    ``[control] light_phases``."""
+    included; faster, but SUMO's junction model can let a permissive turner meet oncoming
+    traffic in a steady green, which no clearance touches; a turner stuck inside past the
+    clearance's bound is guarded by the links crossing it staying red:
+    ``tests/test_signals.py``). The declaration's ``[control] light_phases``."""
     min_green: float = 0.0
     """s a green of the env's lights is shown before it may change (the declaration's
     ``[control] min_green``; 0: none, the published behaviour of the shipped scenarios)."""
