@@ -306,8 +306,7 @@ class ProgramClearance:
         following = (phase + 1) % len(states)
         held = self.clearance.crossing(tls_id, states[following])
         if held:  # the hold ran out with a vehicle inside: its crossing links stay red
-            shown = "".join("r" if k in held else c for k, c in enumerate(states[following]))
-            tl.setRedYellowGreenState(tls_id, shown)
+            tl.setRedYellowGreenState(tls_id, red_at(states[following], held))
             self._masked[tls_id] = (following, self._api.simulation.getTime())
 
     def _unmask_when_clear(self, tls: str) -> None:
@@ -318,9 +317,7 @@ class ProgramClearance:
         held = self.clearance.crossing(tls, states[phase])
         tl = self._api.trafficlight
         if held:
-            tl.setRedYellowGreenState(
-                tls, "".join("r" if k in held else c for k, c in enumerate(states[phase]))
-            )
+            tl.setRedYellowGreenState(tls, red_at(states[phase], held))
             return
         del self._masked[tls]
         tl.setProgram(tls, program)
@@ -329,6 +326,11 @@ class ProgramClearance:
         if duration is not None:
             shown = self._api.simulation.getTime() - began
             tl.setPhaseDuration(tls, max(duration - shown, 1.0))
+
+
+def red_at(state: str, links: frozenset[int]) -> str:
+    """A light state with ``links`` shown red (those :meth:`JunctionClearance.crossing` holds)."""
+    return "".join("r" if k in links else c for k, c in enumerate(state))
 
 
 def _gives_green(state: str, following: str) -> bool:
@@ -371,7 +373,7 @@ class SignalPhases:
                 agent.stopping = self.clearance.carried_foes(agent, agent.target)
             amber = agent.amber_state(agent.target)
             if agent.held:  # those links were red: they stay red
-                amber = "".join("r" if k in agent.held else c for k, c in enumerate(amber))
+                amber = red_at(amber, agent.held)
                 agent.held = frozenset()
             tls.setRedYellowGreenState(agent.inter.tls_id, amber)
         elif agent.held:
@@ -389,8 +391,7 @@ class SignalPhases:
         if held == agent.held and agent.green_for > 0:
             return  # shown already
         agent.held = held
-        state = "".join("r" if k in held else c for k, c in enumerate(green))
-        self._api.trafficlight.setRedYellowGreenState(agent.inter.tls_id, state)
+        self._api.trafficlight.setRedYellowGreenState(agent.inter.tls_id, red_at(green, held))
 
 
 Actuator = CourtesyStops | SignalPhases | ProgramClearance
