@@ -1,6 +1,6 @@
 """Non-learned traffic-light controllers for the signalized variant (``controls = "signals"``).
 
-Both use only the public interface: the env's intersections (phases, movements) and zone
+They use only the public interface: the env's intersections (phases, movements) and zone
 vehicles. A phase change always passes through the env's amber and all-red clearance
 (``CHANGE`` s in all), during which the old phase has lost its green and the new one has not
 got it yet: the greens below are the seconds a phase really shows green.
@@ -93,6 +93,61 @@ class MaxPressure(Controller):
             if best != self.current[agent]:
                 self.current[agent], self.since[agent] = best, self.env.time
             actions[agent] = best
+        return actions
+
+
+class GapOut(Controller):
+    """Vehicle-actuated control on the env's own phases, the way detector-actuated signals
+    work: a green is held at least ``min_green`` and then extended while vehicles keep
+    reaching the stop line on its movements (one expected within ``gap`` s), at most
+    ``max_green``; once it gaps or maxes out, the phase with the most zone vehicles on its
+    movements gets green (none waiting elsewhere: the green stays). It runs on every net
+    whose lights the env drives, where SUMO's ``actuated`` program needs the net's own."""
+
+    name = "gap-out"
+    controls = "signals"
+    cav_blind = True
+
+    def __init__(
+        self, min_green: float = 5.0, max_green: float = 90.0, gap: float = 5.0,
+        crawl_speed: float = 3.0,
+    ) -> None:  # fmt: skip
+        """``gap``: s within which the next vehicle must reach the line to extend the green;
+        a vehicle's time to the line is its distance over its speed, at least
+        ``crawl_speed`` (m/s: a standing queue moves off once it has green). By
+        ``benchmarks/tune_gap_out.py`` (training nets only) 5 s and 90 s give 84.3 s mean
+        travel time, within 1.5 % of the grid's best (120 s: 83.1 s) with shorter longest
+        waits; 3 s and 50 s (SUMO's own actuated defaults are near them) 95.3 s, 2 s 170 s;
+        SUMO's actuated program 91.9 s and max-pressure 132.9 s on the same episodes."""
+        self.min_green, self.max_green, self.gap = min_green, max_green, gap
+        self.crawl_speed = crawl_speed
+
+    def reset(self, env: Any) -> None:
+        self.env = env
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        actions = {}
+        for agent in observations:
+            phase, green = self.env.green_phase(agent)
+            actions[agent] = phase
+            if green < self.min_green:
+                continue  # changing, or not yet held its minimum
+            phases = self.env.intersection(agent).signal_phases
+            waiting = [0] * len(self.env.intersection(agent).movements)
+            arriving = False
+            for z in self.env.zone_vehicles(agent):
+                if z.movement < 0 or z.distance < 0:
+                    continue
+                waiting[z.movement] += 1
+                if z.movement in phases[phase]:
+                    arriving |= z.distance <= self.gap * max(z.speed, self.crawl_speed)
+            if arriving and green < self.max_green:
+                continue  # extended
+            demand = [sum(waiting[m] for m in p) if k != phase else 0
+                      for k, p in enumerate(phases)]  # fmt: skip
+            best = max(range(len(phases)), key=lambda k: demand[k])
+            if demand[best] > 0:
+                actions[agent] = best
         return actions
 
 

@@ -1,4 +1,4 @@
-"""Shared grid search for the tune_*.py scripts: one controller option over a list of values,
+"""Shared grid search for the tune_*.py scripts: controller options over a list of values,
 each scored by mean travel time on training-time evaluation episodes (seeds 900000+, never
 a test suite's)."""
 
@@ -10,24 +10,25 @@ from collections.abc import Sequence
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.learn.trainer import EVAL_SEED
 from cvtsc_bench.runner import RunConfig, run
-from cvtsc_bench.scenario import get_scenario
+from cvtsc_bench.scenario import Scenario, get_scenario
 
-Setting = tuple[str, str, float]
+Setting = tuple[str | Scenario, str, float]
 """(scenario, demand, episode duration in s)."""
 
 T3_LEVELS: list[Setting] = [("t3", f"{lo:g}-{hi:g}", 1200.0) for lo, hi in DENSITY_LEVELS]
 
 
 def score(
-    controller: str, option: str, value: float, settings: Sequence[Setting], episodes: int,
-    workers: int,
+    controller: str, options: tuple[tuple[str, float], ...], settings: Sequence[Setting],
+    episodes: int, workers: int,
 ) -> list[float]:  # fmt: skip
     """Mean travel time per setting (setting k uses seeds EVAL_SEED + 1000 k + i), 50 % CAVs."""
     out = []
     for k, (scenario, demand, duration) in enumerate(settings):
         config = RunConfig(
-            scenario=get_scenario(scenario), controller=controller, cav_rate=0.5,
-            controller_options=((option, value),), demand=demand, episodes=episodes,
+            scenario=get_scenario(scenario) if isinstance(scenario, str) else scenario,
+            controller=controller, cav_rate=0.5,
+            controller_options=options, demand=demand, episodes=episodes,
             duration=duration, seed=EVAL_SEED + 1000 * k, workers=workers,
         )  # fmt: skip
         out.append(run(config, progress=False).summary["travel_time_mean"])
@@ -35,17 +36,30 @@ def score(
 
 
 def grid_main(
-    doc: str, controller: str, option: str, values: Sequence[float],
-    settings: Sequence[Setting], labels: Sequence[str],
+    doc: str, controller: str, option: str | tuple[str, ...],
+    values: Sequence[float] | Sequence[tuple[float, ...]], settings: Sequence[Setting],
+    labels: Sequence[str], references: Sequence[str] = (),
 ) -> None:  # fmt: skip
-    """Parse --episodes/--workers, then print one row per value: the settings and their mean."""
+    """Parse --episodes/--workers, then print one row per value (a tuple of values where
+    ``option`` names several): the settings and their mean; then one row per controller in
+    ``references``, at its defaults, on the same episodes."""
+    names = (option,) if isinstance(option, str) else option
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=2)
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     width = max(11, *(len(label) + 2 for label in labels))
-    print(f"{option:>9} " + "".join(f"{label:>{width}}" for label in labels) + "    mean")
+    head = ",".join(names)
+    column = max(9, len(head))
+    print(f"{head:>{column}} " + "".join(f"{label:>{width}}" for label in labels) + "    mean")
     for value in values:
-        results = score(controller, option, value, settings, args.episodes, args.workers)
+        row = value if isinstance(value, tuple) else (value,)
+        options = tuple(zip(names, row, strict=True))
+        results = score(controller, options, settings, args.episodes, args.workers)
         cells = "".join(f"{v:{width}.1f}" for v in results)
-        print(f"{value:9g} {cells}{sum(results) / len(results):8.1f}")
+        shown = ",".join(f"{v:g}" for v in row)
+        print(f"{shown:>{column}} {cells}{sum(results) / len(results):8.1f}", flush=True)
+    for name in references:
+        results = score(name, (), settings, args.episodes, args.workers)
+        cells = "".join(f"{v:{width}.1f}" for v in results)
+        print(f"{name:>{column}} {cells}{sum(results) / len(results):8.1f}", flush=True)

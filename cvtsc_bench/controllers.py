@@ -32,6 +32,7 @@ BUILTIN: dict[str, str] = {
     "tl": "cvtsc_bench.baselines.cvtsc:LearnedTrafficLights",
     "fixed-time": "cvtsc_bench.baselines.signals:FixedTime",
     "max-pressure": "cvtsc_bench.baselines.signals:MaxPressure",
+    "gap-out": "cvtsc_bench.baselines.signals:GapOut",
     "courteous": "cvtsc_bench.baselines.courteous:RuleCourteous",
     "actuated": "cvtsc_bench.baselines.signals:SumoActuated",
 }

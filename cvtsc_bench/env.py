@@ -129,12 +129,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             default_duration = self.scenario.test_duration
         else:
             default_duration = self.scenario.episode_duration(self.demand_spec)
-            if not self.network.routes:
-                raise CvtscError(
-                    f"no vehicle can be generated on {self.scenario.net_file.name}: no fringe "
-                    "edge leads to another one on roads passenger cars may use; pass your own "
-                    "--routes FILE"
-                )
+            _check_routes(self.scenario, self.network)
         self.duration = float(duration if duration is not None else default_duration)
         if not self.duration > 0:
             raise CvtscError(f"episode duration must be positive, got {duration!r}")
@@ -162,8 +157,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._next_seed = 0 if seed is None else int(seed)
         self.seed: int | None = None
         self._actuator: Actuator | None = None
-        """what the actions do in SUMO (made when a simulation starts; None: lights that run
-        by themselves)"""
+        """what the actions do in SUMO (made at each start; None: lights running themselves)"""
         self._positions: dict[str, tuple[float, float]] = {}
         self._zone_reader: ZoneReader
         """reads the zones' vehicles after each step (made when a simulation starts)"""
@@ -304,6 +298,13 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
             for r in state.zone
         ]  # fmt: skip
 
+    def green_phase(self, agent: str) -> tuple[int, float]:
+        """The env's phases: the green shown (or changed to) and its seconds of green so far."""
+        state = self._agent(agent)
+        if not state.signals:
+            raise ValueError(f"{agent} drives no phases of the env (control {self.control!r})")
+        return state.phase_clock()
+
     def halted_vehicles(self, agent: str) -> list[str]:
         """CAVs currently holding a courtesy stop from this agent."""
         return sorted(self._agent(agent).commanded)
@@ -399,3 +400,12 @@ def _check_arguments(
 def parallel_env(scenario: Scenario | str, **kwargs: Any) -> CvtscParallelEnv:
     """A PettingZoo ``ParallelEnv`` for ``scenario`` (see :class:`CvtscParallelEnv`)."""
     return CvtscParallelEnv(scenario, **kwargs)
+
+
+def _check_routes(scenario: Scenario, network: Network) -> None:
+    """Raise a one-line error naming the cure if generated demand has no route to use."""
+    if not network.routes:
+        raise CvtscError(
+            f"no vehicle can be generated on {scenario.net_file.name}: no fringe edge leads to "
+            "another one on roads passenger cars may use; pass your own --routes FILE"
+        )

@@ -196,8 +196,8 @@ def test_unknown_controller_lists_valid_ones(capsys) -> None:
     _bad(
         capsys,
         ["run", "--scenario", "t3", "--controller", "magic"],
-        "valid names: actuated, courteous, cvtsc, cvtsc-universal, fixed-time, max-pressure, "
-        "rs, tl",
+        "valid names: actuated, courteous, cvtsc, cvtsc-universal, fixed-time, gap-out, "
+        "max-pressure, rs, tl",
     )
     # NAME-VARIANT only for a controller that takes a variant (rs has none)
     _bad(capsys, ["run", "--scenario", "t3", "--controller", "rs-x"], "unknown controller 'rs-x'")

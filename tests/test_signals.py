@@ -205,13 +205,15 @@ def test_program_phases_train_on_lights_as_a_users_net_has_them() -> None:
     assert (plain.min_green, held.min_green) == (0.0, 5.0)
 
 
-def _green_runs(controller: str, duration: float = 400.0) -> list[tuple[int, int]]:
+def _green_runs(
+    controller: str | object, duration: float = 400.0, demand: str = "1500-2500"
+) -> list[tuple[int, int]]:
     """(phase, seconds) of each green shown at t3's light in one episode, in order."""
     from cvtsc_bench.controllers import load_controller
 
-    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", duration=duration, seed=5,
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand=demand, duration=duration, seed=5,
                            control="signals")  # fmt: skip
-    rule = load_controller(controller)
+    rule = load_controller(controller) if isinstance(controller, str) else controller
     runs: list[list[int]] = []
     try:
         observations, infos = env.reset(seed=5)
@@ -242,6 +244,39 @@ def test_fixed_time_and_max_pressure_greens_last_what_their_docs_say() -> None:
     assert [p for p, _ in runs[:7]] == [0, 1, 2, 0, 1, 2, 0]
     pressured = _green_runs("max-pressure")
     assert len(pressured) >= 3 and all(s >= 30 for _, s in pressured[:-1])
+
+
+def test_gap_out_holds_greens_within_its_bounds_and_cuts_them_sooner_when_traffic_is_light(
+) -> None:  # fmt: skip
+    """gap-out: every green lasts from its minimum to its maximum (the run cut by the
+    episode's end aside); in light traffic its greens end sooner than in heavy traffic,
+    where fixed-time's would not; ``green_phase`` tells controllers the green shown."""
+    from cvtsc_bench.baselines.signals import GapOut
+
+    bounded = _green_runs(GapOut(min_green=6.0, max_green=20.0), duration=900)
+    lengths = [seconds for _, seconds in bounded[1:-1]]
+    assert len(lengths) >= 10 and min(lengths) >= 6 and max(lengths) <= 21
+    mean_green = {}
+    for demand in ("0-1000", "2000-3000"):
+        runs = _green_runs(GapOut(), duration=900, demand=demand)[1:-1]
+        mean_green[demand] = sum(s for _, s in runs) / len(runs)
+    assert mean_green["0-1000"] < 0.6 * mean_green["2000-3000"]
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", duration=30, seed=5,
+                           control="signals")  # fmt: skip
+    try:
+        env.reset(seed=5)
+        for _ in range(10):
+            env.step({"C": 1})
+        assert env.green_phase("C") == (1, 5.0)  # asked at 0 s: 5 s of change, 5 s of green
+    finally:
+        env.close()
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", duration=30, seed=5)
+    try:
+        env.reset(seed=5)
+        with pytest.raises(ValueError, match="drives no phases"):
+            env.green_phase("C")
+    finally:
+        env.close()
 
 
 def test_a_minimum_green_holds_every_green_and_asks_no_decision_before() -> None:
