@@ -6,8 +6,8 @@ signalized variant (with ``--grids N``, ``random-grid-v0`` seeds the same way), 
 hand-made nets in ``experiments/nets/`` (signalized the same way), and
 the signalized real-world nets that ship in the installed SUMO package (their own lights:
 there ``fixed-time`` is the net's own program and the agent drives its phases). Each net runs
-road signs (where it has priority junctions), ``fixed-time``, ``max-pressure``, ``actuated``
-and the agent on the same one-hour episodes (1000-2000 v/h, seeds 710000+), every one's
+road signs (where it has priority junctions), ``fixed-time``, ``max-pressure``, ``actuated``,
+``gap-out`` and the agent on the same one-hour episodes (1000-2000 v/h, seeds 710000+), every one's
 lights with the junction clearance, as a user's net has them, and the phases the env's
 controllers choose among derived from the road's rules (``--light-phases program``: the
 greens of netconvert's program). The table gives mean travel time over all
@@ -52,7 +52,7 @@ HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
 SEED = 710_000
 AGENT = "tl-universal"
-LIGHTS = ("fixed-time", "max-pressure", "actuated")
+LIGHTS = ("fixed-time", "max-pressure", "actuated", "gap-out")
 RULES = ("rs", *LIGHTS)
 """The rule baselines run beside the agent (road signs where a net has priority junctions)."""
 CHANGE_WINDOW = 20.0
@@ -189,9 +189,9 @@ def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
 
 def print_table(results: list[dict]) -> None:
     names = (*RULES, AGENT)
-    print("\n| net | " + " | ".join(names) + " | agent / fixed-time | agent / max-pressure "
-          "| agent / actuated | changes per 20 s | agent collisions |")  # fmt: skip
-    print("|---" * (len(names) + 6) + "|")
+    print("\n| net | " + " | ".join(names) + "".join(f" | agent / {n}" for n in LIGHTS)
+          + " | changes per 20 s | agent collisions |")  # fmt: skip
+    print("|---" * (len(names) + len(LIGHTS) + 3) + "|")
     for row in results:
         times = [f"{row[n]['travel_time_mean']:.1f}" if n in row else "-" for n in names]
         ratios = [f"{row['ratios'][n]:.2f}" for n in LIGHTS]

@@ -24,7 +24,7 @@ SHARED_LIGHTS_ONLY = {  # one light spans both junctions of a divided road: noth
     "tools/sumolib/scenario/scenarios/RealWorld/RiLSA_example2/rilsa2.net.xml",
 }
 COURTESY = ("rs", "courteous")
-LIGHTS = ("fixed-time", "max-pressure", "actuated")
+LIGHTS = ("fixed-time", "max-pressure", "actuated", "gap-out")
 
 
 def short_run(scenario, controller: str, duration: float = 120.0):
