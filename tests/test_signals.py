@@ -205,6 +205,30 @@ def test_program_phases_train_on_lights_as_a_users_net_has_them() -> None:
     assert (plain.min_green, held.min_green) == (0.0, 5.0)
 
 
+def test_a_published_share_of_episodes_keeps_the_net_as_published(tmp_path) -> None:
+    """``published_share``: that share of episodes has neither program phases nor a minimum
+    green; the draw picks no other net, and a share outside 0-1 is refused."""
+    from dataclasses import replace
+
+    from cvtsc_bench.errors import CvtscError
+    from cvtsc_bench.learn.config import TrainConfig
+    from cvtsc_bench.learn.rollout import episode_scenario
+    from cvtsc_bench.learn.trainer import Trainer
+
+    base = TrainConfig(scenario="mixture", controller="tl", program_phases=True, min_green=5.0)
+    seeds = range(40)
+    overridden = [episode_scenario(base, s) for s in seeds]
+    mixed = [episode_scenario(replace(base, published_share=0.5), s) for s in seeds]
+    assert [m.net_file for m in mixed] == [o.net_file for o in overridden]
+    assert {(o.light_phases, o.min_green) for o in overridden} == {("program", 5.0)}
+    kinds = {(m.light_phases, m.min_green) for m in mixed}
+    assert kinds == {("program", 5.0), ("derived", 0.0)}
+    published = [episode_scenario(replace(base, published_share=1.0), s) for s in seeds]
+    assert {(p.light_phases, p.min_green) for p in published} == {("derived", 0.0)}
+    with pytest.raises(CvtscError, match="published_share"):
+        Trainer(replace(base, published_share=1.5), tmp_path)
+
+
 def _green_runs(
     controller: str | object, duration: float = 400.0, demand: str = "1500-2500"
 ) -> list[tuple[int, int]]:

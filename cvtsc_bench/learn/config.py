@@ -125,6 +125,11 @@ class TrainConfig:
     min_green: float = 0.0
     """s every episode's env lights hold a green before it may change
     (``Scenario.min_green``); 0: each scenario's own."""
+    published_share: float = 0.0
+    """Share of episodes that ``program_phases`` and ``min_green`` leave alone: their net
+    as published (the shipped scenarios' derived phases, no minimum green), drawn per
+    episode on a random stream of its own, so a policy also meets the phases users' nets
+    do not have. 0: every episode has the overrides."""
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: Any) -> TrainConfig:

@@ -49,7 +49,8 @@ def layout_key(env: CvtscParallelEnv, agent: str) -> str:
 def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     """The scenario an episode plays: the config's (a scenario or a net file), or for a
     mixture one drawn from the seed; with ``program_phases``, its lights on program phases,
-    and with ``min_green``, their greens held that long."""
+    and with ``min_green``, their greens held that long (unless ``published_share`` draws
+    it as published)."""
     if config.scenario != MIXTURE:
         if config.scenario.endswith((".xml", ".xml.gz")):
             scenario = custom_scenario(config.scenario)
@@ -64,6 +65,9 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             # a stream of its own, so that grid_share = 0 draws every net as before
             grid = np.random.default_rng([seed, 3]).random() < config.grid_share
             scenario = get_scenario(f"random-{'grid' if grid else 'junction'}:{member}")
+    published = np.random.default_rng([seed, 4]).random() < config.published_share
+    if published:
+        return scenario  # no overrides
     if config.program_phases:
         scenario = with_overrides(scenario, light_phases="program", light_clearance=True)
     if config.min_green > 0:
