@@ -3,8 +3,10 @@
     python -m cvtsc_bench.learn.ship RUN_DIR NAME [--which best|final] [--no-nearest]
 
 Writes NAME.pt (policy weights, float16), NAME.json (config, seed, steps, wall time, SUMO
-version, evaluations), NAME.toml (the config that reproduces it), NAME.png (training curves),
-NAME.progress.csv (the run's log, one row per iteration) and registers it in index.toml.
+version, evaluations), NAME.toml (the config that reproduces it; a layout-free agent's recipe,
+which ``train --controller NAME`` reads, stays, and the run's config goes to NAME.run.toml),
+NAME.png (training curves), NAME.progress.csv (the run's log, one row per iteration) and
+registers it in index.toml (layout-free agents are found by name instead).
 """
 
 from __future__ import annotations
@@ -31,7 +33,11 @@ def ship(run: Path, name: str, which: str = "best", nearest: bool = True) -> Pat
     shutil.copy(run / f"{which}.pt", folder / f"{name}.pt")
     meta = {"name": name, "selected": which, **agent.meta}
     (folder / f"{name}.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
-    shutil.copy(run / "config.toml", folder / f"{name}.toml")
+    recipe = folder / f"{name}.toml"
+    if layout_free and recipe.exists():  # its recipe, which `train --controller NAME` reads,
+        shutil.copy(run / "config.toml", folder / f"{name}.run.toml")  # stays as it is
+    else:
+        shutil.copy(run / "config.toml", recipe)
     plot_curves(run, folder / f"{name}.png", f"{config['scenario']} {name}")
     shutil.copy(run / "progress.csv", folder / f"{name}.progress.csv")
     if layout_free:  # cvtsc-universal finds its file by name; no per-scenario index
