@@ -123,7 +123,7 @@ class CvtscAgent(Controller):
         if not self.falls_back_on(scenario):
             return []
         return [f"{self.name}: no specialist ships for {scenario.id}; acting with "
-                f"{self.universal_name} (zero-shot)"]  # fmt: skip
+                f"{self.universal_name}, the layout-free policy"]  # fmt: skip
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
         """The agent files this controller may load on a scenario (part of its leaderboard

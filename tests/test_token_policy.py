@@ -116,7 +116,7 @@ def test_cvtsc_acts_with_the_universal_policy_where_no_specialist_ships(
     result = run(RunConfig(junction, "cvtsc", episodes=1, duration=120.0), progress=False)
     assert result.summary["vehicles"] > 0
     assert result.notes == [f"cvtsc: no specialist ships for {junction.id}; acting with "
-                            "cvtsc-universal (zero-shot)"]  # fmt: skip
+                            "cvtsc-universal, the layout-free policy"]  # fmt: skip
     controller = load_controller("cvtsc")
     assert controller.fingerprint_files(junction.name) == [tiny_agent]
     t3 = get_scenario("t3")  # a specialist ships: the slot agents act, nothing is said
