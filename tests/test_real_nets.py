@@ -211,10 +211,19 @@ def test_collisions_are_reported_per_junction() -> None:
 
 @pytest.mark.parametrize(("controller", "rule"), [("cvtsc", "courteous"), ("tl", "max-pressure")])
 def test_learned_controllers_on_a_users_net_name_a_rule_instead(controller: str, rule: str) -> None:
+    """On a user's net a learned controller acts with its layout-free policy where that
+    ships (saying so), and otherwise names a rule to run instead."""
+    from cvtsc_bench.baselines.cvtsc import UNIVERSAL_OF, universal_weights
+
     ramp = SUMO_HOME / "tools" / "game" / "ramp" / "ramp.net.xml"
     done = run_cli("run", "--net", str(ramp), "--controller", controller, "--episodes", "1",
                    "--duration", "30", "--no-progress")  # fmt: skip
-    assert done.returncode == 2 and rule in done.stderr and "ships for" in done.stderr
+    universal = UNIVERSAL_OF[controller]
+    if universal_weights(universal) is not None:
+        assert done.returncode == 0, done.stderr
+        assert f"acting with {universal}" in done.stderr
+    else:
+        assert done.returncode == 2 and rule in done.stderr and "ships for" in done.stderr
 
 
 def test_the_table_of_a_large_net_shows_its_busiest_junctions(capsys) -> None:
