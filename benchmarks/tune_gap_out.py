@@ -10,6 +10,8 @@ Prints mean travel time per net and the mean over them, then SUMO's ``actuated``
 ``max-pressure`` on the same episodes. Measured 2026-12-17 (2 episodes):
 gap 5 s with maximum greens of 70, 90 and 120 s gave 86.0, 84.3 and 83.1 s; gap 3 s and 50 s
 95.3 s, gap 2 s 168-174 s (every maximum); ``actuated`` 91.9 s, ``max-pressure`` 132.9 s.
+That grid ran while standing vehicles on a green still extended it; since they no longer do,
+only (5 s, 90 s) was rerun: 81.8 s.
 
     python benchmarks/tune_gap_out.py [--episodes 2] [--workers 2]
 """

@@ -19,6 +19,7 @@ REPLAYED = [  # (suite, controller, CAV rate, demand, episode index): courtesy, 
     ("corridor-v1", "cvtsc", 0.5, "1000-2000", 1),
     ("corridor-v1", "actuated", 0.5, "1500-2500", 1),  # with the junction clearance
     ("corridor-v1", "tl", 0.5, "1500-2500", 2),  # the clearance on the env's own phases
+    ("paper-t3-v0", "gap-out", 0.5, "1000-2000", 0),  # a builtin rule's code is not in its id
 ]
 
 

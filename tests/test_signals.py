@@ -303,6 +303,50 @@ def test_gap_out_holds_greens_within_its_bounds_and_cuts_them_sooner_when_traffi
         env.close()
 
 
+def _seconds_a_standing_vehicle_holds_gap_out(moving_speed: float) -> int:
+    """Seconds gap-out keeps t3's green once a vehicle on it is stopped near the line."""
+    from cvtsc_bench.baselines.signals import GapOut
+
+    rule = GapOut()
+    rule.moving_speed = moving_speed
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", duration=600, seed=5,
+                           control="signals")  # fmt: skip
+    frozen: int | None = None  # the phase shown when the vehicle was stopped
+    held = 0
+    try:
+        observations, infos = env.reset(seed=5)
+        rule.reset(env)
+        while env.agents:
+            observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            phase, green = env.green_phase("C")
+            if frozen is not None:
+                if phase != frozen:
+                    return held
+                held += 1
+            elif green >= 6:
+                movements = env.intersection("C").signal_phases[phase]
+                stops_at = {
+                    z.id: z.distance - z.speed**2 / 9.0
+                    for z in env.zone_vehicles("C")
+                    if z.movement in movements and z.on_approach
+                }  # at 4.5 m/s2
+                near = [v for v, at in stops_at.items() if 2.0 < at < 10.0]
+                if near:
+                    env.sumo.vehicle.setSpeed(near[0], 0.0)  # it stands there from now on
+                    frozen = phase
+    finally:
+        env.close()
+    raise AssertionError("no green was ever cut")
+
+
+def test_gap_out_extends_a_green_for_moving_vehicles_only() -> None:
+    """A vehicle standing at the line (a left turner waiting for a gap, a full exit) does
+    not keep a green alive: gap-out moves on once the traffic behind it has stopped too,
+    where counting standing vehicles held the green to its 90 s maximum."""
+    assert _seconds_a_standing_vehicle_holds_gap_out(0.5) < 40
+    assert _seconds_a_standing_vehicle_holds_gap_out(0.0) >= 60
+
+
 def test_a_minimum_green_holds_every_green_and_asks_no_decision_before() -> None:
     """``min_green``: a controller asking for another phase every second still gets greens
     of at least that many seconds, and ``needs_action`` stays false until then; users' nets
