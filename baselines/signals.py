@@ -110,11 +110,13 @@ class GapOut(Controller):
 
     def __init__(
         self, min_green: float = 5.0, max_green: float = 90.0, gap: float = 5.0,
-        crawl_speed: float = 3.0,
+        crawl_speed: float = 3.0, moving_speed: float = 0.5,
     ) -> None:  # fmt: skip
         """``gap``: s within which the next moving vehicle must reach the line to extend
         the green; a vehicle's time to the line is its distance over its speed, at least
-        ``crawl_speed`` (m/s). By ``benchmarks/tune_gap_out.py`` (training nets only) 5 s
+        ``crawl_speed`` (m/s). ``moving_speed`` (m/s): only vehicles this fast extend a
+        green; a standing one (a left turner waiting for a gap, a queue with a full exit)
+        would hold it for nobody. By ``benchmarks/tune_gap_out.py`` (training nets only) 5 s
         and 90 s gave 84.3 s mean travel time, within 1.5 % of the grid's best (120 s:
         83.1 s) with shorter longest waits; 3 s and 50 s (SUMO's own actuated defaults are
         near them) 95.3 s, 2 s 170 s; SUMO's actuated program 91.9 s and max-pressure
@@ -122,10 +124,7 @@ class GapOut(Controller):
         too; without them (5 s, 90 s) gives 81.8 s there, and on ``game/grid6``, where a
         waiting left turner held greens for nobody, 128.4 s instead of 435.3 s."""
         self.min_green, self.max_green, self.gap = min_green, max_green, gap
-        self.crawl_speed = crawl_speed
-        self.moving_speed = 0.5
-        """m/s: only vehicles this fast extend a green; a standing one (a left turner
-        waiting for a gap, a queue with a full exit) would hold it for nobody"""
+        self.crawl_speed, self.moving_speed = crawl_speed, moving_speed
 
     def reset(self, env: Any) -> None:
         self.env = env

@@ -52,14 +52,10 @@ def grid_main(
     head = ",".join(names)
     column = max(9, len(head))
     print(f"{head:>{column}} " + "".join(f"{label:>{width}}" for label in labels) + "    mean")
-    for value in values:
-        row = value if isinstance(value, tuple) else (value,)
-        options = tuple(zip(names, row, strict=True))
-        results = score(controller, options, settings, args.episodes, args.workers)
+    rows = [(",".join(f"{v:g}" for v in row), controller, tuple(zip(names, row, strict=True)))
+            for row in (v if isinstance(v, tuple) else (v,) for v in values)]  # fmt: skip
+    rows += [(name, name, ()) for name in references]
+    for shown, name, options in rows:
+        results = score(name, options, settings, args.episodes, args.workers)
         cells = "".join(f"{v:{width}.1f}" for v in results)
-        shown = ",".join(f"{v:g}" for v in row)
         print(f"{shown:>{column}} {cells}{sum(results) / len(results):8.1f}", flush=True)
-    for name in references:
-        results = score(name, (), settings, args.episodes, args.workers)
-        cells = "".join(f"{v:{width}.1f}" for v in results)
-        print(f"{name:>{column}} {cells}{sum(results) / len(results):8.1f}", flush=True)

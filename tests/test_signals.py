@@ -307,8 +307,7 @@ def _seconds_a_standing_vehicle_holds_gap_out(moving_speed: float) -> int:
     """Seconds gap-out keeps t3's green once a vehicle on it is stopped near the line."""
     from cvtsc_bench.baselines.signals import GapOut
 
-    rule = GapOut()
-    rule.moving_speed = moving_speed
+    rule = GapOut(moving_speed=moving_speed)
     env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", duration=600, seed=5,
                            control="signals")  # fmt: skip
     frozen: int | None = None  # the phase shown when the vehicle was stopped
