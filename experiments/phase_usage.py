@@ -6,6 +6,12 @@ left out).
 
 python experiments/phase_usage.py --scenario corridor --controller tl --demand 500-1500 \
     --seed 300000
+python experiments/phase_usage.py --scenario random-grid:1000002 --as-users-net \
+    --controller actuated --demand 1000-2000 --seed 710000 --duration 3600
+
+``--as-users-net`` runs the scenario's lights as the held-out light studies do
+(``experiments/lights_zero_shot.py``): the greens of netconvert's program as the env's
+phases, a 5 s minimum green and the junction clearance.
 """
 
 from __future__ import annotations
@@ -17,7 +23,7 @@ from typing import Any
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
 from cvtsc_bench.runner import control_of, observation_of
-from cvtsc_bench.scenario import Scenario, get_scenario
+from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, Scenario, get_scenario, with_overrides
 
 
 def phase_usage(
@@ -76,13 +82,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--demand", default="500-1500")
     parser.add_argument("--seed", type=int, default=300_000)
     parser.add_argument("--duration", type=float, default=1200.0)
+    parser.add_argument(
+        "--as-users-net",
+        action="store_true",
+        help="program greens, 5 s minimum green, junction clearance",
+    )
     args = parser.parse_args(argv)
-    usage = phase_usage(args.scenario, args.controller, args.demand, args.seed, args.duration)
+    scenario = get_scenario(args.scenario)
+    if args.as_users_net:
+        scenario = with_overrides(
+            scenario, light_phases="program", light_clearance=True, min_green=USERS_NET_MIN_GREEN
+        )
+    usage = phase_usage(scenario, args.controller, args.demand, args.seed, args.duration)
     print(f"{args.scenario} {args.controller} {args.demand} seed {args.seed}, {args.duration:g} s; "
           f"each change costs {AMBER + ALL_RED} s of amber and all-red")  # fmt: skip
     for agent, (changes, green) in usage.items():
         seconds = ", ".join(f"phase {p}: {s} s" for p, s in green.items())
         print(f"  {agent}: {changes} phase changes; green {seconds}")
+    total = sum(changes for changes, _ in usage.values())
+    print(f"  {total / (len(usage) * args.duration / 20.0):.2f} changes per 20 s and junction")
     return 0
 
 

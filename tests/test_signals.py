@@ -88,6 +88,8 @@ def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
     green = sum(int(s) for s in re.findall(r"phase \d: (\d+) s", line))
     # fixed-time: 30 s main green, 15 s for each other phase, 5 s of clearance per change
     assert changes >= 3 and green + changes * (AMBER + ALL_RED) <= 200 + AMBER + ALL_RED
+    rate = float(re.search(r"([\d.]+) changes per 20 s", done.stdout).group(1))
+    assert rate == round(changes / (200 / 20), 2)  # one junction: its changes per 20 s
 
 
 def test_phase_usage_reads_a_program_that_sumo_runs_itself() -> None:
