@@ -136,15 +136,15 @@ class Scenario:
 
         ``signals``: a static program the env drives phase by phase; ``static``: the same net,
         its programs running by themselves; ``actuated``: SUMO's own actuated program
-        (netconvert's defaults), which runs by itself. A net with lights of its own keeps them
-        (``actuated`` rebuilds their programs as actuated ones).
+        (netconvert's defaults), which runs by itself. A net with lights of its own keeps them,
+        re-processed by today's netconvert (:func:`signals_netconvert_args`; ``actuated``
+        rebuilds their programs as actuated ones).
         """
         if kind not in TLS_KINDS:
             raise CvtscError(f"unknown signal variant {kind!r}; valid: {', '.join(TLS_KINDS)}")
         if self.own_lights:
-            if kind == "actuated":
-                return _built_signals_net(str(self.net_file), None, kind)
-            return self.net_file
+            own = "actuated" if kind == "actuated" else "signals"  # static: the same file
+            return _built_signals_net(str(self.net_file), None, own)
         if kind == "static":
             kind = "signals"
         if self.directory is not None:
@@ -216,12 +216,20 @@ def signals_netconvert_args(
     net_file: Path, agents: tuple[str, ...] | None, out: Path, kind: str = "signals"
 ) -> list[str]:
     """netconvert arguments that turn a net into its signalized variant (``agents`` None:
-    the net's own lights, their programs rebuilt).
+    the net's own lights: their programs as published, or rebuilt for ``actuated``).
 
     SUMO's actuated programs get the same all-red clearance after every amber as the env's
     own phases (``ALL_RED`` s): netconvert's defaults have none, and with junction collision
     checks on, vehicles that entered on amber then collided with the next phase's.
+
+    A net with lights of its own is always re-processed, its programs kept: the installed
+    netconvert derives each junction's right-of-way anew. A net written by an older one may
+    carry rows today's SUMO would not (in sumolib's RiLSA_example4 ``net.net.xml`` a through
+    link yields to none of the left turns green beside it), and SUMO's vehicles then collide
+    under the net's own program (33 times in two one-hour episodes; none re-processed).
     """
+    if agents is None and kind != "actuated":
+        return ["--sumo-net-file", str(net_file), "-o", str(out)]
     where = ["--tls.rebuild"] if agents is None else ["--tls.set", ",".join(agents)]
     clearance = ["--tls.allred.time", str(ACTUATED_ALL_RED)] if kind == "actuated" else []
     return [

@@ -184,7 +184,30 @@ def test_own_lights_keep_their_program_phases() -> None:
     (inter,) = scenario.signals_network("signals").intersections
     assert inter.program_states == ("GGgrrrGGgrrr", "rrGrrrrrGrrr", "rrrGGgrrrGGg", "rrrrrGrrrrrG")
     assert len(inter.signal_phases) == 4
-    assert scenario.signals_net_file("static") == cross  # fixed-time: the net's own program
+    static = scenario.signals_net_file("static")  # fixed-time: the net's own program,
+    assert static != cross and static == scenario.signals_net_file("signals")  # re-processed
+    assert program_phases(static) == program_phases(cross)
+
+
+def program_phases(net: Path) -> list[tuple[str, str]]:
+    """Every light's phases in a net file: (duration, state) in file order."""
+    return re.findall(r'<phase duration="([\d.]+)"\s+state="([^"]+)"', net.read_text())
+
+
+def test_a_lit_net_runs_with_the_right_of_way_today_s_netconvert_derives(monkeypatch) -> None:
+    """sumolib's RiLSA_example4 was written by an older netconvert: one through link yields to
+    none of the left turns green beside it. Driven as published, its own program collides
+    (5 times in 300 s at seed 0); re-processed, programs kept, it does not."""
+    from cvtsc_bench.scenario import Scenario
+
+    net = SUMO_HOME / "tools/sumolib/scenario/scenarios/RealWorld/RiLSA_example4/net.net.xml"
+    scenario = custom_scenario(net)
+    assert program_phases(scenario.signals_net_file("static")) == program_phases(net)
+    config = RunConfig(scenario=scenario, controller="fixed-time", cav_rate=0.5, episodes=1,
+                       duration=300.0, seed=0, demand="1000-2000")  # fmt: skip
+    assert run(config, progress=False).summary["collisions"] == 0
+    monkeypatch.setattr(Scenario, "signals_net_file", lambda self, kind="signals": self.net_file)
+    assert run(config, progress=False).summary["collisions"] > 0  # the net as published
 
 
 def test_vehicle_reader_reads_zones_as_the_lane_reader_does(monkeypatch) -> None:
@@ -199,12 +222,16 @@ def test_vehicle_reader_reads_zones_as_the_lane_reader_does(monkeypatch) -> None
     assert lanes.summary == vehicles.summary
 
 
-def test_collisions_are_reported_per_junction() -> None:
+def test_collisions_are_reported_per_junction(monkeypatch) -> None:
+    from cvtsc_bench.scenario import Scenario
+
     net = SUMO_HOME / "tools/sumolib/scenario/scenarios/RealWorld/RiLSA_example1/net.net.xml"
+    # as published (not re-processed), the net's own program collides
+    monkeypatch.setattr(Scenario, "signals_net_file", lambda self, kind="signals": self.net_file)
     result = short_run(custom_scenario(net), "fixed-time", duration=600.0)
     found = result_json(result)["collisions_by_junction"]
     total = sum(len(v) for v in found.values())
-    assert total == result.summary["collisions"] > 0  # the net's own program collides
+    assert total == result.summary["collisions"] > 0
     assert all(c["time"] <= 600 and c["lane"] for v in found.values() for c in v)
     assert not math.isnan(result.summary["travel_time_mean"])
 
