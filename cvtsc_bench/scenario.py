@@ -94,6 +94,10 @@ class Scenario:
     own_lights: bool = False
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""
+    reprocess: bool = False
+    """Run the net as the installed netconvert re-writes it (:func:`reprocessed_net`), so
+    that every junction's right-of-way is today's SUMO's. On for users' nets (written by any
+    netconvert); the shipped and generated nets are built with the pinned SUMO already."""
     light_phases: str = "derived"
     """The green phases of the lights added at priority junctions (the signalized variant):
     ``derived`` from the road's rules (``Intersection.signal_phases``: no permissive
@@ -127,8 +131,9 @@ class Scenario:
 
     def network(self) -> Network:
         """The parsed net for courtesy control (cached per scenario file and zone settings)."""
+        net = reprocessed_net(self.net_file) if self.reprocess else self.net_file
         return _cached_network(
-            str(self.net_file), self.zone_range, self.vehicle_spacing, self.agents
+            str(net), self.zone_range, self.vehicle_spacing, self.agents
         ).require_agents()
 
     def signals_net_file(self, kind: str = "signals") -> Path:
@@ -136,15 +141,16 @@ class Scenario:
 
         ``signals``: a static program the env drives phase by phase; ``static``: the same net,
         its programs running by themselves; ``actuated``: SUMO's own actuated program
-        (netconvert's defaults), which runs by itself. A net with lights of its own keeps them,
-        re-processed by today's netconvert (:func:`signals_netconvert_args`; ``actuated``
-        rebuilds their programs as actuated ones).
+        (netconvert's defaults), which runs by itself. A net with lights of its own keeps them
+        (re-processed where :attr:`reprocess` says so; ``actuated`` rebuilds their programs as
+        actuated ones).
         """
         if kind not in TLS_KINDS:
             raise CvtscError(f"unknown signal variant {kind!r}; valid: {', '.join(TLS_KINDS)}")
         if self.own_lights:
-            own = "actuated" if kind == "actuated" else "signals"  # static: the same file
-            return _built_signals_net(str(self.net_file), None, own)
+            if kind == "actuated":
+                return _built_signals_net(str(self.net_file), None, kind)
+            return reprocessed_net(self.net_file) if self.reprocess else self.net_file
         if kind == "static":
             kind = "signals"
         if self.directory is not None:
@@ -222,11 +228,10 @@ def signals_netconvert_args(
     own phases (``ALL_RED`` s): netconvert's defaults have none, and with junction collision
     checks on, vehicles that entered on amber then collided with the next phase's.
 
-    A net with lights of its own is always re-processed, its programs kept: the installed
-    netconvert derives each junction's right-of-way anew. A net written by an older one may
-    carry rows today's SUMO would not (in sumolib's RiLSA_example4 ``net.net.xml`` a through
-    link yields to none of the left turns green beside it), and SUMO's vehicles then collide
-    under the net's own program (33 times in two one-hour episodes; none re-processed).
+    With ``agents`` None and any other kind: the net re-processed, its programs kept
+    (:func:`reprocessed_net`). In sumolib's RiLSA_example4 ``net.net.xml``, as published, a
+    through link yields to none of the left turns green beside it, and SUMO's vehicles
+    collide under the net's own program (``tests/test_real_nets.py``).
     """
     if agents is None and kind != "actuated":
         return ["--sumo-net-file", str(net_file), "-o", str(out)]
@@ -242,6 +247,16 @@ def signals_netconvert_args(
         "-o",
         str(out),
     ]
+
+
+def reprocessed_net(net_file: Path) -> Path:
+    """``net_file`` as the installed netconvert writes it (``netconvert -s NET -o COPY``, once
+    per process, in a temp folder): the same roads, connections and light programs, each
+    junction's right-of-way derived anew. A net written by an older netconvert may carry rows
+    today's would not: on SUMO's own ``game/DRT`` OpenStreetMap import 222 of 4206 differ
+    (``experiments/right_of_way_drift.py``), and a 30-minute road-signs episode there
+    collided twice as published, never re-processed; on ``game/bs3d`` it jammed."""
+    return _built_signals_net(str(net_file), None, "signals")
 
 
 @cache
@@ -410,6 +425,7 @@ def custom_scenario(
         route_file=Path(route_file) if route_file else None,
         cav_types=tuple(cav_types),
         own_lights=network.light_junctions > 0,
+        reprocess=True,
         courtesy_clearance=True,
         light_clearance=True,
         min_green=USERS_NET_MIN_GREEN,

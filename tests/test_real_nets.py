@@ -14,7 +14,13 @@ from conftest import netconvert, run_cli
 
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.runner import RunConfig, result_json, run
-from cvtsc_bench.scenario import _cached_network, custom_scenario
+from cvtsc_bench.scenario import (
+    _cached_network,
+    custom_scenario,
+    get_scenario,
+    reprocessed_net,
+    with_overrides,
+)
 from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary, sumo_example_nets
 
 SUMO_HOME = Path(ensure_sumo_home() or ".")
@@ -194,20 +200,30 @@ def program_phases(net: Path) -> list[tuple[str, str]]:
     return re.findall(r'<phase duration="([\d.]+)"\s+state="([^"]+)"', net.read_text())
 
 
-def test_a_lit_net_runs_with_the_right_of_way_today_s_netconvert_derives(monkeypatch) -> None:
+def test_a_lit_net_runs_with_the_right_of_way_today_s_netconvert_derives() -> None:
     """sumolib's RiLSA_example4 was written by an older netconvert: one through link yields to
     none of the left turns green beside it. Driven as published, its own program collides
     (5 times in 300 s at seed 0); re-processed, programs kept, it does not."""
-    from cvtsc_bench.scenario import Scenario
-
     net = SUMO_HOME / "tools/sumolib/scenario/scenarios/RealWorld/RiLSA_example4/net.net.xml"
     scenario = custom_scenario(net)
     assert program_phases(scenario.signals_net_file("static")) == program_phases(net)
-    config = RunConfig(scenario=scenario, controller="fixed-time", cav_rate=0.5, episodes=1,
-                       duration=300.0, seed=0, demand="1000-2000")  # fmt: skip
-    assert run(config, progress=False).summary["collisions"] == 0
-    monkeypatch.setattr(Scenario, "signals_net_file", lambda self, kind="signals": self.net_file)
-    assert run(config, progress=False).summary["collisions"] > 0  # the net as published
+    published = with_overrides(scenario, reprocess=False)
+    assert published.signals_net_file("static") == net
+    collisions = []
+    for each in (scenario, published):
+        config = RunConfig(scenario=each, controller="fixed-time", cav_rate=0.5, episodes=1,
+                           duration=300.0, seed=0, demand="1000-2000")  # fmt: skip
+        collisions.append(run(config, progress=False).summary["collisions"])
+    assert collisions[0] == 0 < collisions[1]
+
+
+def test_a_users_net_runs_re_processed_and_a_shipped_one_as_committed() -> None:
+    drt = SUMO_HOME / "tools" / "game" / "DRT" / "osm.net.xml"
+    users = custom_scenario(drt)
+    assert users.reprocess and users.network().path == reprocessed_net(drt) != drt
+    assert with_overrides(users, reprocess=False).network().path == drt
+    t3 = get_scenario("t3")
+    assert not t3.reprocess and t3.network().path == t3.net_file
 
 
 def test_vehicle_reader_reads_zones_as_the_lane_reader_does(monkeypatch) -> None:
@@ -222,13 +238,10 @@ def test_vehicle_reader_reads_zones_as_the_lane_reader_does(monkeypatch) -> None
     assert lanes.summary == vehicles.summary
 
 
-def test_collisions_are_reported_per_junction(monkeypatch) -> None:
-    from cvtsc_bench.scenario import Scenario
-
+def test_collisions_are_reported_per_junction() -> None:
     net = SUMO_HOME / "tools/sumolib/scenario/scenarios/RealWorld/RiLSA_example1/net.net.xml"
-    # as published (not re-processed), the net's own program collides
-    monkeypatch.setattr(Scenario, "signals_net_file", lambda self, kind="signals": self.net_file)
-    result = short_run(custom_scenario(net), "fixed-time", duration=600.0)
+    published = with_overrides(custom_scenario(net), reprocess=False)  # its program collides
+    result = short_run(published, "fixed-time", duration=600.0)
     found = result_json(result)["collisions_by_junction"]
     total = sum(len(v) for v in found.values())
     assert total == result.summary["collisions"] > 0
