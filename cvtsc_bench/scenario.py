@@ -253,9 +253,9 @@ def reprocessed_net(net_file: Path) -> Path:
     """``net_file`` as the installed netconvert writes it (``netconvert -s NET -o COPY``, once
     per process, in a temp folder): the same roads, connections and light programs, each
     junction's right-of-way derived anew. A net written by an older netconvert may carry rows
-    today's would not: on SUMO's own ``game/DRT`` OpenStreetMap import 222 of 4206 differ
-    (``experiments/right_of_way_drift.py``), and a 30-minute road-signs episode there
-    collided twice as published, never re-processed; on ``game/bs3d`` it jammed."""
+    today's would not: on SUMO's own ``game/DRT`` OpenStreetMap import 222 of 4206 differ,
+    and a 30-minute road-signs episode there collided twice as published, never
+    re-processed; on ``game/bs3d`` it jammed (``experiments/right_of_way_drift.py --run``)."""
     return _built_signals_net(str(net_file), None, "signals")
 
 
