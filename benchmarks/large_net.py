@@ -5,7 +5,9 @@ timed as whole processes (imports and results included), and under ``courteous``
 
 The net is ``tools/game/DRT/osm.net.xml`` (an OpenStreetMap import, 337 agents); the demand is
 made by SUMO's own ``randomTrips.py --vclass passenger --validate`` (one trip every
-``--period`` seconds for an hour, seed ``--seed``), so both sides read the same routes.
+``--period`` seconds for an hour, seed ``--seed``), so both sides read the same routes. The
+env runs a user's net re-processed by the installed netconvert (``Scenario.reprocess``), so
+``sumo`` runs that copy too; the env's whole process includes making it (about 1 s here).
 Each command runs ``--repeats`` times, interleaved; the table shows the median wall time and
 the largest resident memory of each.
 
@@ -37,7 +39,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from cvtsc_bench.scenario import PINNED_SUMO_OPTIONS
+from cvtsc_bench.scenario import PINNED_SUMO_OPTIONS, reprocessed_net
 from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary, sumo_version
 
 DURATION = 3600
@@ -60,7 +62,7 @@ def make_routes(net: Path, folder: Path, period: float, seed: int) -> Path:
     routes = folder / "trips.rou.xml"
     env = {**os.environ, "PATH": f"{Path(sumo_binary('duarouter')).parent}:{os.environ['PATH']}"}
     subprocess.run(
-        [sys.executable, str(home / "tools" / "randomTrips.py"), "-n", str(net),
+        [sys.executable, str(home / "tools" / "randomTrips.py"), "-n", str(reprocessed_net(net)),
          "-o", str(folder / "trips.xml"), "-r", str(routes), "--vclass", "passenger",
          "--validate", "--end", str(DURATION), "--period", str(period), "--seed", str(seed)],
         check=True, capture_output=True, env=env, cwd=folder,
@@ -85,9 +87,9 @@ def phases(net: Path, routes: Path, folder: Path) -> None:
         env.step(dict.fromkeys(env.agents, 0))
     stepped = time.perf_counter()
     env.close()
-    libsumo.start([sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *PINNED_SUMO_OPTIONS,
-                   "--seed", "0", "--end", str(DURATION), "--no-step-log", "true",
-                   "--no-warnings", "true"])  # fmt: skip
+    libsumo.start([sumo_binary("sumo"), "-n", str(reprocessed_net(net)), "-r", str(routes),
+                   *PINNED_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION),
+                   "--no-step-log", "true", "--no-warnings", "true"])  # fmt: skip
     alone = time.perf_counter()
     while libsumo.simulation.getTime() < DURATION:
         libsumo.simulationStep()
@@ -120,8 +122,8 @@ def floor(net: Path, routes: Path, repeats: int) -> None:
     counted = {"vehicles": 0, "in a zone": 0, "samples": 0}
     cuts = np.cumsum([0, *sizes]).tolist()
     slices = [(a, cuts[k], cuts[k + 1]) for k, a in enumerate(names)]
-    command = [sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *PINNED_SUMO_OPTIONS,
-               "--seed", "0", "--end", str(DURATION), "--no-step-log", "true",
+    command = [sumo_binary("sumo"), "-n", str(reprocessed_net(net)), "-r", str(routes),
+               *PINNED_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION), "--no-step-log", "true",
                "--no-warnings", "true"]  # fmt: skip
 
     def episode(reads: bool, outputs: bool) -> float:
@@ -241,8 +243,9 @@ def main() -> None:
         outputs = ["--statistic-output", str(folder / "stats.xml"),
                    "--collision-output", str(folder / "collisions.xml")]  # fmt: skip
         quiet = ["--no-step-log", "true", "--no-warnings", "true"]
-        sumo = [sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *PINNED_SUMO_OPTIONS,
-                "--seed", "0", "--end", str(DURATION), *outputs, *quiet]  # fmt: skip
+        sumo = [sumo_binary("sumo"), "-n", str(reprocessed_net(net)), "-r", str(routes),
+                *PINNED_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION), *outputs,
+                *quiet]  # fmt: skip
         commands = {
             "sumo": sumo,
             "rs": [*cli, "--controller", "rs"],
