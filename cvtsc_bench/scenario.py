@@ -273,7 +273,12 @@ def _built_signals_net(net_file: str, agents: tuple[str, ...] | None, kind: str)
     cmd = [sumo_binary("netconvert"), *signals_netconvert_args(Path(net_file), agents, out, kind)]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
-        raise CvtscError(f"cannot build the signalized variant of {net_file}: {done.stderr[:300]}")
+        what = (
+            "re-process"
+            if agents is None and kind != "actuated"
+            else f"build the {kind} variant of"
+        )
+        raise CvtscError(f"netconvert could not {what} {net_file}: {done.stderr[:300]}")
     return out
 
 

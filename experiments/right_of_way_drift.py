@@ -22,8 +22,9 @@ from pathlib import Path
 
 from lights_zero_shot import real_nets
 
+from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.runner import RunConfig, run
-from cvtsc_bench.scenario import _cached_network, custom_scenario, reprocessed_net, with_overrides
+from cvtsc_bench.scenario import custom_scenario, reprocessed_net, with_overrides
 from cvtsc_bench.sumo_home import ensure_sumo_home
 
 REQUEST = re.compile(r'<request index="(\d+)"\s+response="([01]+)"\s+foes="([01]+)"')
@@ -47,8 +48,11 @@ def requests(net: Path) -> dict[tuple[str, int], tuple[str, str]]:
 def both_ways(net: Path, demand: str, duration: float, seed: int) -> str:
     """One episode of ``net`` as published and re-processed, as a line of figures."""
     scenario = custom_scenario(net)
-    priority = _cached_network(str(net), scenario.zone_range, scenario.vehicle_spacing, None)
-    controller = "rs" if priority.intersections else "fixed-time"
+    try:
+        scenario.network()  # has it priority junctions?
+        controller = "rs"
+    except CvtscError:
+        controller = "fixed-time"
     cells = []
     for reprocess in (False, True):
         config = RunConfig(scenario=with_overrides(scenario, reprocess=reprocess),
