@@ -418,7 +418,12 @@ def custom_scenario(
     least :data:`USERS_NET_MIN_GREEN` s.
     """
     net_path = Path(net_file)
-    network = _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)
+    try:
+        runs_on = reprocessed_net(net_path)  # what network() parses: parsed once
+    except CvtscError:
+        _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)  # a clear error
+        raise
+    network = _cached_network(str(runs_on), zone_range, VEHICLE_SPACING, None)
     if not network.intersections and not network.light_junctions:
         network.require_agents()  # one line: nothing to control
     scenario = Scenario(
