@@ -9,6 +9,7 @@ scenario through :func:`custom_scenario`. The env never branches on a scenario's
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
@@ -222,19 +223,12 @@ def signals_netconvert_args(
     net_file: Path, agents: tuple[str, ...] | None, out: Path, kind: str = "signals"
 ) -> list[str]:
     """netconvert arguments that turn a net into its signalized variant (``agents`` None:
-    the net's own lights: their programs as published, or rebuilt for ``actuated``).
+    the net's own lights, their programs rebuilt).
 
     SUMO's actuated programs get the same all-red clearance after every amber as the env's
     own phases (``ALL_RED`` s): netconvert's defaults have none, and with junction collision
     checks on, vehicles that entered on amber then collided with the next phase's.
-
-    With ``agents`` None and any other kind: the net re-processed, its programs kept
-    (:func:`reprocessed_net`). In sumolib's RiLSA_example4 ``net.net.xml``, as published, a
-    through link yields to none of the left turns green beside it, and SUMO's vehicles
-    collide under the net's own program (``tests/test_real_nets.py``).
     """
-    if agents is None and kind != "actuated":
-        return ["--sumo-net-file", str(net_file), "-o", str(out)]
     where = ["--tls.rebuild"] if agents is None else ["--tls.set", ",".join(agents)]
     clearance = ["--tls.allred.time", str(ACTUATED_ALL_RED)] if kind == "actuated" else []
     return [
@@ -253,31 +247,48 @@ def reprocessed_net(net_file: Path) -> Path:
     """``net_file`` as the installed netconvert writes it (``netconvert -s NET -o COPY``, once
     per process, in a temp folder): the same roads, connections and light programs, each
     junction's right-of-way derived anew. A net written by an older netconvert may carry rows
-    today's would not: on SUMO's own ``game/DRT`` OpenStreetMap import 222 of 4206 differ,
-    and a 30-minute road-signs episode there collided twice as published, never
-    re-processed; on ``game/bs3d`` it jammed (``experiments/right_of_way_drift.py --run``)."""
-    return _built_signals_net(str(net_file), None, "signals")
+    today's would not: in sumolib's RiLSA_example4 ``net.net.xml`` a through link yields to
+    none of the left turns green beside it, and SUMO's vehicles collide under the net's own
+    program (``tests/test_real_nets.py``); on SUMO's own ``game/DRT`` OpenStreetMap import
+    222 of 4206 rows differ, and a 30-minute road-signs episode there collided twice as
+    published, never re-processed; on ``game/bs3d`` it jammed
+    (``experiments/right_of_way_drift.py --run``)."""
+    return _reprocessed_net(str(net_file))
+
+
+@cache
+def _reprocessed_net(net_file: str) -> Path:
+    return _netconvert_copy(
+        net_file, "reprocessed", lambda out: ["--sumo-net-file", net_file, "-o", str(out)],
+        "re-process",
+    )  # fmt: skip
 
 
 @cache
 def _built_signals_net(net_file: str, agents: tuple[str, ...] | None, kind: str) -> Path:
     """Build (once per process) the signalized variant of a user's net in a temp folder."""
+    return _netconvert_copy(
+        net_file, kind, lambda out: signals_netconvert_args(Path(net_file), agents, out, kind),
+        f"build the {kind} variant of",
+    )  # fmt: skip
+
+
+def _netconvert_copy(
+    net_file: str, label: str, arguments: Callable[[Path], list[str]], what: str
+) -> Path:
+    """Run netconvert on ``net_file`` into ``STEM.LABEL.net.xml`` in a new temp folder
+    (``arguments(out)``); its failure is one line saying it could not ``what`` the net."""
     import subprocess
     import tempfile
 
     from cvtsc_bench.sumo_home import sumo_binary
 
-    out = Path(tempfile.mkdtemp(prefix="cvtsc-signals-")) / (
-        net_stem(Path(net_file)) + f".{kind}.net.xml"
+    out = Path(tempfile.mkdtemp(prefix="cvtsc-net-")) / (
+        net_stem(Path(net_file)) + f".{label}.net.xml"
     )
-    cmd = [sumo_binary("netconvert"), *signals_netconvert_args(Path(net_file), agents, out, kind)]
-    done = subprocess.run(cmd, capture_output=True, text=True)
+    done = subprocess.run([sumo_binary("netconvert"), *arguments(out)], capture_output=True,
+                          text=True)  # fmt: skip
     if done.returncode != 0:
-        what = (
-            "re-process"
-            if agents is None and kind != "actuated"
-            else f"build the {kind} variant of"
-        )
         raise CvtscError(f"netconvert could not {what} {net_file}: {done.stderr[:300]}")
     return out
 

@@ -1,7 +1,7 @@
 """Which nets inside the installed SUMO package carry a right-of-way that today's netconvert
 would not derive: for each net with lights of its own, the junction ``<request>`` rows that
 change when the net is re-processed (``netconvert -s NET -o COPY``, what the env runs; see
-``cvtsc_bench.scenario.signals_netconvert_args``).
+``cvtsc_bench.scenario.reprocessed_net``).
 
     python experiments/right_of_way_drift.py [--all]
     python experiments/right_of_way_drift.py --run --nets game/DRT,game/bs3d --duration 1800
@@ -15,7 +15,6 @@ mean travel time, throughput and collisions side by side.
 from __future__ import annotations
 
 import argparse
-import gzip
 import re
 import sys
 from pathlib import Path
@@ -23,6 +22,7 @@ from pathlib import Path
 from lights_zero_shot import real_nets
 
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.network import read_text
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import custom_scenario, reprocessed_net, with_overrides
 from cvtsc_bench.sumo_home import ensure_sumo_home
@@ -33,11 +33,8 @@ JUNCTION = re.compile(r'<junction id="([^"]+)"')
 
 def requests(net: Path) -> dict[tuple[str, int], tuple[str, str]]:
     """(junction, link index) -> (response, foes) of every ``<request>`` row in a net file."""
-    opener = gzip.open if net.suffix == ".gz" else open
-    with opener(net, "rt") as fh:
-        text = fh.read()
     found, junction = {}, ""
-    for line in text.splitlines():
+    for line in read_text(net).splitlines():
         if (head := JUNCTION.search(line)) is not None:
             junction = head.group(1)
         elif (row := REQUEST.search(line)) is not None:
