@@ -32,7 +32,7 @@ import json
 import sys
 from pathlib import Path
 
-from phase_usage import phase_usage
+from phase_usage import changes_per, phase_usage
 
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.errors import CvtscError
@@ -92,9 +92,8 @@ def held_out_scenarios(
 def changes_per_window(scenario: Scenario, agent: str, demand: str, duration: float) -> float:
     """The agent's phase changes per :data:`CHANGE_WINDOW` s and junction, first episode."""
     controller = load_controller(AGENT, agent_file=agent)
-    usage = phase_usage(scenario, controller, demand, SEED, duration)
-    changes = sum(n for n, _ in usage.values())
-    return changes / (len(usage) * duration / CHANGE_WINDOW)
+    return changes_per(phase_usage(scenario, controller, demand, SEED, duration), duration,
+                       CHANGE_WINDOW)  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -75,6 +75,13 @@ def phase_usage(
     return {a: (changes[a], dict(sorted(green[a].items()))) for a in changes}
 
 
+def changes_per(
+    usage: dict[str, tuple[int, dict[int, int]]], duration: float, window: float = 20.0
+) -> float:
+    """Phase changes per ``window`` s and junction, over a :func:`phase_usage` episode."""
+    return sum(changes for changes, _ in usage.values()) / (len(usage) * duration / window)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--scenario", default="corridor")
@@ -99,8 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     for agent, (changes, green) in usage.items():
         seconds = ", ".join(f"phase {p}: {s} s" for p, s in green.items())
         print(f"  {agent}: {changes} phase changes; green {seconds}")
-    total = sum(changes for changes, _ in usage.values())
-    print(f"  {total / (len(usage) * args.duration / 20.0):.2f} changes per 20 s and junction")
+    print(f"  {changes_per(usage, args.duration):.2f} changes per 20 s and junction")
     return 0
 
 
