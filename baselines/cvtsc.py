@@ -17,9 +17,11 @@ from typing import Any
 import numpy as np
 
 from cvtsc_bench import shipped
+from cvtsc_bench.baselines.courteous import RuleCourteous
 from cvtsc_bench.controllers import Controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path
+from cvtsc_bench.observation import SlotObservation
 from cvtsc_bench.tokens import PHASE_FEATURES, action_features, resting_action
 
 
@@ -97,6 +99,9 @@ class CvtscAgent(Controller):
         self.agent_name = ""
         self.universal: UniversalCvtsc | None = None
         """Acts instead where no specialist ships (see :meth:`falls_back_on`)."""
+        self.slot_encoders: dict[str, SlotObservation] = {}
+        """On an env giving token observations (a distillation teacher's): each agent's slot
+        observation, encoded here from its zone."""
 
     def _specialist_ships(self, scenario_name: str) -> bool:
         if self.variant is not None:
@@ -158,9 +163,15 @@ class CvtscAgent(Controller):
             self.agent_name = choose_agent(scenario, env.cav_rate, self.variant, self.controls)
             entry = agent_index(scenario)[self.agent_name]
             agent = AgentFile.load(agents_folder(scenario) / entry["file"])
-        self.policies = {}
+        self.policies, self.slot_encoders, self.env = {}, {}, env
         for a in env.possible_agents:
-            obs_dim = int(np.prod(env.observation_space(a).shape))
+            shape = env.observation_space(a).shape
+            if shape is None:  # the token observation: the agent reads the paper's slots
+                inter, zone_range = env.intersection(a), env.scenario.zone_range
+                encoder = SlotObservation(inter, zone_range, env.duration, self.controls == "cav")
+                self.slot_encoders[a] = encoder
+                shape = (encoder.size,)
+            obs_dim = int(np.prod(shape))
             if agent.policy.obs_dim != obs_dim or agent.policy.n_actions != env.action_space(a).n:
                 raise CvtscError(
                     f"agent {self.agent_name} was trained for another layout than {a} of "
@@ -171,10 +182,41 @@ class CvtscAgent(Controller):
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         if self.universal is not None:
             return self.universal.act(observations, infos)
+        if self.slot_encoders:
+            now, env = self.env.time, self.env
+            observations = {
+                a: self.slot_encoders[a].encode(env.zone_vehicles(a), now)
+                if infos[a]["needs_action"] else None
+                for a in observations
+            }  # fmt: skip
         return {
             a: self.policies[a].greedy(obs) if infos[a]["needs_action"] else 0
             for a, obs in observations.items()
         }
+
+
+class SpecialistOrRule(Controller):
+    """A teacher for distilling the shipped agents into a layout-free policy (``teacher =
+    "cvtsc_bench.baselines.cvtsc:SpecialistOrRule"`` in a training config): on each
+    episode's scenario the specialist ``cvtsc`` picks there (nearest CAV rate) where one
+    ships, else the ``courteous`` rule; never the universal agent. Acts on slot and token
+    observations alike."""
+
+    name = "specialist-or-courteous"
+    controls = "cav"
+
+    def __init__(self) -> None:
+        self.specialist = CvtscAgent()
+        self.rule = RuleCourteous()
+        self.acting: Controller = self.rule
+
+    def reset(self, env: Any) -> None:
+        ships = self.specialist._specialist_ships(env.scenario.name)
+        self.acting = self.specialist if ships else self.rule
+        self.acting.reset(env)
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        return self.acting.act(observations, infos)
 
 
 class LearnedTrafficLights(CvtscAgent):

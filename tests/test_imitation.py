@@ -242,3 +242,38 @@ def test_a_checkpoint_with_one_optimizer_group_resumes_grouped() -> None:
     grouped.load_state_dict(grouped_optimizer_state(net, single.state_dict()))
     for param in net.parameters():
         assert torch.equal(grouped.state[param]["exp_avg"], single.state[param]["exp_avg"])
+
+
+def _actions_played(controller: str, scenario: str, observation: str) -> list[dict[str, int]]:
+    """The actions ``controller`` takes in a short 1000-2000 v/h episode (seed 900000)."""
+    from cvtsc_bench.controllers import load_controller
+    from cvtsc_bench.env import parallel_env
+
+    env = parallel_env(scenario, cav_rate=0.5, duration=300.0, demand="1000-2000",
+                       observation=observation)  # fmt: skip
+    chosen = load_controller(controller)
+    observations, infos = env.reset(seed=900000)
+    chosen.reset(env)
+    played = []
+    while env.agents:
+        actions = chosen.act(observations, infos)
+        played.append(actions)
+        observations, _, _, _, infos = env.step(actions)
+    env.close()
+    return played
+
+
+SPECIALIST_TEACHER = "cvtsc_bench.baselines.cvtsc:SpecialistOrRule"
+
+
+def test_a_specialist_teaches_on_the_token_observation_as_it_acts_on_its_own() -> None:
+    on_slots = _actions_played("cvtsc", "t3", "slots")
+    assert sum(any(a.values()) for a in on_slots) >= 10  # a5 halts CAVs in this episode
+    assert _actions_played("cvtsc", "t3", "tokens") == on_slots
+    assert _actions_played(SPECIALIST_TEACHER, "t3", "tokens") == on_slots
+
+
+def test_where_no_specialist_ships_the_teacher_is_the_courteous_rule() -> None:
+    rule = _actions_played("courteous", "random-junction:5", "tokens")
+    assert any(any(a.values()) for a in rule)
+    assert _actions_played(SPECIALIST_TEACHER, "random-junction:5", "tokens") == rule

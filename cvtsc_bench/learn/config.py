@@ -20,7 +20,10 @@ class TrainConfig:
 
     scenario: str = "t3"
     """Scenario id or name the agent is trained on; ``mixture``: each episode draws a
-    generated junction (seeds 0-999) or, one time in four, a shipped scenario."""
+    generated junction (seeds 0-999) or, with ``shipped_share``, a shipped scenario."""
+    shipped_share: float = 0.25
+    """Mixtures only: share of the episodes played on the shipped scenarios (t3, tulla, the
+    corridor); the rest on generated nets. 1: the shipped ones only."""
     grid_share: float = 0.0
     """Mixtures only: share of the generated episodes played on a generated grid
     (``random-grid``, seeds 0-999: roads that form loops) instead of a chain; 0 leaves every

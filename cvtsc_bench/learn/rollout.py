@@ -30,8 +30,6 @@ MIXTURE = "mixture"
 MIXTURE_SHIPPED = ("t3-v0", "tulla-v0", "corridor-v0")
 """The shipped scenarios of a mixture, versions pinned: a run's episodes stay the same when
 a scenario gets a new version."""
-MIXTURE_SHIPPED_SHARE = 0.25
-"""Share of a mixture's episodes on the shipped scenarios; the rest on generated junctions."""
 TRAIN_JUNCTIONS = 1000
 """A mixture draws generated nets (chains, or grids: ``grid_share``) from seeds 0-999, far from
 the held-out seeds."""
@@ -58,7 +56,7 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             scenario = get_scenario(config.scenario)
     else:
         rng = np.random.default_rng([seed, 1])
-        if rng.random() < MIXTURE_SHIPPED_SHARE:
+        if rng.random() < config.shipped_share:
             scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED)))
         else:
             member = int(rng.integers(0, TRAIN_JUNCTIONS))

@@ -401,6 +401,8 @@ def _check_settings(config: TrainConfig) -> None:
         raise CvtscError("policy_learning_rate is for token policies (observation = 'tokens')")
     if not 0.0 <= config.published_share <= 1.0:
         raise CvtscError("published_share is a share of episodes, from 0 to 1")
+    if not 0.0 <= config.shipped_share <= 1.0:
+        raise CvtscError("shipped_share is a share of a mixture's episodes, from 0 to 1")
     if not 0.0 <= config.grid_share <= 1.0 or (config.grid_share and config.scenario != MIXTURE):
         raise CvtscError("grid_share is a share (0 to 1) of a mixture's generated episodes")
     seed = parse_instance(config.scenario)
