@@ -277,3 +277,43 @@ def test_where_no_specialist_ships_the_teacher_is_the_courteous_rule() -> None:
     rule = _actions_played("courteous", "random-junction:5", "tokens")
     assert any(any(a.values()) for a in rule)
     assert _actions_played(SPECIALIST_TEACHER, "random-junction:5", "tokens") == rule
+
+
+def test_dagger_plays_the_policy_and_learns_the_teachers_labels_for_its_states(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``dagger_iterations``: after cloning, the student plays, the teacher labels each of
+    its decisions, and the update fits those labels (not the student's own actions)."""
+    torch.manual_seed(0)
+    student = {TOKENS: TokenActorCritic(width=16).frozen()}
+    dagger = replace(TEACHING, teacher_iterations=0, dagger_iterations=1)
+    batch = collect_episode(dagger, student, seed=12, watch=True)["batches"][TOKENS]
+    alone = collect_episode(dagger, student, seed=12)["batches"][TOKENS]
+    assert np.array_equal(batch["actions"], alone["actions"])  # the student played
+    assert (batch["taught"] >= 0).all() and (alone["taught"] == -1).all()
+    assert (batch["taught"] != batch["actions"]).mean() > 0.3  # an untrained student errs
+
+    monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
+    cfg = replace(_taught_for_one_iteration(dagger_iterations=1), total_steps=450)
+    Trainer(cfg, tmp_path / "run").train(progress=False)
+    with open(tmp_path / "run" / "progress.csv", newline="") as fh:
+        cloned, daggered, tuned = csv.DictReader(fh)
+    assert cloned["imitation/accuracy"] and daggered["imitation/accuracy"]
+    assert tuned["approx_kl"] and not daggered["approx_kl"]
+    assert AgentFile.load(tmp_path / "run" / "taught.pt").meta["iteration"] == 2
+
+
+def test_dagger_learns_the_labels_not_the_actions_played() -> None:
+    """The DAgger update's targets are the teacher's labels: fitting them raises the
+    student's agreement with the teacher on the states it reached itself."""
+    torch.manual_seed(0)
+    policy = TokenActorCritic(width=16)
+    dagger = replace(TEACHING, teacher_iterations=0, dagger_iterations=1, epochs=20)
+    batch = collect_episode(dagger, {TOKENS: policy.frozen()}, seed=12, watch=True)
+    batch = batch["batches"][TOKENS]
+    trainer = Trainer(replace(dagger, workers=1), Path("unused"))
+    trainer.policies[TOKENS].load_state_dict(policy.state_dict())
+    stats = trainer._update(trainer.policies[TOKENS], trainer.optimizers[TOKENS], batch)
+    logits, _ = trainer.policies[TOKENS].frozen().forward(batch["obs"])
+    assert stats["imitation/accuracy"] > 0.0
+    assert (logits.argmax(axis=1) == batch["taught"]).mean() > 0.75

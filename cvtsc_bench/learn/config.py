@@ -113,6 +113,12 @@ class TrainConfig:
     ``total_steps``. Empty: none."""
     teacher_iterations: int = 0
     """Iterations the ``teacher`` plays before PPO takes over."""
+    dagger_iterations: int = 0
+    """Iterations after the ``teacher``'s in which the policy plays and the teacher names its
+    choice at every decision the policy takes; the policy learns those choices, the value the
+    returns (DAgger). A cloned policy meets states its teacher never led to (having halted
+    where the teacher would not, it halts on), and cloning alone never shows it the teacher's
+    way out of them. ``taught.pt`` is saved at their end."""
     teacher_coef: float = 0.0
     """Once PPO runs, the ``teacher`` keeps watching: it names its choice at each of the
     policy's own decisions, and a cross-entropy towards that choice with this weight joins

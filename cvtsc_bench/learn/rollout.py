@@ -147,7 +147,11 @@ class Trajectory:
 
 
 def collect_episode(
-    config: TrainConfig, policies: dict[str, Actor], seed: int, teach: bool = False
+    config: TrainConfig,
+    policies: dict[str, Actor],
+    seed: int,
+    teach: bool = False,
+    watch: bool = False,
 ) -> dict[str, Any]:
     """One training episode; returns per-layout batches with advantages and returns.
 
@@ -157,10 +161,11 @@ def collect_episode(
     actions instead and the policy is not run (the batch's actions are its choices, with no
     log-probability; values and returns are the policy's, as in PPO). With a
     ``teacher_coef`` the teacher watches the policy's episodes too and its choice at each
-    decision goes into the batch (``taught``; :data:`NO_LABEL` where it does not watch)."""
+    decision goes into the batch (``taught``; :data:`NO_LABEL` where it does not watch), and
+    so it does with ``watch`` (DAgger: ``dagger_iterations``)."""
     rng = np.random.default_rng(seed)
     env = make_env(config, config.episode_duration, config.demand, seed)
-    watch = bool(config.teacher) and (teach or config.teacher_coef > 0)
+    watch = bool(config.teacher) and (teach or watch or config.teacher_coef > 0)
     teacher = load_controller(config.teacher) if watch else None
     gamma = config.gamma
     layout = {a: layout_key(env, a) for a in env.possible_agents}

@@ -294,7 +294,7 @@ class Trainer:
         self.wall += time.perf_counter() - started
         if improved:
             self.save_agent("best.pt", {"selected_by": "mean eval travel time over the levels"})
-        if cfg.teacher_iterations and self.iteration == cfg.teacher_iterations:
+        if imitation_iterations(cfg) and self.iteration == imitation_iterations(cfg):
             # the cloned policy and its critic: what a variant of the run can start from
             self.save_agent("taught.pt", {"selected_by": f"the end of {cfg.teacher}'s iterations"})
         stats.update(
@@ -312,7 +312,8 @@ class Trainer:
         base = cfg.seed * 1_000_000 + iteration * cfg.episodes_per_iteration
         seeds = [base + j for j in range(cfg.episodes_per_iteration)]
         teach = iteration < cfg.teacher_iterations
-        return [executor.submit(collect_episode, cfg, policies, s, teach) for s in seeds]
+        watch = iteration < imitation_iterations(cfg)
+        return [executor.submit(collect_episode, cfg, policies, s, teach, watch) for s in seeds]
 
     def _iterate(self, executor: Executor) -> dict[str, float]:
         """Collect this iteration's episodes and update on them.
@@ -355,7 +356,9 @@ class Trainer:
         self, policy: Any, optimizer: torch.optim.Optimizer, batch: dict[str, Any]
     ) -> dict[str, float]:
         cfg = self.config
-        cloning = self.iteration < cfg.teacher_iterations
+        cloning = self.iteration < imitation_iterations(cfg)
+        if cloning and self.iteration >= cfg.teacher_iterations:  # DAgger: the policy played
+            batch = {**batch, "actions": batch["taught"]}
         if len(optimizer.param_groups) > 1:  # a token policy: its own rate once PPO runs
             rate = cfg.learning_rate if cloning else cfg.policy_learning_rate or cfg.learning_rate
             optimizer.param_groups[0]["lr"] = rate
@@ -382,6 +385,11 @@ class Trainer:
         return summarize_eval([t.result() for t in tasks])
 
 
+def imitation_iterations(config: TrainConfig) -> int:
+    """Iterations in which the policy learns the teacher's choices (cloning, then DAgger)."""
+    return config.teacher_iterations + config.dagger_iterations if config.teacher else 0
+
+
 def _check_settings(config: TrainConfig) -> None:
     """The ``teacher`` and ``rule_reference`` load and act on what this run trains, and the
     fields that go with them are consistent (one line naming the mismatch otherwise)."""
@@ -395,8 +403,12 @@ def _check_settings(config: TrainConfig) -> None:
             raise CvtscError(
                 f"{field_name} {name} acts on {other}; this run trains a controller of {controls}"
             )
-    if (config.teacher_iterations or config.teacher_coef) and not config.teacher:
-        raise CvtscError("teacher_iterations or teacher_coef is set but no teacher is named")
+    if (config.teacher_iterations or config.dagger_iterations or config.teacher_coef) and not (
+        config.teacher
+    ):
+        raise CvtscError(
+            "teacher_iterations, dagger_iterations or teacher_coef is set but no teacher is named"
+        )
     if config.policy_learning_rate and config.observation != TOKENS:
         raise CvtscError("policy_learning_rate is for token policies (observation = 'tokens')")
     if not 0.0 <= config.published_share <= 1.0:
