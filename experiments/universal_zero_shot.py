@@ -11,6 +11,11 @@ to the rule and to road signs (the issue's targets: <= 0.8x and <= 0.4x).
     python experiments/universal_zero_shot.py --agent training/universal-s2/best.pt
     python experiments/universal_zero_shot.py --agent A.pt --generated 3 --episodes 2 \
         --duration 1200
+    python experiments/universal_zero_shot.py --agent A.pt --generated 4 --episodes 2 \
+        --agent-option max_hold=30 --baselines experiments/universal-zero-shot-s11.json
+
+``--baselines FILE`` takes road signs' and the rule's rows from an earlier run of the same
+settings (episodes, duration, demand, CAV rate) instead of simulating them again.
 
 Results go to ``experiments/universal-zero-shot.json`` (``--out``), one entry per net and
 controller, with the command's settings.
@@ -48,6 +53,23 @@ def held_out_scenarios(generated: int, grids: int = 0) -> list:
     return [with_overrides(net, courtesy_clearance=True) for net in nets]
 
 
+SAME_SETTINGS = ("episodes", "duration", "demand", "cav_rate")
+"""What an earlier run must share for its rule rows to be reused (``--baselines``)."""
+
+
+def reusable_rows(path: Path, args: argparse.Namespace) -> dict[str, dict]:
+    """Net id -> the earlier run's row, once its settings are checked to match."""
+    try:
+        earlier = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise SystemExit(f"--baselines {path}: cannot read it ({exc})") from None
+    for key in SAME_SETTINGS:
+        theirs, ours = earlier["settings"].get(key), str(getattr(args, key))
+        if theirs != ours:
+            raise SystemExit(f"--baselines {path}: its {key} is {theirs}, this run's {ours}")
+    return {row["net"]: row for row in earlier["results"]}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", required=True, help="a layout-free agent file (.pt)")
@@ -59,16 +81,35 @@ def main() -> None:
     parser.add_argument("--cav-rate", type=float, default=0.5)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=HERE / "universal-zero-shot.json")
+    parser.add_argument(
+        "--agent-option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="an option of the cvtsc-universal controller (repeatable)",
+    )
+    parser.add_argument(
+        "--baselines",
+        type=Path,
+        help="a JSON of an earlier run: its rs and courteous rows are reused",
+    )
     args = parser.parse_args()
+    for option in args.agent_option:
+        if "=" not in option:
+            parser.error(f"--agent-option {option!r}: expected KEY=VALUE")
     controllers = {
         "rs": (),
         "courteous": (),
-        AGENT: (("agent_file", args.agent),),
+        AGENT: (("agent_file", args.agent), *(tuple(o.split("=", 1)) for o in args.agent_option)),
     }
+    reused = reusable_rows(args.baselines, args) if args.baselines else {}
     results = []
     for scenario in held_out_scenarios(args.generated, args.grids):
         row = {"net": scenario.id}
         for name, options in controllers.items():
+            if name != AGENT and scenario.id in reused:
+                row[name] = reused[scenario.id][name]
+                continue
             config = RunConfig(scenario=scenario, controller=name, cav_rate=args.cav_rate,
                                demand=args.demand, episodes=args.episodes,
                                duration=args.duration, seed=SEED, workers=args.workers,
