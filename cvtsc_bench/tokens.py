@@ -24,6 +24,10 @@ can read any junction:
   it keeps it), and the shares of movements it gives green, protected (no green foe) and
   permissive; it frees its green movements and halts the rest.
 
+``action_allowed`` marks the actions that may be chosen now: for courtesy, road signs and
+each halt that frees a movement with a vehicle on its approach (a halt that frees nobody can
+only delay the CAVs it stops); on the signalized variant every phase.
+
 Arrays are padded to the env's :class:`TokenLimits` with masks, in a ``gymnasium.spaces.Dict``.
 Movements come in an order decided by their descriptors; where those tie (a symmetric junction),
 the order falls back to the approach's heading, so only the *set* of tokens is invariant there:
@@ -223,6 +227,7 @@ class TokenObservation:
                     high=max(1.0, duration / TIME_SCALE),
                 ),
                 "action_mask": box(lim.actions),
+                "action_allowed": box(lim.actions),
                 "halts": box(lim.actions, lim.movements),
                 "frees": box(lim.actions, lim.movements),
                 "yields": box(lim.movements, lim.movements),
@@ -270,6 +275,8 @@ class TokenObservation:
             for i in freed:
                 obs["frees"][k, self.token_of[i]] = 1.0
         obs["action_mask"][:n_actions] = 1.0
+        # courtesy: an empty zone has nobody to free (encode allows the halts that free someone)
+        obs["action_allowed"][: n_actions if phases is not None else 1] = 1.0
         return obs
 
     def empty(self, block: np.ndarray, offset: int) -> dict[str, np.ndarray]:
@@ -323,4 +330,10 @@ class TokenObservation:
             column = state + MOVEMENT_STATE.index("exit_queue")
             for token, edge in self.exits:
                 movements[token, column] = self.exit_queue(edge)
+        if self.phases is None:
+            vehicles_at = movements[:, state + MOVEMENT_STATE.index("vehicles")]
+            inside_at = movements[:, state + MOVEMENT_STATE.index("inside_junction")]
+            frees_someone = obs["frees"] @ (vehicles_at - inside_at) > 0.5 / COUNT_SCALE
+            frees_someone[0] = True  # road signs
+            obs["action_allowed"][:] = frees_someone * obs["action_mask"]
         return obs

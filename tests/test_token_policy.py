@@ -75,7 +75,9 @@ def test_one_network_reads_junctions_with_different_action_counts() -> None:
     batch = stack([t3, four_way])
     logits, values = actor.forward(batch)
     assert logits.shape == (2, 9) and values.shape == (2,)  # padding beyond 9 actions is cut
-    assert (logits[0, 4:] < -1e8).all() and (logits[1, :9] > -1e8).all()
+    allowed = batch["action_allowed"][:, :9] > 0  # halts that free someone, and road signs
+    assert (logits[0, 4:] < -1e8).all() and ((logits > -1e8) == allowed).all()
+    assert allowed[1].sum() >= 2
     actions, _ = actor.sample_actions(stack([t3] * 200), np.random.default_rng(1))
     assert set(actions.tolist()) <= {0, 1, 2, 3}
 

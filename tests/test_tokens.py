@@ -189,3 +189,40 @@ def test_a_queue_reaching_back_from_an_exit_fills_its_movements_exit_queue(
             assert read == pytest.approx(6 * 7.5 / length if m.to_edge == "C2W" else 0.0)
     finally:
         env.close()
+
+
+def test_a_halt_is_allowed_only_where_it_frees_a_vehicle_on_an_approach() -> None:
+    """``action_allowed``: road signs always; a halt once a movement it frees has a vehicle
+    before the stop line (inside the junction it needs no freeing); every token otherwise
+    stays in ``action_mask``. Checked at every step of a short t3 episode."""
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=300, seed=3,
+                           observation="tokens")  # fmt: skip
+    seen = {True: 0, False: 0}
+    try:
+        observations, _ = env.reset()
+        (agent,) = env.possible_agents
+        inter = env.intersection(agent)
+        encoder = env._agents[agent].encoder
+        while env.agents:
+            obs = observations[agent]
+            waiting = {v.movement for v in env.zone_vehicles(agent)
+                       if inter.segments[v.segment].kind != "internal"}  # fmt: skip
+            for k, halted in enumerate(inter.actions):
+                freed = {m.index for m in inter.movements if m.yields_to and m.yields_to <= halted}
+                allowed = k == 0 or bool(freed & waiting)
+                assert obs["action_allowed"][k] == allowed
+                assert obs["action_mask"][k] == 1.0
+                seen[allowed] += k > 0
+            assert encoder.space.contains(obs)
+            observations, *_ = env.step({agent: 0})
+    finally:
+        env.close()
+    assert seen[True] > 50 and seen[False] > 50  # both cases occur
+
+
+def test_a_teachers_choice_the_observation_bars_is_learned_as_road_signs() -> None:
+    from cvtsc_bench.learn.rollout import allowed_label
+
+    obs = {"action_allowed": np.array([1.0, 0.0, 1.0], np.float32)}
+    assert [allowed_label(obs, k) for k in range(3)] == [0, 0, 2]
+    assert allowed_label(np.zeros(4, np.float32), 3) == 3  # slot observations: as chosen

@@ -146,6 +146,14 @@ class Trajectory:
         self.seconds.append(p.seconds)
 
 
+def allowed_label(obs: Observation, label: int) -> int:
+    """A teacher's choice as a label the policy can learn: a choice its observation does not
+    allow (a specialist halting CAVs for nobody, ``action_allowed``) becomes road signs."""
+    if isinstance(obs, dict) and "action_allowed" in obs and not obs["action_allowed"][label]:
+        return 0
+    return label
+
+
 def collect_episode(
     config: TrainConfig,
     policies: dict[str, Actor],
@@ -186,7 +194,8 @@ def collect_episode(
                 deciding.setdefault(layout[agent], []).append(agent)
         taught = teacher.act(observations, infos) if teacher is not None else None
         for key, agents in deciding.items():
-            labels = [taught[a] for a in agents] if taught else [NO_LABEL] * len(agents)
+            labels = ([allowed_label(observations[a], taught[a]) for a in agents] if taught
+                      else [NO_LABEL] * len(agents))  # fmt: skip
             if not teach:
                 batch = stack([observations[a] for a in agents])
                 chosen, logps = policies[key].sample_actions(batch, rng)
