@@ -38,6 +38,13 @@ def _cav_rate(text: str) -> float:
     return value
 
 
+def add_controller_options(parser: argparse.ArgumentParser, flag: str, help: str) -> None:
+    """A repeatable ``FLAG KEY=VALUE`` option collecting (key, value) pairs for a controller
+    (``cvtsc-bench run --controller-option``, the experiments' ``--agent-option``)."""
+    parser.add_argument(flag, type=_controller_option, action="append", default=[],
+                        metavar="KEY=VALUE", help=help)  # fmt: skip
+
+
 def _controller_option(text: str) -> tuple[str, Any]:
     """``KEY=VALUE`` -> (key, value); the value read as an int, a float, or else a string."""
     key, sep, raw = text.partition("=")
@@ -96,14 +103,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated vTypes that are CAVs in --routes (default: cav)",
     )
     run.add_argument("--controller", default="rs", help="name, module:Class or file.py:Class")
-    run.add_argument(
-        "--controller-option",
-        type=_controller_option,
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="keyword argument for the controller (repeatable), e.g. agent_file=runs/x/best.pt",
-    )
+    add_controller_options(
+        run, "--controller-option",
+        "keyword argument for the controller (repeatable), e.g. agent_file=runs/x/best.pt",
+    )  # fmt: skip
     run.add_argument(
         "--cav-rate", type=_cav_rate, default=None, help="share of CAVs in [0, 1] (default 0.5)"
     )

@@ -22,6 +22,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from cvtsc_bench.baselines.cvtsc import UNIVERSAL_OF
+from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.rollout import episode_cav_rate, episode_scenario
@@ -38,13 +39,7 @@ def main() -> None:
     parser.add_argument("--agent", default="best.pt", help="agent file in the run's folder")
     parser.add_argument("--rule", default="", help="default: the run's rule_reference")
     parser.add_argument("--workers", type=int, default=1)
-    parser.add_argument(
-        "--agent-option",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="an option of the cvtsc-universal controller (repeatable)",
-    )
+    add_controller_options(parser, "--agent-option", "an option of the universal controller")
     parser.add_argument(
         "--program-phases", action="store_true", help="lights on netconvert's program phases"
     )
@@ -53,8 +48,7 @@ def main() -> None:
     if args.program_phases:
         cfg = replace(cfg, program_phases=True)
     args.rule = args.rule or cfg.rule_reference or "courteous"
-    agent_options = (("agent_file", str(args.run / args.agent)),
-                     *(tuple(o.split("=", 1)) for o in args.agent_option))  # fmt: skip
+    agent_options = (("agent_file", str(args.run / args.agent)), *args.agent_option)
     rows = []
     collisions: dict[str, int] = {}
     for level, (low, high) in enumerate(DENSITY_LEVELS):

@@ -27,6 +27,7 @@ import argparse
 import json
 from pathlib import Path
 
+from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.generator import HELD_OUT_SEEDS
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
@@ -81,26 +82,17 @@ def main() -> None:
     parser.add_argument("--cav-rate", type=float, default=0.5)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=HERE / "universal-zero-shot.json")
-    parser.add_argument(
-        "--agent-option",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="an option of the cvtsc-universal controller (repeatable)",
-    )
+    add_controller_options(parser, "--agent-option", "an option of the universal controller")
     parser.add_argument(
         "--baselines",
         type=Path,
         help="a JSON of an earlier run: its rs and courteous rows are reused",
     )
     args = parser.parse_args()
-    for option in args.agent_option:
-        if "=" not in option:
-            parser.error(f"--agent-option {option!r}: expected KEY=VALUE")
     controllers = {
         "rs": (),
         "courteous": (),
-        AGENT: (("agent_file", args.agent), *(tuple(o.split("=", 1)) for o in args.agent_option)),
+        AGENT: (("agent_file", args.agent), *args.agent_option),
     }
     reused = reusable_rows(args.baselines, args) if args.baselines else {}
     results = []
