@@ -103,7 +103,9 @@ class CvtscAgent(Controller):
         """On an env giving token observations (a distillation teacher's): each agent's slot
         observation, encoded here from its zone."""
 
-    def _specialist_ships(self, scenario_name: str) -> bool:
+    def specialist_ships(self, scenario_name: str) -> bool:
+        """Whether a shipped agent of this controller (its variant, or any for the nearest
+        CAV rate) exists for ``scenario_name``."""
         if self.variant is not None:
             return self.variant in agent_index(scenario_name)
         return bool(nearest_candidates(scenario_name, self.controls))
@@ -115,7 +117,7 @@ class CvtscAgent(Controller):
 
     def _fallback(self, scenario_name: str) -> Path | None:
         """The universal agent's weights where this controller falls back to them."""
-        if self.named or self._specialist_ships(scenario_name):
+        if self.named or self.specialist_ships(scenario_name):
             return None
         return universal_weights(self.universal_name)
 
@@ -211,7 +213,7 @@ class SpecialistOrRule(Controller):
         self.acting: Controller = self.rule
 
     def reset(self, env: Any) -> None:
-        ships = self.specialist._specialist_ships(env.scenario.name)
+        ships = self.specialist.specialist_ships(env.scenario.name)
         self.acting = self.specialist if ships else self.rule
         self.acting.reset(env)
 

@@ -243,6 +243,7 @@ def signals_netconvert_args(
     ]
 
 
+@cache
 def reprocessed_net(net_file: Path) -> Path:
     """``net_file`` as the installed netconvert writes it (``netconvert -s NET -o COPY``, once
     per process, in a temp folder): the same roads, connections and light programs, each
@@ -253,14 +254,9 @@ def reprocessed_net(net_file: Path) -> Path:
     222 of 4206 rows differ, and a 30-minute road-signs episode there collided twice as
     published, never re-processed; on ``game/bs3d`` it jammed
     (``experiments/right_of_way_drift.py --run``)."""
-    return _reprocessed_net(str(net_file))
-
-
-@cache
-def _reprocessed_net(net_file: str) -> Path:
     return _netconvert_copy(
-        net_file, "reprocessed", lambda out: ["--sumo-net-file", net_file, "-o", str(out)],
-        "re-process",
+        str(net_file), "reprocessed",
+        lambda out: ["--sumo-net-file", str(net_file), "-o", str(out)], "re-process",
     )  # fmt: skip
 
 

@@ -24,9 +24,10 @@ can read any junction:
   it keeps it), and the shares of movements it gives green, protected (no green foe) and
   permissive; it frees its green movements and halts the rest.
 
-``action_allowed`` marks the actions that may be chosen now: for courtesy, road signs and
-each halt that frees a movement with a vehicle on its approach (a halt that frees nobody can
-only delay the CAVs it stops); on the signalized variant every phase.
+``action_allowed`` marks the actions that may be chosen now (the policies mask the rest; it
+lies within ``action_mask``): for courtesy, road signs and each halt that frees a movement
+with a vehicle on its approach (a halt that frees nobody can only delay the CAVs it stops);
+on the signalized variant every phase.
 
 Arrays are padded to the env's :class:`TokenLimits` with masks, in a ``gymnasium.spaces.Dict``.
 Movements come in an order decided by their descriptors; where those tie (a symmetric junction),

@@ -248,18 +248,21 @@ def _actions_played(controller: str, scenario: str, observation: str) -> list[di
     """The actions ``controller`` takes in a short 1000-2000 v/h episode (seed 900000)."""
     from cvtsc_bench.controllers import load_controller
     from cvtsc_bench.env import parallel_env
+    from cvtsc_bench.loop import play_episode
 
     env = parallel_env(scenario, cav_rate=0.5, duration=300.0, demand="1000-2000",
                        observation=observation)  # fmt: skip
     chosen = load_controller(controller)
-    observations, infos = env.reset(seed=900000)
-    chosen.reset(env)
-    played = []
-    while env.agents:
-        actions = chosen.act(observations, infos)
-        played.append(actions)
-        observations, _, _, _, infos = env.step(actions)
-    env.close()
+    played: list[dict[str, int]] = []
+
+    def decide(observations: dict, infos: dict) -> dict[str, int]:
+        played.append(chosen.act(observations, infos))
+        return played[-1]
+
+    try:
+        play_episode(env, 900000, decide, on_reset=lambda: chosen.reset(env))
+    finally:
+        env.close()
     return played
 
 

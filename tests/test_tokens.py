@@ -10,6 +10,7 @@ import pytest
 
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.generator import build_net, draw_layout
+from cvtsc_bench.loop import play_episode
 from cvtsc_bench.network import load_network
 from cvtsc_bench.scenario import custom_scenario
 from cvtsc_bench.tokens import MOVEMENT_DESCRIPTOR, TokenObservation
@@ -195,26 +196,27 @@ def test_a_halt_is_allowed_only_where_it_frees_a_vehicle_on_an_approach() -> Non
     """``action_allowed``: road signs always; a halt once a movement it frees has a vehicle
     before the stop line (inside the junction it needs no freeing); every token otherwise
     stays in ``action_mask``. Checked at every step of a short t3 episode."""
-    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=300, seed=3,
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=300,
                            observation="tokens")  # fmt: skip
     seen = {True: 0, False: 0}
+    (agent,) = env.possible_agents
+    inter = env.intersection(agent)
+
+    def check(observations: dict, _infos: dict) -> dict[str, int]:
+        obs = observations[agent]
+        waiting = {v.movement for v in env.zone_vehicles(agent)
+                   if inter.segments[v.segment].kind != "internal"}  # fmt: skip
+        for k, halted in enumerate(inter.actions):
+            freed = {m.index for m in inter.movements if m.yields_to and m.yields_to <= halted}
+            allowed = k == 0 or bool(freed & waiting)
+            assert obs["action_allowed"][k] == allowed
+            assert obs["action_mask"][k] == 1.0
+            seen[allowed] += k > 0
+        assert env.observation_space(agent).contains(obs)
+        return {agent: 0}
+
     try:
-        observations, _ = env.reset()
-        (agent,) = env.possible_agents
-        inter = env.intersection(agent)
-        encoder = env._agents[agent].encoder
-        while env.agents:
-            obs = observations[agent]
-            waiting = {v.movement for v in env.zone_vehicles(agent)
-                       if inter.segments[v.segment].kind != "internal"}  # fmt: skip
-            for k, halted in enumerate(inter.actions):
-                freed = {m.index for m in inter.movements if m.yields_to and m.yields_to <= halted}
-                allowed = k == 0 or bool(freed & waiting)
-                assert obs["action_allowed"][k] == allowed
-                assert obs["action_mask"][k] == 1.0
-                seen[allowed] += k > 0
-            assert encoder.space.contains(obs)
-            observations, *_ = env.step({agent: 0})
+        play_episode(env, 3, check)
     finally:
         env.close()
     assert seen[True] > 50 and seen[False] > 50  # both cases occur

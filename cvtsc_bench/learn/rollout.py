@@ -149,7 +149,7 @@ class Trajectory:
 def allowed_label(obs: Observation, label: int) -> int:
     """A teacher's choice as a label the policy can learn: a choice its observation does not
     allow (a specialist halting CAVs for nobody, ``action_allowed``) becomes road signs."""
-    if isinstance(obs, dict) and "action_allowed" in obs and not obs["action_allowed"][label]:
+    if isinstance(obs, dict) and not obs["action_allowed"][label]:  # slot vectors: as chosen
         return 0
     return label
 

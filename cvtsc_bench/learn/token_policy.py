@@ -53,17 +53,10 @@ def trim(obs: dict) -> dict:
         "vehicle_movement": obs["vehicle_movement"][:, :v],
         "movements": obs["movements"][:, :m], "movement_mask": obs["movement_mask"][:, :m],
         "actions": obs["actions"][:, :a], "action_mask": obs["action_mask"][:, :a],
-        **({"action_allowed": obs["action_allowed"][:, :a]} if "action_allowed" in obs else {}),
+        "action_allowed": obs["action_allowed"][:, :a],
         "halts": obs["halts"][:, :a, :m], "frees": obs["frees"][:, :a, :m],
         "yields": obs["yields"][:, :m, :m],
     }  # fmt: skip
-
-
-def chosen_from(obs: dict) -> Any:
-    """Where an action may be chosen: a token there (``action_mask``) that the observation
-    allows now (``action_allowed``; batches made before it existed have none)."""
-    allowed = obs.get("action_allowed")
-    return obs["action_mask"] if allowed is None else obs["action_mask"] * allowed
 
 
 def widen_movement_input(weight: torch.Tensor) -> torch.Tensor:
@@ -213,7 +206,7 @@ class TokenActorCritic(nn.Module):
         assert actions is not None
         context = summary[:, : self.width].unsqueeze(1).expand_as(actions)
         logits = self.pointer(torch.cat([actions, context], -1)).squeeze(-1)
-        logits = logits.masked_fill(chosen_from(obs) <= 0, -1e9)
+        logits = logits.masked_fill(obs["action_allowed"] <= 0, -1e9)
         return logits, self.value_of(obs)
 
     def evaluate(
@@ -311,7 +304,7 @@ def numpy_logits(
     pointer_in = _norm(state, "pointer.0", np.concatenate([actions, context], -1))
     hidden = np.tanh(_linear(state, "pointer.1", pointer_in))
     logits = _linear(state, "pointer.3", hidden)[..., 0]
-    return np.where(chosen_from(obs) > 0, logits, -1e9)
+    return np.where(obs["action_allowed"] > 0, logits, -1e9)
 
 
 def numpy_values(

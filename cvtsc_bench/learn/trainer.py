@@ -387,7 +387,7 @@ class Trainer:
 
 def imitation_iterations(config: TrainConfig) -> int:
     """Iterations in which the policy learns the teacher's choices (cloning, then DAgger)."""
-    return config.teacher_iterations + config.dagger_iterations if config.teacher else 0
+    return config.teacher_iterations + config.dagger_iterations
 
 
 def _check_settings(config: TrainConfig) -> None:
