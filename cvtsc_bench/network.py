@@ -250,12 +250,13 @@ class Network:
             return lane[1:].rsplit("_", 2)[0]
         return self.edge_junctions.get(lane.rsplit("_", 1)[0], "")
 
-    def require_agents(self, signalized: bool = False) -> Network:
-        """This network, or one clear error when it has no agent."""
+    def require_agents(self, signalized: bool = False, name: str = "") -> Network:
+        """This network, or one clear error when it has no agent, naming the net ``name``
+        (the file the user gave, where this one is a copy made from it; default: its own)."""
         if not self.intersections:
             raise CvtscError(
                 _nothing_to_control(
-                    self.path.name,
+                    name or self.path.name,
                     signalized,
                     self.courtesy_junctions,
                     self.light_junctions,

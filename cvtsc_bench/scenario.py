@@ -135,7 +135,7 @@ class Scenario:
         net = reprocessed_net(self.net_file) if self.reprocess else self.net_file
         return _cached_network(
             str(net), self.zone_range, self.vehicle_spacing, self.agents
-        ).require_agents()
+        ).require_agents(name=self.net_file.name)
 
     def signals_net_file(self, kind: str = "signals") -> Path:
         """A signalized variant's net: the same net with a traffic light at every agent.
@@ -171,7 +171,7 @@ class Scenario:
             None if self.own_lights else self.agent_ids(),
             signalized=True,
             program_phases=self.light_phases == "program",
-        ).require_agents(signalized=True)
+        ).require_agents(signalized=True, name=self.net_file.name)
 
     def parse_demand(self, text: str | None) -> DemandSpec:
         return parse_demand(text or self.default_demand, self.demand_periods)
@@ -432,7 +432,7 @@ def custom_scenario(
         raise
     network = _cached_network(str(runs_on), zone_range, VEHICLE_SPACING, None)
     if not network.intersections and not network.light_junctions:
-        network.require_agents()  # one line: nothing to control
+        network.require_agents(name=net_path.name)  # one line: nothing to control
     scenario = Scenario(
         name=f"custom:{net_stem(net_path)}",
         version=0,

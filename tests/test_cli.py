@@ -185,7 +185,20 @@ def test_net_without_controllable_intersection(capsys, tmp_path: Path) -> None:
         '<node id="c" x="200" y="0"/></nodes>',
         '<edges><edge id="ab" from="a" to="b"/><edge id="bc" from="b" to="c"/></edges>',
     )
-    _bad(capsys, ["run", "--net", str(net)], "no controllable intersection")
+    _bad(capsys, ["run", "--net", str(net)], "net line.net.xml has no controllable intersection")
+
+
+def test_a_lit_net_run_with_courtesy_is_named_as_the_user_gave_it(capsys, tmp_path: Path) -> None:
+    """Users' nets run re-processed (a temp copy): the error names the user's file."""
+    net = netconvert(
+        tmp_path / "lit.net.xml",
+        '<nodes><node id="w" x="0" y="0"/><node id="c" x="100" y="0" type="traffic_light"/>'
+        '<node id="e" x="200" y="0"/><node id="s" x="100" y="-100"/></nodes>',
+        '<edges><edge id="wc" from="w" to="c"/><edge id="ce" from="c" to="e"/>'
+        '<edge id="sc" from="s" to="c"/></edges>',
+    )
+    _bad(capsys, ["run", "--net", str(net), "--controller", "courteous"],
+         "net lit.net.xml has no controllable intersection for courtesy control")  # fmt: skip
 
 
 def test_unknown_scenario_lists_valid_ones(capsys) -> None:
