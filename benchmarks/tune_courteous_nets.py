@@ -19,7 +19,7 @@ from tuning import Setting, grid_main
 
 from cvtsc_bench.scenario import get_scenario, with_overrides
 
-NETS = tuple(f"random-junction:{seed}" for seed in range(1, 7))
+NETS = tuple(f"random-junction-v0:{seed}" for seed in range(1, 7))
 VALUES = [(30.0, 30.0), (10.0, 30.0), (10.0, 15.0), (60.0, 30.0)]
 
 

@@ -26,8 +26,7 @@ from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, get_scenario, with_overrid
 
 GAPS = (2.0, 3.0, 4.0, 5.0, 6.0)
 MAX_GREENS = (30.0, 50.0, 70.0, 90.0, 120.0)
-NETS = ("random-junction:1", "random-junction:2", "random-junction:3", "random-junction:4",
-        "random-grid:1")  # fmt: skip
+NETS = (*(f"random-junction-v0:{seed}" for seed in range(1, 5)), "random-grid:1")
 
 
 def settings() -> list[Setting]:

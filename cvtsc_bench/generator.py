@@ -1,4 +1,4 @@
-"""``random-junction-v0``: a family of junction nets in which a seed picks the net.
+"""``random-junction``: a family of junction nets in which a seed picks the net.
 
 A seed draws a :class:`JunctionLayout`: one to three priority junctions along a main road,
 three or four legs each at varied angles, one or two lanes per approach, optional turn
@@ -8,6 +8,11 @@ and :func:`generated_scenario` makes it a scenario. Demand is the generic fringe
 of any net (``--demand`` is the total inflow).
 
 Seeds from :data:`HELD_OUT_SEEDS` on are kept out of training: they measure zero-shot results.
+
+Every version of the family runs the same nets (drawn and cached as :data:`NET_VERSION`):
+``random-junction-v0`` without the clearances, as first published; ``random-junction-v1``
+(the newest, what ``random-junction:SEED`` names) as a user's net runs, both clearances on
+(``scenario.generated_scenario``).
 """
 
 from __future__ import annotations
@@ -27,7 +32,11 @@ import numpy as np
 from cvtsc_bench.errors import CvtscError
 
 FAMILY = "random-junction"
-VERSION = 0
+VERSION = 1
+"""The family's newest version (``random-junction:SEED``)."""
+VERSIONS = (0, 1)
+NET_VERSION = 0
+"""The draw and build of the nets, which every version shares."""
 HELD_OUT_SEEDS = 1_000_000
 """Seeds at or above this are held out: training refuses them, zero-shot results use them."""
 NETCONVERT_OPTIONS = ("--no-turnarounds", "true", "--offset.disable-normalization", "true")
@@ -64,7 +73,7 @@ def draw_layout(seed: int) -> JunctionLayout:
     """The layout of seed ``seed`` (a pure function of it)."""
     if seed < 0:
         raise CvtscError(f"{FAMILY} seeds are non-negative integers, not {seed}")
-    rng = np.random.default_rng([VERSION, seed])
+    rng = np.random.default_rng([NET_VERSION, seed])
     count = int(rng.choice([1, 2, 3], p=[0.6, 0.25, 0.15]))
     legs: list[tuple[float, ...]] = []
     for _ in range(count):
@@ -137,7 +146,7 @@ def plain_sources(
                 edge_lines.append(f"    <edge {attributes}>{split}</edge>")
             else:
                 edge_lines.append(f"    <edge {attributes}/>")
-    header = f"<!-- {FAMILY}-v{VERSION} seed {layout.seed} -->"
+    header = f"<!-- {FAMILY}-v{NET_VERSION} seed {layout.seed} -->"
     return (
         "\n".join(["<nodes>", header, *node_lines, "</nodes>"]) + "\n",
         "\n".join(["<edges>", header, *edge_lines, "</edges>"]) + "\n",
@@ -177,7 +186,7 @@ def build_plain_net(
     return Path(out)
 
 
-def cache_folder(family: str = f"{FAMILY}-v{VERSION}") -> Path:
+def cache_folder(family: str = f"{FAMILY}-v{NET_VERSION}") -> Path:
     """Where a family's generated nets are kept: under ``$CVTSC_BENCH_CACHE`` or the user's
     cache folder."""
     root = os.environ.get("CVTSC_BENCH_CACHE") or os.path.join(
@@ -187,8 +196,9 @@ def cache_folder(family: str = f"{FAMILY}-v{VERSION}") -> Path:
 
 
 def cached_net(family: str, seed: int, build: Callable[[Path], object]) -> Path:
-    """Member ``seed`` of ``family`` (``random-junction-v0``), made by ``build(path)`` on first
-    use and cached (written atomically, so that parallel workers never read half a file)."""
+    """Member ``seed`` of ``family`` (``random-junction-v0``: the nets' draw), made by
+    ``build(path)`` on first use and cached (written atomically, so that parallel workers
+    never read half a file)."""
     path = cache_folder(family) / f"{seed}.net.xml"
     if not path.is_file():
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -203,17 +213,23 @@ def cached_net(family: str, seed: int, build: Callable[[Path], object]) -> Path:
 
 def generated_net(seed: int) -> Path:
     """The net of ``seed``, built on first use and cached."""
-    return cached_net(f"{FAMILY}-v{VERSION}", seed, lambda out: build_net(draw_layout(seed), out))
+    return cached_net(
+        f"{FAMILY}-v{NET_VERSION}", seed, lambda out: build_net(draw_layout(seed), out)
+    )
 
 
-def parse_instance(text: str, family: str = FAMILY, version: int = VERSION) -> int | None:
-    """The seed of ``random-junction:SEED`` or ``random-junction-v0:SEED`` (of ``family``
-    at ``version``); None otherwise."""
+def parse_instance(
+    text: str, family: str = FAMILY, versions: tuple[int, ...] = VERSIONS
+) -> tuple[int, int] | None:
+    """``(version, seed)`` of ``random-junction:SEED`` (the newest version) or
+    ``random-junction-vN:SEED`` (of ``family`` at one of ``versions``); None otherwise."""
     name, sep, seed = text.partition(":")
-    if not sep or name not in (family, f"{family}-v{version}"):
+    named = {f"{family}-v{v}": v for v in versions}
+    if not sep or (name != family and name not in named):
         if name.startswith(family + "-v") and sep:
-            raise CvtscError(f"{name} does not exist; the generator is {family}-v{version}")
+            have = ", ".join(named)
+            raise CvtscError(f"{name} does not exist; {family} has {have}")
         return None
     if not seed.isdigit():
         raise CvtscError(f"{text}: the part after ':' is the seed, a non-negative integer")
-    return int(seed)
+    return named.get(name, max(versions)), int(seed)

@@ -121,4 +121,5 @@ def generated_grid(seed: int) -> Path:
 
 def parse_grid(text: str) -> int | None:
     """The seed of ``random-grid:SEED`` or ``random-grid-v0:SEED``; None otherwise."""
-    return parse_instance(text, FAMILY, VERSION)
+    member = parse_instance(text, FAMILY, (VERSION,))
+    return None if member is None else member[1]

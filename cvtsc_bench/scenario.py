@@ -85,8 +85,8 @@ class Scenario:
     courtesy_clearance: bool = False
     """A CAV halted on a movement that itself yields resumes only once no vehicle that yields
     to it is inside or entering the junction (``actuators.CourtesyStops``). On for users'
-    nets; the v0 scenarios and ``random-junction-v0`` keep their published behaviour (off;
-    the declaration's ``[control] clearance``)."""
+    nets and ``random-junction-v1``; the v0 scenarios and ``random-junction-v0`` keep their
+    published behaviour (off; the declaration's ``[control] clearance``)."""
     light_clearance: bool = False
     """A light's all-red lasts while a vehicle whose link is red is still inside the junction
     (``actuators.JunctionClearance``), for the env's phases and for programs that run by
@@ -117,7 +117,7 @@ class Scenario:
 
     @property
     def id(self) -> str:
-        """``t3-v0``; a generated family's member adds its seed: ``random-junction-v0:17``."""
+        """``t3-v0``; a generated family's member adds its seed: ``random-junction-v1:17``."""
         base = f"{self.name}-v{self.version}"
         return f"{base}:{self.instance}" if self.instance else base
 
@@ -367,9 +367,10 @@ def shipped_scenarios() -> dict[str, Scenario]:
 def get_scenario(name: str) -> Scenario:
     """A shipped scenario by id (``t3-v0``) or by name (``t3``: its newest version), a
     generated junction (``random-junction:SEED``) or a generated grid (``random-grid:SEED``)."""
-    seed = parse_instance(name)
-    if seed is not None:
-        return generated_scenario(seed)
+    member = parse_instance(name)
+    if member is not None:
+        version, seed = member
+        return generated_scenario(seed, version)
     seed = grids.parse_grid(name)
     if seed is not None:
         return generated_grid_scenario(seed)
@@ -377,17 +378,25 @@ def get_scenario(name: str) -> Scenario:
 
 
 @cache
-def generated_scenario(seed: int) -> Scenario:
-    """Member ``seed`` of ``random-junction-v0`` (see :mod:`cvtsc_bench.generator`)."""
+def generated_scenario(seed: int, version: int = GENERATOR_VERSION) -> Scenario:
+    """Member ``seed`` of ``random-junction-v{version}`` (see :mod:`cvtsc_bench.generator`).
+    v1 runs as a user's net does (both clearances on, the users' minimum green); v0 keeps
+    its published behaviour, with neither clearance: a CAV released at the line there can
+    drive into a vehicle that yields to it and went while it stood
+    (``tests/test_safety.py``)."""
     layout = draw_layout(seed)
+    guarded = version >= 1
     legs = "/".join(str(len(legs) + 2) for legs in layout.side_legs)
     return Scenario(
         name=FAMILY,
-        version=GENERATOR_VERSION,
+        version=version,
         title=f"generated junctions, seed {seed}: {layout.junctions} junction(s) with "
         f"{legs} legs, {layout.main_lanes}-lane main road",
         net_file=generated_net(seed),
         instance=str(seed),
+        courtesy_clearance=guarded,
+        light_clearance=guarded,
+        min_green=USERS_NET_MIN_GREEN if guarded else 0.0,
         notes={"held_out": str(seed >= HELD_OUT_SEEDS).lower()},
     )
 

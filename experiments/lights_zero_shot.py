@@ -1,7 +1,7 @@
 """Zero-shot results of a layout-free light agent (``tl-universal``) on nets no training or
 tuning saw (issue 15).
 
-The nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999) on their
+The nets: ``random-junction`` seeds 1 000 000 and up (training draws seeds 0-999) on their
 signalized variant (with ``--grids N``, ``random-grid-v0`` seeds the same way), the
 hand-made nets in ``experiments/nets/`` (signalized the same way), and
 the signalized real-world nets that ship in the installed SUMO package (their own lights:

@@ -1,6 +1,6 @@
 """Zero-shot results of a layout-free agent on nets no training or tuning saw (issue 14).
 
-The held-out nets: ``random-junction-v0`` seeds 1 000 000 and up (training draws seeds 0-999;
+The held-out nets: ``random-junction`` seeds 1 000 000 and up (training draws seeds 0-999;
 with ``--grids N``, ``random-grid-v0`` seeds the same way) and the hand-made nets in
 ``experiments/nets/`` (a four-way with a two-lane main road; a four-way and a skewed T 260 m
 apart). Each net runs road signs, the ``courteous`` rule and the
@@ -46,8 +46,9 @@ def ratios(row: dict) -> dict[str, float]:
 
 
 def held_out_scenarios(generated: int, grids: int = 0) -> list:
-    """The held-out nets, every one with the courtesy clearance (users' nets have it; the
-    generated family's v0 does not, so it is set here: one rule for every net compared)."""
+    """The held-out nets, every one with the courtesy clearance (users' nets and
+    random-junction-v1 have it; set here too, so that the studies run on v0, which has not,
+    read the same)."""
     nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]

@@ -1,4 +1,4 @@
-"""random-junction-v0: a seed picks the net, the same seed gives the same file, nets run."""
+"""random-junction: a seed picks the net, the same seed gives the same file, nets run."""
 
 from __future__ import annotations
 
@@ -46,8 +46,12 @@ def test_seeds_cover_the_family() -> None:
 def test_scenario_names_and_bad_ones() -> None:
     scenario = get_scenario("random-junction:5")
     assert (
-        scenario.id == "random-junction-v0:5" and get_scenario("random-junction-v0:5") is scenario
+        scenario.id == "random-junction-v1:5" and get_scenario("random-junction-v1:5") is scenario
     )
+    first = get_scenario("random-junction-v0:5")  # as published: the same net, unguarded
+    assert first.net_file == scenario.net_file
+    assert scenario.courtesy_clearance and scenario.light_clearance and scenario.min_green > 0
+    assert not (first.courtesy_clearance or first.light_clearance or first.min_green)
     assert scenario.notes["held_out"] == "false"
     assert get_scenario(f"random-junction:{HELD_OUT_SEEDS}").notes["held_out"] == "true"
     for bad, says in (("random-junction:x", "seed"), ("random-junction-v7:3", "does not exist")):

@@ -88,8 +88,8 @@ def test_a_mixture_draws_grids_only_when_asked() -> None:
     grids = [k for k, name in enumerate(some) if name.startswith("random-grid")]
     assert 5 < len(grids) < 25
     for k, name in enumerate(some):  # every other episode keeps its net; a grid takes the seed
-        expected = plain[k].replace("random-junction", "random-grid") if k in grids else plain[k]
-        assert name == expected
+        seed = plain[k].rpartition(":")[2]
+        assert name == (f"random-grid-v0:{seed}" if k in grids else plain[k])
     every = [episode_scenario(replace(base, grid_share=1.0), s).id for s in seeds]
     assert all(name.startswith(("random-grid", "t3", "tulla", "corridor")) for name in every)
 

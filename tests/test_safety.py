@@ -171,6 +171,33 @@ def test_courtesy_clearance_keeps_a_resumed_cav_out_of_a_busy_junction() -> None
     assert _courteous_collisions_until(safe, 800000, 345.0) == 0
 
 
+def test_random_junction_v1_keeps_the_universal_agents_released_cav_out() -> None:
+    """random-junction-v0 has neither clearance. There (net 457, 18 % CAVs, 0-1000 v/h,
+    seed 900000) universal-s13 halts a main-road CAV at J0 and a side-road CAV that yields
+    to it goes; one second later the agent lets the main-road CAV go into it (t=921). v1 is
+    the same net with both clearances on, as on a user's net: its stop holds until the
+    junction is clear."""
+    agent = Path(__file__).resolve().parents[1] / "training" / "universal-s13" / "best.pt"
+    found = {}
+    for name in ("random-junction-v0:457", "random-junction:457"):
+        scenario = get_scenario(name)
+        controller = load_controller("cvtsc-universal", agent_file=str(agent))
+        env = CvtscParallelEnv(scenario, cav_rate=0.1831, demand="0-1000", duration=1200,
+                               seed=900000, control=control_of(controller, scenario),
+                               observation=observation_of(controller, scenario))  # fmt: skip
+        try:
+            observations, infos = env.reset(seed=900000)
+            controller.reset(env)
+            collisions = 0
+            while env.time < 925:
+                observations, _, _, _, infos = env.step(controller.act(observations, infos))
+                collisions += env.sumo.simulation.getCollidingVehiclesNumber() // 2
+        finally:
+            env.close()
+        found[scenario.id, scenario.courtesy_clearance] = collisions
+    assert found == {("random-junction-v0:457", False): 1, ("random-junction-v1:457", True): 0}
+
+
 def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:
     """The board's one cvtsc collision (corridor-v0, 500-1500 v/h, 30 % CAVs, seed 300007)
     goes with the courtesy clearance, and the jam behind it too."""

@@ -126,7 +126,7 @@ def test_the_zero_shot_light_table_compares_the_agent_with_each_light_baseline(
                  "--episodes", "1", "--duration", "60", "--workers", "1",
                  "--out", str(out)]) == 0  # fmt: skip
     nets = json.loads(out.read_text())["nets"]
-    assert [n["net"] for n in nets] == ["random-junction-v0:1000000", "custom:four-way-2lane-v0",
+    assert [n["net"] for n in nets] == ["random-junction-v1:1000000", "custom:four-way-2lane-v0",
                                         "custom:pair-skewed-v0", "custom:cross-v0"]  # fmt: skip
     for row in nets:
         agent = row["tl-universal"]["travel_time_mean"]

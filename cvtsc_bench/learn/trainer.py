@@ -417,8 +417,8 @@ def _check_settings(config: TrainConfig) -> None:
         raise CvtscError("shipped_share is a share of a mixture's episodes, from 0 to 1")
     if not 0.0 <= config.grid_share <= 1.0 or (config.grid_share and config.scenario != MIXTURE):
         raise CvtscError("grid_share is a share (0 to 1) of a mixture's generated episodes")
-    seed = parse_instance(config.scenario)
-    seed = parse_grid(config.scenario) if seed is None else seed
+    member = parse_instance(config.scenario)
+    seed = parse_grid(config.scenario) if member is None else member[1]
     if seed is not None and seed >= HELD_OUT_SEEDS:
         raise CvtscError(f"{config.scenario} is held out for zero-shot results (seeds from "
                          f"{HELD_OUT_SEEDS} on); train on a seed below it")  # fmt: skip
