@@ -565,13 +565,19 @@ SHOWN_AGENTS = 3
 
 
 def describe_scenario(scenario: Any, everything: bool = False) -> str:
-    """Agents, movements with priorities, action sets and observation size of a scenario.
+    """Agents, movements with priorities, action sets and observation size of a scenario,
+    and the phases of the net's own traffic lights where it has some.
 
     A large net is summarised (counts, the first routes and agents) unless ``everything``.
     """
-    from cvtsc_bench.env import FEATURES
-
-    net = scenario.network()
+    try:
+        courtesy = scenario.network()
+    except CvtscError:
+        if not scenario.own_lights:
+            raise
+        courtesy = None  # a lights-only net: nothing for courtesy control, its lights below
+    lights = scenario.signals_network("static") if scenario.own_lights else None
+    net = courtesy or lights
     lines = [f"{scenario.id}: {scenario.title}", f"net: {scenario.net_file}"]
     lines.append(
         f"zone {scenario.zone_range:g} m; demand default {scenario.default_demand}; "
@@ -581,13 +587,28 @@ def describe_scenario(scenario: Any, everything: bool = False) -> str:
     shown = names if everything else names[:SHOWN_ROUTES]
     more = f", ... {len(names) - len(shown)} more (--all lists them)" if shown != names else ""
     lines.append(f"routes ({len(names)}): {', '.join(shown)}{more}")
-    agents = net.intersections if everything else net.intersections[:SHOWN_AGENTS]
-    if len(agents) < len(net.intersections):
-        lines.append(
-            f"agents ({len(net.intersections)}): the first {len(agents)} below "
-            "(--all shows every one)"
-        )
-    for inter in agents:
+    if courtesy is None:
+        lines.append("courtesy agents: none (no priority junction with a yielding connection)")
+    else:
+        lines += _courtesy_agents(courtesy.intersections, everything)
+    if lights is not None:
+        lines += _light_agents(lights.intersections, everything)
+    return "\n".join(lines)
+
+
+def _shown(agents: tuple, everything: bool, what: str) -> tuple[tuple, list[str]]:
+    """The agents to list and, where some are left out, the line that says so."""
+    kept = agents if everything else agents[:SHOWN_AGENTS]
+    if len(kept) == len(agents):
+        return kept, []
+    return kept, [f"{what} ({len(agents)}): the first {len(kept)} below (--all shows every one)"]
+
+
+def _courtesy_agents(agents: tuple, everything: bool) -> list[str]:
+    from cvtsc_bench.env import FEATURES
+
+    kept, lines = _shown(agents, everything, "agents")
+    for inter in kept:
         slots = sum(s.capacity for s in inter.segments)
         n_feat = len(FEATURES) + len(inter.movements)
         lines.append(f"agent {inter.id}:")
@@ -602,7 +623,18 @@ def describe_scenario(scenario: Any, everything: bool = False) -> str:
             f"  observation: {len(inter.segments)} lane segments, {slots} slots x {n_feat} "
             f"features = {slots * n_feat}"
         )
-    return "\n".join(lines)
+    return lines
+
+
+def _light_agents(agents: tuple, everything: bool) -> list[str]:
+    """The net's own traffic lights: each light's green phases (its program's greens)."""
+    kept, lines = _shown(agents, everything, "traffic lights")
+    for inter in kept:
+        lines.append(f"traffic light {inter.tls_id or inter.id} (junction {inter.id}):")
+        for k, phase in enumerate(inter.signal_phases):
+            green = ", ".join(inter.movements[i].name for i in sorted(phase)) or "nothing"
+            lines.append(f"  phase {k}: green for {green}")
+    return lines
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -133,6 +133,17 @@ def test_scenarios_list_and_show(capsys) -> None:
     assert "movement 3 S-W" in capsys.readouterr().out
 
 
+def test_scenarios_show_on_a_lights_only_net_lists_its_lights(capsys) -> None:
+    """SUMO's game/cross has one traffic light and no priority junction: shown, not refused."""
+    from cvtsc_bench.sumo_home import ensure_sumo_home
+
+    cross = Path(ensure_sumo_home() or ".") / "tools" / "game" / "cross" / "cross.net.xml"
+    assert main(["scenarios", "show", "--net", str(cross)]) == 0
+    shown = capsys.readouterr().out
+    assert "courtesy agents: none" in shown and "traffic light 0 (junction 0):" in shown
+    assert "phase 1: green for 1-4, 2-3" in shown
+
+
 def test_console_script_runs_in_a_fresh_process() -> None:
     done = run_cli("run", "--scenario", "t3", "--episodes", "1", "--duration", "100", "--json")
     assert done.returncode == 0, done.stderr
