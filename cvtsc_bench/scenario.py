@@ -273,15 +273,18 @@ def _netconvert_copy(
     net_file: str, label: str, arguments: Callable[[Path], list[str]], what: str
 ) -> Path:
     """Run netconvert on ``net_file`` into ``STEM.LABEL.net.xml`` in a new temp folder
-    (``arguments(out)``); its failure is one line saying it could not ``what`` the net."""
+    (``arguments(out)``), removed when the process exits (each process makes its own); its
+    failure is one line saying it could not ``what`` the net."""
+    import atexit
+    import shutil
     import subprocess
     import tempfile
 
     from cvtsc_bench.sumo_home import sumo_binary
 
-    out = Path(tempfile.mkdtemp(prefix="cvtsc-net-")) / (
-        net_stem(Path(net_file)) + f".{label}.net.xml"
-    )
+    folder = Path(tempfile.mkdtemp(prefix="cvtsc-net-"))
+    atexit.register(shutil.rmtree, folder, True)
+    out = folder / (net_stem(Path(net_file)) + f".{label}.net.xml")
     done = subprocess.run([sumo_binary("netconvert"), *arguments(out)], capture_output=True,
                           text=True)  # fmt: skip
     if done.returncode != 0:

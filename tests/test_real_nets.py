@@ -275,3 +275,21 @@ def test_the_table_of_a_large_net_shows_its_busiest_junctions(capsys) -> None:
     out = capsys.readouterr().out
     assert out.count("\njunction ") == SHOWN_JUNCTIONS
     assert "more junctions (the 10 with most vehicles shown" in out
+
+
+def test_the_re_processed_copy_of_a_users_net_is_removed_when_the_process_ends(
+    tmp_path: Path,
+) -> None:
+    import os
+    import sys
+
+    net = SUMO_HOME / "tools" / "game" / "cross" / "cross.net.xml"
+    code = ("import sys; from pathlib import Path; from cvtsc_bench.scenario import "
+            "reprocessed_net; copy = reprocessed_net(Path(sys.argv[1])); "
+            "print(copy, copy.is_file())")  # fmt: skip
+    done = subprocess.run([sys.executable, "-c", code, str(net)], capture_output=True, text=True,
+                          env={**os.environ, "TMPDIR": str(tmp_path)})  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    copy, existed = done.stdout.split()
+    assert existed == "True" and Path(copy).parent.parent == tmp_path
+    assert list(tmp_path.iterdir()) == []
