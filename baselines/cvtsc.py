@@ -2,7 +2,7 @@
 
 ``cvtsc`` picks, for the env's scenario, the agent trained nearest the env's CAV rate (as the
 paper did for tulla), and where no specialist ships (a user's net, a generated junction) the
-layout-free ``cvtsc-universal``, once its weights ship (saying so on stderr). ``cvtsc-a5``
+layout-free ``cvtsc-universal`` (saying so on stderr). ``cvtsc-a5``
 (or any agent name in the scenario's ``index.toml``) picks one explicitly; ``agent_file=PATH``
 (a controller option) loads any agent file, e.g. a training run's ``best.pt``. Agents act
 greedily, and only where a CAV is in the zone.
