@@ -221,6 +221,34 @@ class SpecialistOrRule(Controller):
         return self.acting.act(observations, infos)
 
 
+class SpecialistWhereShipped(SpecialistOrRule):
+    """A watching teacher for kickstarting (``teacher_coef``; ``teacher =
+    "cvtsc_bench.baselines.cvtsc:SpecialistWhereShipped"``): it names the shipped
+    specialist's choice on the scenarios where one ships (t3, tulla, the corridor) and no
+    choice anywhere else (``labels`` is False there), so that PPO alone shapes the policy on
+    generated and users' nets while the specialists pull it towards their skill where they
+    exist. It cannot play an episode: cloning and DAgger refuse it (``kickstart_only``)."""
+
+    name = "specialist-where-shipped"
+    kickstart_only = True
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.labels = False
+        """Whether this episode's choices are labels (a specialist ships for its scenario)."""
+
+    def reset(self, env: Any) -> None:
+        self.labels = self.specialist.specialist_ships(env.scenario.name)
+        if self.labels:
+            self.acting = self.specialist
+            self.acting.reset(env)
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        if not self.labels:
+            return dict.fromkeys(observations, 0)
+        return self.acting.act(observations, infos)
+
+
 class LearnedTrafficLights(CvtscAgent):
     """TL: a PPO policy choosing the green phase every second on the signalized variant
     (the paper's learned signal baseline, Yan et al. 2020); same reward and trainer."""

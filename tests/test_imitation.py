@@ -320,3 +320,22 @@ def test_dagger_learns_the_labels_not_the_actions_played() -> None:
     logits, _ = trainer.policies[TOKENS].frozen().forward(batch["obs"])
     assert stats["imitation/accuracy"] > 0.0
     assert (logits.argmax(axis=1) == batch["taught"]).mean() > 0.75
+
+
+KICKSTART_TEACHER = "cvtsc_bench.baselines.cvtsc:SpecialistWhereShipped"
+
+
+def test_the_kickstarting_teacher_labels_only_where_a_specialist_ships(tmp_path: Path) -> None:
+    """SpecialistWhereShipped names a5's choices on t3 and none on a generated junction, so
+    the cross-entropy term pulls towards the specialists only where they exist."""
+    torch.manual_seed(0)
+    student = {TOKENS: TokenActorCritic(width=16).frozen()}
+    watching = replace(TEACHING, teacher=KICKSTART_TEACHER, teacher_iterations=0,
+                       teacher_coef=0.1, episode_duration=200.0)  # fmt: skip
+    on_t3 = collect_episode(watching, student, seed=12)["batches"][TOKENS]["taught"]
+    junction = replace(watching, scenario="random-junction:5")
+    elsewhere = collect_episode(junction, student, seed=12)["batches"][TOKENS]["taught"]
+    assert (on_t3 >= 0).all() and len(elsewhere) > 0 and (elsewhere == -1).all()
+    for playing in ({"teacher_iterations": 1}, {"dagger_iterations": 1}):
+        with pytest.raises(CvtscError, match="only watches"):
+            Trainer(replace(watching, **playing), tmp_path)

@@ -193,8 +193,10 @@ def collect_episode(
             if infos[agent]["needs_action"]:
                 deciding.setdefault(layout[agent], []).append(agent)
         taught = teacher.act(observations, infos) if teacher is not None else None
+        # a teacher may name no choice on some scenarios (SpecialistWhereShipped)
+        labelled = taught is not None and getattr(teacher, "labels", True)
         for key, agents in deciding.items():
-            labels = ([allowed_label(observations[a], taught[a]) for a in agents] if taught
+            labels = ([allowed_label(observations[a], taught[a]) for a in agents] if labelled
                       else [NO_LABEL] * len(agents))  # fmt: skip
             if not teach:
                 batch = stack([observations[a] for a in agents])

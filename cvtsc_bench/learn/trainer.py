@@ -398,10 +398,19 @@ def _check_settings(config: TrainConfig) -> None:
         name = getattr(config, field_name)
         if not name:
             continue
-        other = str(load_controller(name).controls)
+        loaded = load_controller(name)
+        other = str(loaded.controls)
         if other != controls:
             raise CvtscError(
                 f"{field_name} {name} acts on {other}; this run trains a controller of {controls}"
+            )
+        plays = field_name == "rule_reference" or bool(
+            config.teacher_iterations or config.dagger_iterations
+        )
+        if plays and getattr(loaded, "kickstart_only", False):
+            raise CvtscError(
+                f"{name} only watches (teacher_coef); it cannot play or label every episode "
+                f"({field_name}, teacher or DAgger iterations)"
             )
     if (config.teacher_iterations or config.dagger_iterations or config.teacher_coef) and not (
         config.teacher
