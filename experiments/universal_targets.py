@@ -153,10 +153,15 @@ def main() -> None:
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
     if args.mode == "board":
-        print("| setting | target | cvtsc-universal | bound | holds |\n|---|---|---|---|---|")
-        for setting, what, score, bound, holds in board_targets(board_rows(args.board)):
+        rows = board_rows(args.board)
+        print("| setting | target | cvtsc-universal | bound | holds | courteous | rs |\n"
+              "|---|---|---|---|---|---|---|")  # fmt: skip
+        for setting, what, score, bound, holds in board_targets(rows):
             verdict = {None: "no row yet", True: "holds", False: "**does not hold**"}[holds]
-            print(f"| {setting} | {what} | {_fmt(score)} | {_fmt(bound)} | {verdict} |")
+            suite, rate, demand = setting.split()
+            rivals = [rows.get((suite, float(rate), demand, name)) for name in ("courteous", "rs")]
+            shown = " | ".join(_fmt(float(r["score"]) if r else None) for r in rivals)
+            print(f"| {setting} | {what} | {_fmt(score)} | {_fmt(bound)} | {verdict} | {shown} |")
         return
     if not args.agent:
         parser.error(f"{args.mode} needs --agent FILE")

@@ -35,8 +35,10 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
          "--board", str(board)],
         capture_output=True, text=True, check=True,
     )  # fmt: skip
-    verdicts = {line.split(" | ")[0].strip("| "): line.split(" | ")[-1].strip(" |")
-                for line in done.stdout.splitlines()[2:]}  # fmt: skip
+    cells = [line.strip("| ").split(" | ") for line in done.stdout.splitlines()[2:]]
+    verdicts = {cell[0]: cell[4] for cell in cells}
+    rivals = {cell[0]: cell[5:] for cell in cells}  # courteous and rs beside the agent
+    assert rivals["paper-t3-v0 0.5 0-1000"] == ["-", "25.0"]
     assert verdicts == {
         "corridor-v0 0.5 500-1500": "**does not hold**",
         "corridor-v0 0.7 500-1500": "no row yet",
