@@ -8,7 +8,8 @@
 * ``between-rates``: t3-v0 at 20, 40, 60 and 80 % CAVs, where ``cvtsc`` picks the agent of the
   nearest rate: the universal agent against that pick at every density (seeds 720000+).
 * ``real-nets``: the OpenStreetMap nets inside the installed SUMO package, with the env's own
-  demand: road signs, ``courteous`` and the agent over the whole net's trips, with collisions
+  demand: road signs, ``courteous`` and the agent over the whole net's trips (mean trip time
+  from departure to arrival; the junction passages' travel time is kept beside it), with collisions
   (seeds 730000+); the agent's decision time per step for all agents of the net is printed.
 
     python experiments/universal_targets.py board
@@ -93,7 +94,8 @@ def _summary(scenario, controller: str, options: Iterable, **settings) -> dict:
                        duration=3600.0, **settings)  # fmt: skip
     started = time.perf_counter()
     summary = run(config, progress=False).summary
-    keep = ("travel_time_mean", "throughput", "collisions", "vehicles")
+    keep = ("travel_time_mean", "trip_time_mean", "throughput", "collisions",
+            "collisions_by_junction", "vehicles")  # fmt: skip
     return {**{k: summary[k] for k in keep}, "wall_s": round(time.perf_counter() - started, 1)}
 
 
@@ -126,12 +128,12 @@ def real_nets(agent: str, episodes: int, workers: int, nets: list[str]) -> list[
         row: dict = {"net": where}
         for name, options in (("rs", ()), ("courteous", ()), (AGENT, (("agent_file", agent),))):
             row[name] = _summary(scenario, name, options, **settings)
-        mine = row[AGENT]["travel_time_mean"]
-        rivals = min(row["rs"]["travel_time_mean"], row["courteous"]["travel_time_mean"])
+        mine = row[AGENT]["trip_time_mean"]  # over the whole net's trips
+        rivals = min(row["rs"]["trip_time_mean"], row["courteous"]["trip_time_mean"])
         row["holds"] = mine < rivals and row[AGENT]["collisions"] == 0
         results.append(row)
-        print(f"{where}: rs {row['rs']['travel_time_mean']:.1f} s  courteous "
-              f"{row['courteous']['travel_time_mean']:.1f} s  agent {mine:.1f} s "
+        print(f"{where}: trip time rs {row['rs']['trip_time_mean']:.1f} s  courteous "
+              f"{row['courteous']['trip_time_mean']:.1f} s  agent {mine:.1f} s "
               f"({row[AGENT]['wall_s'] / (3600 * episodes) * 1000:.0f} ms per step)  "
               f"collisions {row[AGENT]['collisions']}  "
               f"{'holds' if row['holds'] else 'does not hold'}", flush=True)  # fmt: skip
