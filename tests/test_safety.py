@@ -143,19 +143,29 @@ def test_minimal_reproduction_an_impatient_side_road_driver_cuts_off_a_left_turn
     assert _impatient_left_turner(tmp_path, impatience=0.0) == ()
 
 
-def _courteous_collisions_until(scenario: Scenario, seed: int, until: float) -> int:
-    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="2000-3000", duration=3600, seed=seed)
-    rule = load_controller("courteous")
+def _collisions_until(
+    scenario: Scenario, controller, seed: int, until: float, **settings: object
+) -> int:
+    """Collisions in the first ``until`` s of an episode (``settings``: cav_rate, demand,
+    duration; by default 50 % CAVs, 2000-3000 v/h, one hour)."""
+    settings = {"cav_rate": 0.5, "demand": "2000-3000", "duration": 3600, **settings}
+    env = CvtscParallelEnv(scenario, seed=seed, control=control_of(controller, scenario),
+                           observation=observation_of(controller, scenario),
+                           **settings)  # fmt: skip
     collisions = 0
     try:
         observations, infos = env.reset(seed=seed)
-        rule.reset(env)
+        controller.reset(env)
         while env.time < until:
-            observations, _, _, _, infos = env.step(rule.act(observations, infos))
+            observations, _, _, _, infos = env.step(controller.act(observations, infos))
             collisions += env.sumo.simulation.getCollidingVehiclesNumber() // 2
     finally:
         env.close()
     return collisions
+
+
+def _courteous_collisions_until(scenario: Scenario, seed: int, until: float) -> int:
+    return _collisions_until(scenario, load_controller("courteous"), seed, until)
 
 
 def test_courtesy_clearance_keeps_a_resumed_cav_out_of_a_busy_junction() -> None:
@@ -182,19 +192,9 @@ def test_random_junction_v1_keeps_the_universal_agents_released_cav_out() -> Non
     for name in ("random-junction-v0:457", "random-junction:457"):
         scenario = get_scenario(name)
         controller = load_controller("cvtsc-universal", agent_file=str(agent))
-        env = CvtscParallelEnv(scenario, cav_rate=0.1831, demand="0-1000", duration=1200,
-                               seed=900000, control=control_of(controller, scenario),
-                               observation=observation_of(controller, scenario))  # fmt: skip
-        try:
-            observations, infos = env.reset(seed=900000)
-            controller.reset(env)
-            collisions = 0
-            while env.time < 925:
-                observations, _, _, _, infos = env.step(controller.act(observations, infos))
-                collisions += env.sumo.simulation.getCollidingVehiclesNumber() // 2
-        finally:
-            env.close()
-        found[scenario.id, scenario.courtesy_clearance] = collisions
+        found[scenario.id, scenario.courtesy_clearance] = _collisions_until(
+            scenario, controller, 900000, 925, cav_rate=0.1831, demand="0-1000", duration=1200
+        )
     assert found == {("random-junction-v0:457", False): 1, ("random-junction-v1:457", True): 0}
 
 
