@@ -30,7 +30,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from cvtsc_bench.demand import DENSITY_LEVELS
-from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario
 from cvtsc_bench.sumo_home import ensure_sumo_home
 
@@ -93,10 +93,11 @@ def _summary(scenario, controller: str, options: Iterable, **settings) -> dict:
     config = RunConfig(scenario=scenario, controller=controller, controller_options=tuple(options),
                        duration=3600.0, **settings)  # fmt: skip
     started = time.perf_counter()
-    summary = run(config, progress=False).summary
-    keep = ("travel_time_mean", "trip_time_mean", "throughput", "collisions",
-            "collisions_by_junction", "vehicles")  # fmt: skip
-    return {**{k: summary[k] for k in keep}, "wall_s": round(time.perf_counter() - started, 1)}
+    result = run(config, progress=False)
+    keep = ("travel_time_mean", "trip_time_mean", "throughput", "collisions", "vehicles")
+    return {**{k: result.summary[k] for k in keep},
+            "collisions_by_junction": collisions_by_junction(result),
+            "wall_s": round(time.perf_counter() - started, 1)}  # fmt: skip
 
 
 def between_rates(agent: str, episodes: int, workers: int) -> list[dict]:
