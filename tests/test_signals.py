@@ -197,19 +197,23 @@ def test_light_phases_in_a_declaration_is_checked(tmp_path) -> None:
 def test_program_phases_train_on_lights_as_a_users_net_has_them() -> None:
     from cvtsc_bench.learn.config import TrainConfig
     from cvtsc_bench.learn.rollout import episode_scenario
+    from cvtsc_bench.scenario import USERS_NET_MIN_GREEN
 
     plain = episode_scenario(TrainConfig(scenario="mixture", controller="tl"), 5)
     lit = episode_scenario(TrainConfig(scenario="mixture", controller="tl", program_phases=True), 5)
-    assert lit.net_file == plain.net_file
-    assert (plain.light_phases, plain.light_clearance) == ("derived", False)
+    assert lit.net_file == plain.net_file and plain.id.startswith("random-junction-v1")
+    # random-junction-v1 runs as a user's net: junction clearance and minimum green its own
+    assert (plain.light_phases, plain.light_clearance) == ("derived", True)
     assert (lit.light_phases, lit.light_clearance) == ("program", True)
-    held = episode_scenario(TrainConfig(scenario="mixture", controller="tl", min_green=5.0), 5)
-    assert (plain.min_green, held.min_green) == (0.0, 5.0)
+    held = episode_scenario(TrainConfig(scenario="mixture", controller="tl", min_green=8.0), 5)
+    assert (plain.min_green, held.min_green) == (USERS_NET_MIN_GREEN, 8.0)
 
 
 def test_a_published_share_of_episodes_keeps_the_net_as_published(tmp_path) -> None:
-    """``published_share``: that share of episodes has neither program phases nor a minimum
-    green; the draw picks no other net, and a share outside 0-1 is refused."""
+    """``published_share``: that share of episodes runs each scenario as it declares itself
+    (derived phases; a minimum green only where it has its own, as random-junction-v1 has),
+    not with the run's overrides; the draw picks no other net, and a share outside 0-1 is
+    refused."""
     from dataclasses import replace
 
     from cvtsc_bench.errors import CvtscError
@@ -223,10 +227,15 @@ def test_a_published_share_of_episodes_keeps_the_net_as_published(tmp_path) -> N
     mixed = [episode_scenario(replace(base, published_share=0.5), s) for s in seeds]
     assert [m.net_file for m in mixed] == [o.net_file for o in overridden]
     assert {(o.light_phases, o.min_green) for o in overridden} == {("program", 5.0)}
-    kinds = {(m.light_phases, m.min_green) for m in mixed}
-    assert kinds == {("program", 5.0), ("derived", 0.0)}
+    declared = [episode_scenario(TrainConfig(scenario="mixture", controller="tl"), s)
+                for s in seeds]  # fmt: skip
+    as_declared = [(d.light_phases, d.min_green) for d in declared]
+    assert set(as_declared) == {("derived", 0.0), ("derived", 5.0)}  # shipped, generated
+    kinds = [(m.light_phases, m.min_green) for m in mixed]
+    assert all(k in (("program", 5.0), d) for k, d in zip(kinds, as_declared, strict=True))
+    assert ("program", 5.0) in kinds and any(phases == "derived" for phases, _ in kinds)
     published = [episode_scenario(replace(base, published_share=1.0), s) for s in seeds]
-    assert {(p.light_phases, p.min_green) for p in published} == {("derived", 0.0)}
+    assert [(p.light_phases, p.min_green) for p in published] == as_declared
     with pytest.raises(CvtscError, match="published_share"):
         Trainer(replace(base, published_share=1.5), tmp_path)
 
