@@ -135,8 +135,9 @@ class TrainConfig:
     """s every episode's env lights hold a green before it may change
     (``Scenario.min_green``); 0: each scenario's own."""
     published_share: float = 0.0
-    """Share of episodes that ``program_phases`` and ``min_green`` leave alone: their net
-    as published (the shipped scenarios' derived phases, no minimum green), drawn per
+    """Share of episodes that ``program_phases`` and ``min_green`` leave alone: their
+    scenario as it declares itself (derived phases; no minimum green on the shipped
+    scenarios, the users' one on random-junction-v1, which runs as a user's net), drawn per
     episode on a random stream of its own, so a policy also meets the phases users' nets
     do not have. 0: every episode has the overrides."""
 
