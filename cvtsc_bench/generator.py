@@ -32,9 +32,9 @@ import numpy as np
 from cvtsc_bench.errors import CvtscError
 
 FAMILY = "random-junction"
-VERSION = 1
-"""The family's newest version (``random-junction:SEED``)."""
 VERSIONS = (0, 1)
+VERSION = VERSIONS[-1]
+"""The family's newest version (``random-junction:SEED``)."""
 NET_VERSION = 0
 """The draw and build of the nets, which every version shares."""
 HELD_OUT_SEEDS = 1_000_000
