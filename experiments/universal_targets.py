@@ -10,7 +10,8 @@
 * ``real-nets``: the OpenStreetMap nets inside the installed SUMO package, with the env's own
   demand: road signs, ``courteous`` and the agent over the whole net's trips (mean trip time
   from departure to arrival; the junction passages' travel time is kept beside it), with collisions
-  (seeds 730000+); the agent's decision time per step for all agents of the net is printed.
+  (seeds 730000+); printed beside them, what the agent's decisions for all agents of the net
+  cost per simulated second over road signs (wall time, each worker playing its episodes).
 
     python experiments/universal_targets.py board
     python experiments/universal_targets.py between-rates --agent A.pt [--episodes 10]
@@ -25,6 +26,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import time
 from collections.abc import Iterable
 from pathlib import Path
@@ -58,9 +60,15 @@ def board_rows(path: Path = BOARD) -> dict[tuple[str, float, str, str], dict[str
                 for r in csv.DictReader(fh)}  # fmt: skip
 
 
-def board_targets(rows: dict) -> list[tuple[str, str, float | None, float | None, bool | None]]:
-    """(suite setting, target, the agent's score, the bound, holds) per setting of the board;
-    the agent's score is None where it has no row yet."""
+RIVALS = ("courteous", "rs")
+"""Shown beside the agent on the board's settings."""
+
+
+def board_targets(
+    rows: dict,
+) -> list[tuple[str, str, float | None, float | None, bool | None, list[float | None]]]:
+    """(suite setting, target, the agent's score, the bound, holds, the scores of
+    :data:`RIVALS`) per setting of the board; a score is None where it has no row yet."""
     out = []
 
     def order(setting: tuple[str, float, str]) -> tuple:
@@ -85,7 +93,9 @@ def board_targets(rows: dict) -> list[tuple[str, str, float | None, float | None
         holds = None if score is None or bound is None else score <= bound
         if mine and int(mine["collisions"]) > 0:
             holds = False
-        out.append((f"{suite} {rate:g} {demand}", what, score, bound, holds))
+        rivals = [rows.get((suite, rate, demand, name)) for name in RIVALS]
+        scores = [float(r["score"]) if r else None for r in rivals]
+        out.append((f"{suite} {rate:g} {demand}", what, score, bound, holds, scores))
     return out
 
 
@@ -133,9 +143,11 @@ def real_nets(agent: str, episodes: int, workers: int, nets: list[str]) -> list[
         rivals = min(row["rs"]["trip_time_mean"], row["courteous"]["trip_time_mean"])
         row["holds"] = mine < rivals and row[AGENT]["collisions"] == 0
         results.append(row)
+        rounds = math.ceil(episodes / workers)  # episodes one worker plays one after another
+        extra = (row[AGENT]["wall_s"] - row["rs"]["wall_s"]) / (3600 * rounds)
         print(f"{where}: trip time rs {row['rs']['trip_time_mean']:.1f} s  courteous "
               f"{row['courteous']['trip_time_mean']:.1f} s  agent {mine:.1f} s "
-              f"({row[AGENT]['wall_s'] / (3600 * episodes) * 1000:.0f} ms per step)  "
+              f"({extra * 1000:.0f} ms per simulated s over rs)  "
               f"collisions {row[AGENT]['collisions']}  "
               f"{'holds' if row['holds'] else 'does not hold'}", flush=True)  # fmt: skip
     return results
@@ -156,14 +168,11 @@ def main() -> None:
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
     if args.mode == "board":
-        rows = board_rows(args.board)
-        print("| setting | target | cvtsc-universal | bound | holds | courteous | rs |\n"
-              "|---|---|---|---|---|---|---|")  # fmt: skip
-        for setting, what, score, bound, holds in board_targets(rows):
+        print(f"| setting | target | cvtsc-universal | bound | holds | {' | '.join(RIVALS)} |\n"
+              f"|---|---|---|---|---|{'---|' * len(RIVALS)}")  # fmt: skip
+        for setting, what, score, bound, holds, scores in board_targets(board_rows(args.board)):
             verdict = {None: "no row yet", True: "holds", False: "**does not hold**"}[holds]
-            suite, rate, demand = setting.split()
-            rivals = [rows.get((suite, float(rate), demand, name)) for name in ("courteous", "rs")]
-            shown = " | ".join(_fmt(float(r["score"]) if r else None) for r in rivals)
+            shown = " | ".join(_fmt(s) for s in scores)
             print(f"| {setting} | {what} | {_fmt(score)} | {_fmt(bound)} | {verdict} | {shown} |")
         return
     if not args.agent:
