@@ -101,16 +101,40 @@ class _RelationAttention(nn.Module):
         self.norm1, self.norm2 = nn.LayerNorm(width), nn.LayerNorm(width)
         self.feed = _mlp(width, 2 * width, width)
 
-    def forward(self, h: torch.Tensor, mask: torch.Tensor, yields: torch.Tensor) -> torch.Tensor:
-        b, m, _ = h.shape
-        q, k, v = self.qkv(self.norm1(h)).view(b, m, 3, self.heads, -1).permute(2, 0, 3, 1, 4)
+    def forward(self, h: torch.Tensor, tokens: _Packed, yields: torch.Tensor) -> torch.Tensor:
+        """``h``: the batch's movement tokens packed (N, W); only the scores are padded."""
+        b, m = tokens.shape
+        qkv = tokens.pad(self.qkv(self.norm1(h))).view(b, m, 3, self.heads, -1)
+        q, k, v = qkv.permute(2, 0, 3, 1, 4)
         scores = (q @ k.transpose(-1, -2)) / (q.shape[-1] ** 0.5)  # (B, H, M, M)
         to, by = (w.view(1, -1, 1, 1) for w in self.relation_bias)
         scores = scores + yields.unsqueeze(1) * to + yields.transpose(1, 2).unsqueeze(1) * by
-        scores = scores.masked_fill(~mask.view(b, 1, 1, m), -1e9)
-        attended = (scores.softmax(-1) @ v).transpose(1, 2).reshape(b, m, -1)
+        scores = scores.masked_fill(~tokens.mask.view(b, 1, 1, m), -1e9)
+        attended = (scores.softmax(-1) @ v).transpose(1, 2).reshape(b * m, -1)[tokens.flat]
         h = h + self.out(attended)
         return h + self.feed(self.norm2(h))
+
+
+class _Packed:
+    """Where a batch's real tokens of one kind lie in its padded (B, N) layout: the per-token
+    layers run on the real ones alone (N_real rows), which a mixture's padding would
+    otherwise double (``benchmarks/train_overhead.py``)."""
+
+    def __init__(self, mask: torch.Tensor) -> None:
+        self.mask = mask > 0
+        self.shape = tuple(self.mask.shape)
+        self.batch, self.index = self.mask.nonzero(as_tuple=True)
+        self.flat = self.batch * self.shape[1] + self.index
+
+    def take(self, padded: torch.Tensor) -> torch.Tensor:
+        """(B, N, ...) -> the real tokens' rows (N_real, ...)."""
+        return padded[self.batch, self.index]
+
+    def pad(self, rows: torch.Tensor) -> torch.Tensor:
+        """(N_real, F) -> (B, N, F), zeros where no token is."""
+        b, n = self.shape
+        padded = rows.new_zeros(b * n, rows.shape[-1]).index_copy(0, self.flat, rows)
+        return padded.view(b, n, -1)
 
 
 class TokenEncoder(nn.Module):
@@ -138,18 +162,23 @@ class TokenEncoder(nn.Module):
         super()._load_from_state_dict(state_dict, prefix, *args)
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor | None, torch.Tensor]:
-        """(action embeddings (B, A, W) or None, junction summary (B, 2W))."""
-        vmask = obs["vehicle_mask"].unsqueeze(-1)
-        vehicles = self.vehicle(obs["vehicles"]) * vmask
-        n_mov = obs["movements"].shape[1]
-        onto = nn.functional.one_hot(obs["vehicle_movement"].long(), n_mov).float() * vmask
-        counts = onto.sum(1).unsqueeze(-1)  # (B, M, 1)
-        pooled = (onto.transpose(1, 2) @ vehicles) / counts.clamp(min=1.0)
-        h = self.movement(torch.cat([obs["movements"], pooled, torch.log1p(counts)], -1))
-        mmask = obs["movement_mask"] > 0
+        """(action embeddings (B, A, W) or None, junction summary (B, 2W)); the per-token
+        layers run on the real tokens only (:class:`_Packed`)."""
+        vehicles, movements = _Packed(obs["vehicle_mask"]), _Packed(obs["movement_mask"])
+        b, n_mov = movements.shape
+        onto = vehicles.batch * n_mov + vehicles.take(obs["vehicle_movement"]).long()
+        embedded = self.vehicle(vehicles.take(obs["vehicles"]))
+        pooled = embedded.new_zeros(b * n_mov, embedded.shape[-1]).index_add(0, onto, embedded)
+        counts = torch.bincount(onto, minlength=b * n_mov).to(embedded.dtype).unsqueeze(-1)
+        pooled = pooled / counts.clamp(min=1.0)
+        own = movements.flat
+        h = self.movement(
+            torch.cat([movements.take(obs["movements"]), pooled[own], torch.log1p(counts[own])], -1)
+        )
         for layer in self.relations:
-            h = layer(h, mmask, obs["yields"])
-        h = self.final_norm(h) * mmask.unsqueeze(-1)
+            h = layer(h, movements, obs["yields"])
+        h = movements.pad(self.final_norm(h))
+        mmask = movements.mask
         mean = h.sum(1) / mmask.sum(1, keepdim=True).clamp(min=1)
         peak = h.masked_fill(~mmask.unsqueeze(-1), -1e9).amax(1)
         summary = torch.cat([mean, peak], -1)
@@ -160,8 +189,9 @@ class TokenEncoder(nn.Module):
             share = relation / relation.sum(-1, keepdim=True).clamp(min=1.0)
             return share @ h
 
+        actions = _Packed(obs["action_mask"])
         features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
-        return self.action(torch.cat(features, -1)), summary
+        return actions.pad(self.action(actions.take(torch.cat(features, -1)))), summary
 
 
 class TokenActorCritic(nn.Module):
