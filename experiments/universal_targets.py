@@ -172,6 +172,8 @@ def main() -> None:
               f"|---|---|---|---|---|{'---|' * len(RIVALS)}")  # fmt: skip
         for setting, what, score, bound, holds, scores in board_targets(board_rows(args.board)):
             verdict = {None: "no row yet", True: "holds", False: "**does not hold**"}[holds]
+            if score is not None and bound is None and holds is None:
+                verdict = "-"  # a row, but no target to hold
             shown = " | ".join(_fmt(s) for s in scores)
             print(f"| {setting} | {what} | {_fmt(score)} | {_fmt(bound)} | {verdict} | {shown} |")
         return
