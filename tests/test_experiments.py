@@ -19,6 +19,7 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
     rows = [  # (suite, rate, demand, name, score, collisions)
         ("paper-t3-v0", 0.5, "0-1000", "rs", 25.0, 0),
         ("paper-t3-v0", 0.5, "0-1000", "cvtsc-universal", 25.4, 0),  # within rs + 2 %
+        ("paper-t3-v0", 0.5, "500-1500", "cvtsc-universal", 39.0, 0),  # no target there
         ("paper-t3-v0", 0.5, "1000-2000", "cvtsc", 40.0, 0),
         ("paper-t3-v0", 0.5, "1000-2000", "cvtsc-universal", 45.0, 0),  # over 1.1 x
         ("corridor-v0", 0.5, "500-1500", "cvtsc", 30.0, 0),
@@ -43,6 +44,7 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
         "corridor-v0 0.5 500-1500": "**does not hold**",
         "corridor-v0 0.7 500-1500": "no row yet",
         "paper-t3-v0 0.5 0-1000": "holds",
+        "paper-t3-v0 0.5 500-1500": "-",
         "paper-t3-v0 0.5 1000-2000": "**does not hold**",
     }
 
