@@ -11,8 +11,10 @@ junction and scores each of its actions, however many there are.
   junction has no such action);
 * the value head reads the movements' masked mean and max.
 
-Everything pools over sets with masks, so the order and number of vehicles, movements and
-actions do not matter (``tests/test_token_policy.py``). One network serves every junction.
+The per-token layers run on the real tokens alone, without the padding (only the attention's
+scores are padded). Everything pools over sets with masks, so the order and number of
+vehicles, movements and actions do not matter (``tests/test_token_policy.py``). One network
+serves every junction.
 """
 
 from __future__ import annotations
@@ -89,6 +91,28 @@ def _mlp(inputs: int, width: int, outputs: int) -> nn.Sequential:
     return nn.Sequential(nn.Linear(inputs, width), nn.ReLU(), nn.Linear(width, outputs))
 
 
+class _Packed:
+    """Where a batch's real tokens of one kind lie in its padded (B, N) layout: the per-token
+    layers run on the real ones alone (N_real rows), which a mixture's padding would
+    otherwise double (``benchmarks/train_overhead.py``)."""
+
+    def __init__(self, mask: torch.Tensor) -> None:
+        self.mask = mask > 0
+        self.shape = tuple(self.mask.shape)
+        self.batch, self.index = self.mask.nonzero(as_tuple=True)
+        self.flat = self.batch * self.shape[1] + self.index
+
+    def take(self, padded: torch.Tensor) -> torch.Tensor:
+        """(B, N, ...) -> the real tokens' rows (N_real, ...)."""
+        return padded[self.batch, self.index]
+
+    def pad(self, rows: torch.Tensor) -> torch.Tensor:
+        """(N_real, F) -> (B, N, F), zeros where no token is."""
+        b, n = self.shape
+        padded = rows.new_zeros(b * n, rows.shape[-1]).index_copy(0, self.flat, rows)
+        return padded.view(b, n, -1)
+
+
 class _RelationAttention(nn.Module):
     """Self-attention over movements; the foe relation biases the scores."""
 
@@ -113,28 +137,6 @@ class _RelationAttention(nn.Module):
         attended = (scores.softmax(-1) @ v).transpose(1, 2).reshape(b * m, -1)[tokens.flat]
         h = h + self.out(attended)
         return h + self.feed(self.norm2(h))
-
-
-class _Packed:
-    """Where a batch's real tokens of one kind lie in its padded (B, N) layout: the per-token
-    layers run on the real ones alone (N_real rows), which a mixture's padding would
-    otherwise double (``benchmarks/train_overhead.py``)."""
-
-    def __init__(self, mask: torch.Tensor) -> None:
-        self.mask = mask > 0
-        self.shape = tuple(self.mask.shape)
-        self.batch, self.index = self.mask.nonzero(as_tuple=True)
-        self.flat = self.batch * self.shape[1] + self.index
-
-    def take(self, padded: torch.Tensor) -> torch.Tensor:
-        """(B, N, ...) -> the real tokens' rows (N_real, ...)."""
-        return padded[self.batch, self.index]
-
-    def pad(self, rows: torch.Tensor) -> torch.Tensor:
-        """(N_real, F) -> (B, N, F), zeros where no token is."""
-        b, n = self.shape
-        padded = rows.new_zeros(b * n, rows.shape[-1]).index_copy(0, self.flat, rows)
-        return padded.view(b, n, -1)
 
 
 class TokenEncoder(nn.Module):
