@@ -60,6 +60,8 @@ def board_rows(path: Path = BOARD) -> dict[tuple[str, float, str, str], dict[str
                 for r in csv.DictReader(fh)}  # fmt: skip
 
 
+NO_TARGET = "(not a target)"
+"""The target column of a setting the issue sets no target for (paper-t3 at 500-1500 v/h)."""
 RIVALS = ("courteous", "rs")
 """Shown beside the agent on the board's settings."""
 
@@ -85,7 +87,7 @@ def board_targets(
             bound = float(other["score"]) * (1.02 if light else 1.10) if other else None
             what = "<= rs + 2 %" if light else "<= 1.1 x specialist"
             if demand == LEVELS[1]:
-                what, bound = "(not a target)", None
+                what, bound = NO_TARGET, None
         else:
             other = rows.get((suite, rate, demand, "cvtsc"))
             bound = float(other["score"]) if other else None
@@ -172,7 +174,7 @@ def main() -> None:
               f"|---|---|---|---|---|{'---|' * len(RIVALS)}")  # fmt: skip
         for setting, what, score, bound, holds, scores in board_targets(board_rows(args.board)):
             verdict = {None: "no row yet", True: "holds", False: "**does not hold**"}[holds]
-            if score is not None and bound is None and holds is None:
+            if what == NO_TARGET and score is not None:
                 verdict = "-"  # a row, but no target to hold
             shown = " | ".join(_fmt(s) for s in scores)
             print(f"| {setting} | {what} | {_fmt(score)} | {_fmt(bound)} | {verdict} | {shown} |")

@@ -25,6 +25,7 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
         ("corridor-v0", 0.5, "500-1500", "cvtsc", 30.0, 0),
         ("corridor-v0", 0.5, "500-1500", "cvtsc-universal", 20.0, 1),  # better, but collides
         ("corridor-v0", 0.7, "500-1500", "cvtsc", 30.0, 0),
+        ("corridor-v0", 0.3, "500-1500", "cvtsc-universal", 20.0, 0),  # its bound has no row
     ]
     board = tmp_path / "board.csv"
     with open(board, "w", newline="") as fh:
@@ -41,6 +42,7 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
     rivals = {cell[0]: cell[5:] for cell in cells}  # courteous and rs beside the agent
     assert rivals["paper-t3-v0 0.5 0-1000"] == ["-", "25.0"]
     assert verdicts == {
+        "corridor-v0 0.3 500-1500": "no row yet",
         "corridor-v0 0.5 500-1500": "**does not hold**",
         "corridor-v0 0.7 500-1500": "no row yet",
         "paper-t3-v0 0.5 0-1000": "holds",
