@@ -249,6 +249,38 @@ class SpecialistWhereShipped(SpecialistOrRule):
         return self.acting.act(observations, infos)
 
 
+class SpecialistOrUniversal(Controller):
+    """A teacher for refining the layout-free policy by DAgger (``teacher =
+    "cvtsc_bench.baselines.cvtsc:SpecialistOrUniversal"``): the specialist ``cvtsc`` picks
+    (nearest CAV rate) on the scenario families in :attr:`SPECIALIST_FAMILIES`, where the
+    specialists beat the shipped ``cvtsc-universal`` on the board, and that universal policy
+    everywhere else (generated nets, and the corridor, whose shipped agent it beats:
+    ``python experiments/universal_targets.py board``). Starting from the universal policy,
+    DAgger then pulls it towards the specialists where they are better and holds it to
+    itself elsewhere."""
+
+    name = "specialist-or-universal"
+    controls = "cav"
+
+    SPECIALIST_FAMILIES = ("t3", "tulla")
+    """Scenario names (families: every version) taught by their specialists."""
+
+    def __init__(self) -> None:
+        self.specialist = CvtscAgent()
+        self.universal = UniversalCvtsc()
+        self.acting: Controller = self.universal
+
+    def reset(self, env: Any) -> None:
+        taught = env.scenario.name in self.SPECIALIST_FAMILIES
+        if taught and not self.specialist.specialist_ships(env.scenario.name):
+            raise CvtscError(f"no specialist ships for {env.scenario.name}")
+        self.acting = self.specialist if taught else self.universal
+        self.acting.reset(env)
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        return self.acting.act(observations, infos)
+
+
 class LearnedTrafficLights(CvtscAgent):
     """TL: a PPO policy choosing the green phase every second on the signalized variant
     (the paper's learned signal baseline, Yan et al. 2020); same reward and trainer."""

@@ -339,3 +339,17 @@ def test_the_kickstarting_teacher_labels_only_where_a_specialist_ships(tmp_path:
     for playing in ({"teacher_iterations": 1}, {"dagger_iterations": 1}):
         with pytest.raises(CvtscError, match="only watches"):
             Trainer(replace(watching, **playing), tmp_path)
+
+
+SELF_TEACHER = "cvtsc_bench.baselines.cvtsc:SpecialistOrUniversal"
+
+
+def test_the_refining_teacher_is_the_specialist_on_t3_and_the_universal_policy_elsewhere() -> None:
+    """SpecialistOrUniversal plays a5 on t3 (as ``cvtsc`` does there) and the shipped
+    cvtsc-universal on a generated junction and on the corridor, whose shipped agent the
+    universal policy beats."""
+    assert _actions_played(SELF_TEACHER, "t3", "tokens") == _actions_played("cvtsc", "t3", "slots")
+    for scenario in ("random-junction:5", "corridor"):
+        universal = _actions_played("cvtsc-universal", scenario, "tokens")
+        assert any(any(a.values()) for a in universal)
+        assert _actions_played(SELF_TEACHER, scenario, "tokens") == universal
