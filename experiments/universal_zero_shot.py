@@ -16,6 +16,8 @@ to the rule and to road signs (the issue's targets: <= 0.8x and <= 0.4x).
 
 ``--baselines FILE`` takes road signs' and the rule's rows from an earlier run of the same
 settings (episodes, duration, demand, CAV rate) instead of simulating them again.
+``--table FILE`` simulates nothing: it prints a saved run's results as a Markdown table with
+the counts the targets ask for (the README's tables come from it).
 
 Results go to ``experiments/universal-zero-shot.json`` (``--out``), one entry per net and
 controller, with the command's settings.
@@ -26,6 +28,8 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+
+import numpy as np
 
 from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.generator import HELD_OUT_SEEDS
@@ -72,9 +76,54 @@ def reusable_rows(path: Path, args: argparse.Namespace) -> dict[str, dict]:
     return {row["net"]: row for row in earlier["results"]}
 
 
+NET_NAMES = {"custom:four-way-2lane-v0": "four-way, two-lane main road",
+             "custom:pair-skewed-v0": "four-way and skewed T, 260 m apart"}  # fmt: skip
+RULE_BOUND, SIGNS_BOUND = 0.8, 0.4
+"""The issue's zero-shot targets: at most this times the rule's and road signs' travel time."""
+
+
+def net_label(net_id: str) -> str:
+    """A results row's net as a table names it."""
+    if net_id in NET_NAMES:
+        return NET_NAMES[net_id]
+    family, _, seed = net_id.partition(":")
+    return f"{family.rsplit('-v', 1)[0].replace('-', ' ')} {seed}"
+
+
+def print_table(path: Path) -> None:
+    """A saved run's rows as Markdown, then the counts of nets meeting each bound."""
+    try:
+        results = json.loads(path.read_text())["results"]
+    except (OSError, ValueError, KeyError) as exc:
+        raise SystemExit(f"--table {path}: cannot read its results ({exc})") from None
+    print("| net | rs s | courteous s | agent s | / courteous | / rs "
+          "| collisions rs / rule / agent |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
+    for row in results:
+        times = [row[c]["travel_time_mean"] for c in ("rs", "courteous", AGENT)]
+        crashes = " / ".join(str(row[c]["collisions"]) for c in ("rs", "courteous", AGENT))
+        rule, signs = row["vs_courteous"], row["vs_rs"]
+        print(f"| {net_label(row['net'])} | {times[0]:.1f} | {times[1]:.1f} | {times[2]:.1f} | "
+              f"{_bold(rule, RULE_BOUND)} | {_bold(signs, SIGNS_BOUND)} | {crashes} |")  # fmt: skip
+    n = len(results)
+    rule_ok = sum(r["vs_courteous"] <= RULE_BOUND for r in results)
+    signs_ok = sum(r["vs_rs"] <= SIGNS_BOUND for r in results)
+    both = sum(r["vs_courteous"] <= RULE_BOUND and r["vs_rs"] <= SIGNS_BOUND for r in results)
+    geo = float(np.exp(np.mean([np.log(r["vs_courteous"]) for r in results])))
+    crashes = sum(r[AGENT]["collisions"] for r in results)
+    print(f"\n{n} nets: at most {RULE_BOUND}x the rule on {rule_ok}, at most {SIGNS_BOUND}x road "
+          f"signs on {signs_ok}, both on {both}; geometric mean of the ratios to the rule "
+          f"{geo:.2f}; agent collisions {crashes}")  # fmt: skip
+
+
+def _bold(ratio: float, bound: float) -> str:
+    return f"**{ratio:.2f}**" if ratio <= bound else f"{ratio:.2f}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--agent", required=True, help="a layout-free agent file (.pt)")
+    parser.add_argument("--agent", help="a layout-free agent file (.pt)")
+    parser.add_argument("--table", type=Path, help="print a saved run's results; simulate nothing")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
     parser.add_argument("--episodes", type=int, default=5)
@@ -90,6 +139,11 @@ def main() -> None:
         help="a JSON of an earlier run: its rs and courteous rows are reused",
     )
     args = parser.parse_args()
+    if args.table is not None:
+        print_table(args.table)
+        return
+    if args.agent is None:
+        parser.error("give --agent FILE (or --table FILE to print a saved run)")
     controllers = {
         "rs": (),
         "courteous": (),

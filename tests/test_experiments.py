@@ -62,6 +62,28 @@ def test_zero_shot_ratios_take_each_controller_by_name() -> None:
     assert ratios(row) == {"vs_courteous": 1.2, "vs_rs": 0.4}
 
 
+def test_a_saved_zero_shot_run_prints_as_a_table_with_the_bounds_counted(tmp_path: Path) -> None:
+    def row(net: str, signs: float, rule: float, agent: float) -> dict:
+        times = {"rs": signs, "courteous": rule, "cvtsc-universal": agent}
+        row = {name: {"travel_time_mean": t, "collisions": 0} for name, t in times.items()}
+        return {"net": net, **row, "vs_courteous": agent / rule, "vs_rs": agent / signs}
+
+    saved = tmp_path / "run.json"
+    saved.write_text(json.dumps({"settings": {}, "results": [
+        row("random-junction-v0:1000000", 100.0, 50.0, 30.0),  # both bounds
+        row("custom:four-way-2lane-v0", 100.0, 50.0, 60.0),  # neither
+    ]}))  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "experiments" / "universal_zero_shot.py"), "--table",
+         str(saved)],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    lines = done.stdout.splitlines()
+    assert lines[2].startswith("| random junction 1000000 | 100.0 | 50.0 | 30.0 | **0.60** |")
+    assert lines[3].startswith("| four-way, two-lane main road | 100.0 | 50.0 | 60.0 | 1.20 |")
+    assert "at most 0.8x the rule on 1, at most 0.4x road signs on 1, both on 1" in lines[-1]
+
+
 def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
     sys.path.insert(0, str(ROOT / "experiments"))
     try:
