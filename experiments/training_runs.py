@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import tomllib
 from pathlib import Path
 
 
@@ -26,14 +27,20 @@ def _mean(rows: list[dict], key: str) -> str:
 
 
 def course(run: Path) -> list[str]:
-    """Markdown rows: iteration, score, entropy and KL since the last evaluation."""
+    """Markdown rows: iteration, score, entropy and KL since the last evaluation, and the
+    phase (cloning: the teacher played; DAgger: the policy played, the teacher labelled)."""
     with open(run / "progress.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
+    config = run / "config.toml"
+    settings = tomllib.loads(config.read_text()) if config.exists() else {}
+    cloned = settings.get("teacher_iterations", 0)
     lines, since = [], []
     for row in rows:
         since.append(row)
         if row.get("eval/score"):
-            phase = "cloning" if row.get("imitation/accuracy") else "PPO"
+            phase = "PPO"
+            if row.get("imitation/accuracy"):
+                phase = "cloning" if int(row["iteration"]) <= cloned else "DAgger"
             entropy, kl = _mean(since, "entropy"), _mean(since, "approx_kl")
             score = float(row["eval/score"])
             lines.append(f"| {row['iteration']} | {score:.1f} | {entropy} | {kl} | {phase} |")
