@@ -257,7 +257,8 @@ class SpecialistOrUniversal(Controller):
     everywhere else (generated nets, and the corridor, whose shipped agent it beats:
     ``python experiments/universal_targets.py board``). Starting from the universal policy,
     DAgger then pulls it towards the specialists where they are better and holds it to
-    itself elsewhere."""
+    itself elsewhere. "Shipped" is whatever ships when the run starts: training/universal-s19
+    and -s20 ran while s13's weights shipped (commit 7045b60 reproduces them)."""
 
     name = "specialist-or-universal"
     controls = "cav"
