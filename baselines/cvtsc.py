@@ -209,12 +209,19 @@ class SpecialistOrRule(Controller):
 
     def __init__(self) -> None:
         self.specialist = CvtscAgent()
-        self.rule = RuleCourteous()
-        self.acting: Controller = self.rule
+        self.fallback: Controller = self.make_fallback()
+        """What acts where the specialist does not teach."""
+        self.acting: Controller = self.fallback
+
+    def make_fallback(self) -> Controller:
+        return RuleCourteous()
+
+    def teaches(self, scenario_name: str) -> bool:
+        """Whether the specialist teaches on this scenario (else the fallback does)."""
+        return self.specialist.specialist_ships(scenario_name)
 
     def reset(self, env: Any) -> None:
-        ships = self.specialist.specialist_ships(env.scenario.name)
-        self.acting = self.specialist if ships else self.rule
+        self.acting = self.specialist if self.teaches(env.scenario.name) else self.fallback
         self.acting.reset(env)
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
@@ -238,7 +245,7 @@ class SpecialistWhereShipped(SpecialistOrRule):
         """Whether this episode's choices are labels (a specialist ships for its scenario)."""
 
     def reset(self, env: Any) -> None:
-        self.labels = self.specialist.specialist_ships(env.scenario.name)
+        self.labels = self.teaches(env.scenario.name)
         if self.labels:
             self.acting = self.specialist
             self.acting.reset(env)
@@ -249,7 +256,7 @@ class SpecialistWhereShipped(SpecialistOrRule):
         return self.acting.act(observations, infos)
 
 
-class SpecialistOrUniversal(Controller):
+class SpecialistOrUniversal(SpecialistOrRule):
     """A teacher for refining the layout-free policy by DAgger (``teacher =
     "cvtsc_bench.baselines.cvtsc:SpecialistOrUniversal"``): the specialist ``cvtsc`` picks
     (nearest CAV rate) on the scenario families in :attr:`SPECIALIST_FAMILIES`, where the
@@ -261,25 +268,18 @@ class SpecialistOrUniversal(Controller):
     and -s20 ran while s13's weights shipped (commit 7045b60 reproduces them)."""
 
     name = "specialist-or-universal"
-    controls = "cav"
 
     SPECIALIST_FAMILIES = ("t3", "tulla")
     """Scenario names (families: every version) taught by their specialists."""
 
-    def __init__(self) -> None:
-        self.specialist = CvtscAgent()
-        self.universal = UniversalCvtsc()
-        self.acting: Controller = self.universal
+    def make_fallback(self) -> Controller:
+        return UniversalCvtsc()
 
-    def reset(self, env: Any) -> None:
-        taught = env.scenario.name in self.SPECIALIST_FAMILIES
-        if taught and not self.specialist.specialist_ships(env.scenario.name):
-            raise CvtscError(f"no specialist ships for {env.scenario.name}")
-        self.acting = self.specialist if taught else self.universal
-        self.acting.reset(env)
-
-    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
-        return self.acting.act(observations, infos)
+    def teaches(self, scenario_name: str) -> bool:
+        taught = scenario_name in self.SPECIALIST_FAMILIES
+        if taught and not super().teaches(scenario_name):
+            raise CvtscError(f"no specialist ships for {scenario_name}")
+        return taught
 
 
 class LearnedTrafficLights(CvtscAgent):
