@@ -107,3 +107,16 @@ def test_the_board_replay_names_a_missing_entry_in_one_line() -> None:
     )  # fmt: skip
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.count("\n") == 1 and "no committed episodes" in done.stderr
+
+
+def test_every_experiment_config_reads_as_a_training_config() -> None:
+    """A config whose field was renamed or dropped would fail only when someone reruns it."""
+    from cvtsc_bench.learn.config import TrainConfig
+
+    configs = sorted((ROOT / "experiments" / "configs").glob("*.toml"))
+    assert len(configs) > 10
+    for path in configs:
+        config = TrainConfig.from_toml(path)
+        assert config.total_steps > 0, path.name
+        if config.init_policy.startswith("training/"):
+            assert (ROOT / config.init_policy).is_file(), f"{path.name}: {config.init_policy}"

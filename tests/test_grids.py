@@ -94,6 +94,25 @@ def test_a_mixture_draws_grids_only_when_asked() -> None:
     assert all(name.startswith(("random-grid", "t3", "tulla", "corridor")) for name in every)
 
 
+def test_shipped_weights_tilt_a_mixture_towards_some_shipped_scenarios(tmp_path: Path) -> None:
+    base = TrainConfig(scenario=MIXTURE, shipped_share=1.0)
+    seeds = range(60)
+    plain = [episode_scenario(base, s).id for s in seeds]
+    assert plain == [episode_scenario(replace(base, shipped_weights=()), s).id for s in seeds]
+    t3_only = [episode_scenario(replace(base, shipped_weights=(1, 0, 0)), s).id for s in seeds]
+    assert set(t3_only) == {"t3-v0"}
+    tilted = [episode_scenario(replace(base, shipped_weights=(4, 1, 1)), s).id for s in seeds]
+    assert tilted.count("t3-v0") > 2 * plain.count("t3-v0") - 10 > 0
+    for weights in ((1, 1), (-1, 1, 1), (0, 0, 0)):
+        with pytest.raises(CvtscError, match="shipped_weights"):
+            Trainer(replace(base, shipped_weights=weights), tmp_path)
+    with pytest.raises(CvtscError, match="shipped_weights"):
+        Trainer(TrainConfig(scenario="t3", shipped_weights=(1, 1, 1)), tmp_path)
+    written = tmp_path / "tilted.toml"
+    written.write_text(replace(base, shipped_weights=(4, 1, 1)).to_toml())
+    assert TrainConfig.from_toml(written).shipped_weights == (4.0, 1.0, 1.0)
+
+
 def test_training_refuses_held_out_seeds_and_a_grid_share_outside_a_mixture(
     tmp_path: Path,
 ) -> None:

@@ -24,6 +24,10 @@ class TrainConfig:
     shipped_share: float = 0.25
     """Mixtures only: share of the episodes played on the shipped scenarios (t3, tulla, the
     corridor); the rest on generated nets. 1: the shipped ones only."""
+    shipped_weights: tuple[float, ...] = ()
+    """Mixtures only: relative weights of t3, tulla and the corridor (in that order) among
+    the shipped episodes, e.g. ``[2, 2, 1]``; empty: each as likely, and every episode's
+    draw as before the field existed."""
     grid_share: float = 0.0
     """Mixtures only: share of the generated episodes played on a generated grid
     (``random-grid``, seeds 0-999: roads that form loops) instead of a chain; 0 leaves every
@@ -156,6 +160,8 @@ class TrainConfig:
             data["hidden"] = tuple(int(h) for h in data["hidden"])
         if "cav_rate_range" in data:
             data["cav_rate_range"] = tuple(float(r) for r in data["cav_rate_range"])
+        if "shipped_weights" in data:
+            data["shipped_weights"] = tuple(float(w) for w in data["shipped_weights"])
         return cls(**data)
 
     def to_toml(self) -> str:

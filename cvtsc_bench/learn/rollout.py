@@ -57,7 +57,9 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     else:
         rng = np.random.default_rng([seed, 1])
         if rng.random() < config.shipped_share:
-            scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED)))
+            weights = np.asarray(config.shipped_weights, dtype=float)
+            shares = weights / weights.sum() if weights.size else None  # None: the old draw
+            scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED, p=shares)))
         else:
             member = int(rng.integers(0, TRAIN_JUNCTIONS))
             # a stream of its own, so that grid_share = 0 draws every net as before

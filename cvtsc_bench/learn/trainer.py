@@ -35,6 +35,7 @@ from cvtsc_bench.learn.ppo import (
 )
 from cvtsc_bench.learn.rollout import (
     MIXTURE,
+    MIXTURE_SHIPPED,
     TOKENS,
     collect_episode,
     controls_of,
@@ -94,8 +95,8 @@ class Trainer:
         self.out = Path(out)
         torch.manual_seed(config.seed)
         torch.set_flush_denormal(True)  # a tiny weight must not make the update crawl
+        _check_settings(config)  # before the policies, whose sizes come from an episode's env
         self.policies = build_policies(config)
-        _check_settings(config)
         if config.init_policy:
             self._warm_start(config.init_policy)
         self.optimizers = {k: make_optimizer(p, config) for k, p in self.policies.items()}
@@ -424,6 +425,17 @@ def _check_settings(config: TrainConfig) -> None:
         raise CvtscError("published_share is a share of episodes, from 0 to 1")
     if not 0.0 <= config.shipped_share <= 1.0:
         raise CvtscError("shipped_share is a share of a mixture's episodes, from 0 to 1")
+    weights = config.shipped_weights
+    if weights and (
+        config.scenario != MIXTURE
+        or len(weights) != len(MIXTURE_SHIPPED)
+        or min(weights) < 0
+        or sum(weights) <= 0
+    ):
+        raise CvtscError(
+            f"shipped_weights are a mixture's {len(MIXTURE_SHIPPED)} weights of "
+            f"{', '.join(MIXTURE_SHIPPED)}: none negative, not all 0"
+        )
     if not 0.0 <= config.grid_share <= 1.0 or (config.grid_share and config.scenario != MIXTURE):
         raise CvtscError("grid_share is a share (0 to 1) of a mixture's generated episodes")
     member = parse_instance(config.scenario)
