@@ -265,7 +265,8 @@ class SpecialistOrUniversal(SpecialistOrRule):
     ``python experiments/universal_targets.py board``). Starting from the universal policy,
     DAgger then pulls it towards the specialists where they are better and holds it to
     itself elsewhere. "Shipped" is whatever ships when the run starts: training/universal-s19
-    and -s20 ran while s13's weights shipped (commit 7045b60 reproduces them)."""
+    and -s20 ran while s13's weights shipped (commit 7045b60 reproduces them), -s21 while
+    s20's did (commit 86d10de)."""
 
     name = "specialist-or-universal"
 
