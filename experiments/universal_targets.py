@@ -18,7 +18,8 @@
     python experiments/universal_targets.py real-nets --agent A.pt [--episodes 2]
 
 ``between-rates`` and ``real-nets`` write ``experiments/universal-targets-MODE.json``
-(``--out``); every mode prints its table with whether each target holds.
+(``--out``); every mode prints its table with whether each target holds. ``--table FILE``
+prints a stored run's table (as the README shows it) instead of running anything.
 """
 
 from __future__ import annotations
@@ -159,6 +160,38 @@ def _fmt(value: float | None) -> str:
     return "-" if value is None else f"{value:.1f}"
 
 
+def between_rates_table(results: list[dict]) -> list[str]:
+    """Markdown: per CAV rate and density, the agent's mean travel time / the pick's."""
+    cells = {(r["cav_rate"], r["demand"]): r for r in results}
+    lines = [f"| CAV rate | {' | '.join(LEVELS)} |", f"|---|{'---|' * len(LEVELS)}"]
+    for rate in sorted({rate for rate, _ in cells}):
+        shown = []
+        for demand in LEVELS:
+            row = cells.get((rate, demand))
+            shown.append("-" if row is None else f"{_fmt(row[AGENT]['travel_time_mean'])} / "
+                         f"{_fmt(row['cvtsc']['travel_time_mean'])}")  # fmt: skip
+        lines.append(f"| {rate:.0%} | {' | '.join(shown)} |")
+    held = sum(bool(r["holds"]) for r in results)
+    lines.append(f"\nThe target holds in {held} of {len(results)} cells.")
+    return lines
+
+
+def real_nets_table(results: list[dict]) -> list[str]:
+    """Markdown: per net, mean trip time under rs, the rule and the agent; collisions; wall."""
+    names = ("rs", "courteous", AGENT)
+    head = f"| net | {' | '.join(names)} | collisions rs / courteous / agent | wall s rs / agent |"
+    lines = [head, "|---|---|---|---|---|---|"]
+    for row in results:
+        trips = " | ".join(_fmt(row[n]["trip_time_mean"]) for n in names)
+        hits = " / ".join(str(row[n]["collisions"]) for n in names)
+        folder = str(Path(row["net"]).parent).removeprefix("tools/")
+        lines.append(f"| {folder} | {trips} | {hits} | {row['rs']['wall_s']} / "
+                     f"{row[AGENT]['wall_s']} |")  # fmt: skip
+    held = sum(bool(r["holds"]) for r in results)
+    lines.append(f"\nThe target holds on {held} of {len(results)} nets.")
+    return lines
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("mode", choices=("board", "between-rates", "real-nets"))
@@ -168,7 +201,16 @@ def main() -> None:
     parser.add_argument("--nets", nargs="+", default=list(REAL_NETS), help="real-nets: which")
     parser.add_argument("--board", type=Path, default=BOARD)
     parser.add_argument("--out", type=Path)
+    parser.add_argument("--table", type=Path, help="print this stored run's table and stop")
     args = parser.parse_args()
+    if args.table and args.mode != "board":
+        try:
+            results = json.loads(args.table.read_text())["results"]
+        except (OSError, ValueError, KeyError) as exc:
+            parser.error(f"cannot read {args.table}: {exc}")
+        table = between_rates_table if args.mode == "between-rates" else real_nets_table
+        print("\n".join(table(results)))
+        return
     if args.mode == "board":
         print(f"| setting | target | cvtsc-universal | bound | holds | {' | '.join(RIVALS)} |\n"
               f"|---|---|---|---|---|{'---|' * len(RIVALS)}")  # fmt: skip

@@ -84,6 +84,40 @@ def test_a_saved_zero_shot_run_prints_as_a_table_with_the_bounds_counted(tmp_pat
     assert "at most 0.8x the rule on 1, at most 0.4x road signs on 1, both on 1" in lines[-1]
 
 
+def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
+    def times(agent: float, pick: float, hits: int = 0) -> dict:
+        return {"cvtsc-universal": {"travel_time_mean": agent, "collisions": hits},
+                "cvtsc": {"travel_time_mean": pick, "collisions": 0},
+                "holds": agent < pick and hits == 0}  # fmt: skip
+
+    between = tmp_path / "between.json"
+    between.write_text(json.dumps({"settings": {}, "results": [
+        {"cav_rate": 0.2, "demand": "0-1000", **times(24.0, 25.0)},
+        {"cav_rate": 0.2, "demand": "1000-2000", **times(30.0, 25.0)},
+        {"cav_rate": 0.4, "demand": "0-1000", **times(20.0, 25.0, hits=1)},
+    ]}))  # fmt: skip
+    script = str(ROOT / "experiments" / "universal_targets.py")
+    done = subprocess.run([sys.executable, script, "between-rates", "--table", str(between)],
+                          capture_output=True, text=True, check=True)  # fmt: skip
+    lines = done.stdout.splitlines()
+    assert lines[2] == "| 20% | 24.0 / 25.0 | - | 30.0 / 25.0 | - | - |"
+    assert lines[3] == "| 40% | 20.0 / 25.0 | - | - | - | - |"
+    assert lines[-1] == "The target holds in 1 of 3 cells."
+    net = {n: {"trip_time_mean": t, "collisions": c, "wall_s": w}
+           for n, t, c, w in (("rs", 60.0, 1, 5.0), ("courteous", 61.0, 0, 6.0),
+                              ("cvtsc-universal", 59.0, 0, 9.0))}  # fmt: skip
+    nets = tmp_path / "nets.json"
+    nets.write_text(json.dumps({"results": [{"net": "tools/game/x/x.net.xml", **net,
+                                             "holds": True}]}))  # fmt: skip
+    done = subprocess.run([sys.executable, script, "real-nets", "--table", str(nets)],
+                          capture_output=True, text=True, check=True)  # fmt: skip
+    assert "| game/x | 60.0 | 61.0 | 59.0 | 1 / 0 / 0 | 5.0 / 9.0 |" in done.stdout
+    assert done.stdout.splitlines()[-1] == "The target holds on 1 of 1 nets."
+    broken = subprocess.run([sys.executable, script, "real-nets", "--table", str(tmp_path)],
+                            capture_output=True, text=True)  # fmt: skip
+    assert broken.returncode == 2 and "cannot read" in broken.stderr
+
+
 def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
     sys.path.insert(0, str(ROOT / "experiments"))
     try:
