@@ -154,3 +154,12 @@ def test_every_experiment_config_reads_as_a_training_config() -> None:
         assert config.total_steps > 0, path.name
         if config.init_policy.startswith("training/"):
             assert (ROOT / config.init_policy).is_file(), f"{path.name}: {config.init_policy}"
+
+
+def test_spot_checks_refuse_a_missing_agent_file_in_one_line(tmp_path: Path) -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "experiments" / "spot_checks.py"), str(tmp_path / "no.pt")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 2
+    assert done.stderr.splitlines()[-1].endswith(f"no such agent file: {tmp_path / 'no.pt'}")
