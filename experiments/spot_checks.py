@@ -1,9 +1,10 @@
 """Quick checks of candidate universal agents where they are furthest from the specialists.
 
-t3 and Tullastraße on seeds off the board's (750000 on), one-hour episodes: the nearest-rate
-specialist (``cvtsc``), the shipped ``cvtsc-universal`` and each agent file given. These
-settings steer training choices, so they are not held out: held-out figures come from
-``universal_zero_shot.py`` and ``universal_targets.py``.
+t3 and Tullastraße on seeds off the board's (750000 on), t3 for an hour, Tullastraße for its
+whole afternoon of counts (2 h): the nearest-rate specialist (``cvtsc``), the shipped
+``cvtsc-universal`` and each agent file given. These settings steer training choices, so
+they are not held out: held-out figures come from ``universal_zero_shot.py`` and
+``universal_targets.py``.
 
     python experiments/spot_checks.py training/universal-s21/best.pt [more.pt ...]
 """
@@ -34,8 +35,9 @@ def mean_travel_time(scenario: str, controller: str, agent: Path | None, rate: f
                      demand: str, episodes: int, workers: int) -> tuple[float, int]:  # fmt: skip
     """Mean travel time (s) and collisions of one controller in one setting."""
     options = (("agent_file", str(agent)),) if agent is not None else ()
+    duration = 3600.0 if scenario == "t3" else None  # None: the counts' span
     config = RunConfig(scenario=get_scenario(scenario), controller=controller, cav_rate=rate,
-                       demand=demand, episodes=episodes, duration=3600.0, seed=SEED,
+                       demand=demand, episodes=episodes, duration=duration, seed=SEED,
                        workers=workers, controller_options=options)  # fmt: skip
     summary = run(config, progress=False).summary
     return float(summary["travel_time_mean"]), int(summary["collisions"])
