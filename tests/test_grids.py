@@ -113,6 +113,22 @@ def test_shipped_weights_tilt_a_mixture_towards_some_shipped_scenarios(tmp_path:
     assert TrainConfig.from_toml(written).shipped_weights == (4.0, 1.0, 1.0)
 
 
+def test_generated_seeds_narrow_a_mixture_to_some_training_nets(tmp_path: Path) -> None:
+    base = TrainConfig(scenario=MIXTURE, shipped_share=0.0)
+    seeds = range(60)
+    plain = [episode_scenario(base, s).id for s in seeds]
+    assert len(set(plain)) > 50
+    assert plain == [episode_scenario(replace(base, generated_seeds=()), s).id for s in seeds]
+    narrow = {episode_scenario(replace(base, generated_seeds=(10, 12)), s).id for s in seeds}
+    assert narrow == {f"random-junction-v1:{n}" for n in (10, 11, 12)}
+    for bad in ((5,), (12, 10), (0, 1000), (-1, 3)):
+        with pytest.raises(CvtscError, match="generated_seeds"):
+            Trainer(replace(base, generated_seeds=bad), tmp_path)
+    written = tmp_path / "narrow.toml"
+    written.write_text(replace(base, generated_seeds=(10, 12)).to_toml())
+    assert TrainConfig.from_toml(written).generated_seeds == (10, 12)
+
+
 def test_training_refuses_held_out_seeds_and_a_grid_share_outside_a_mixture(
     tmp_path: Path,
 ) -> None:

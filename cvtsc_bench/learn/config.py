@@ -28,6 +28,9 @@ class TrainConfig:
     """Mixtures only: relative weights of t3, tulla and the corridor (in that order) among
     the shipped episodes, e.g. ``[2, 2, 1]``; empty: each as likely, and every episode's
     draw as before the field existed."""
+    generated_seeds: tuple[int, ...] = ()
+    """Mixtures only: (low, high), both included: the seeds the generated episodes draw
+    their nets from, inside 0-999; empty: all of 0-999, every episode's draw as before."""
     grid_share: float = 0.0
     """Mixtures only: share of the generated episodes played on a generated grid
     (``random-grid``, seeds 0-999: roads that form loops) instead of a chain; 0 leaves every
@@ -160,6 +163,8 @@ class TrainConfig:
             data["hidden"] = tuple(int(h) for h in data["hidden"])
         if "cav_rate_range" in data:
             data["cav_rate_range"] = tuple(float(r) for r in data["cav_rate_range"])
+        if "generated_seeds" in data:
+            data["generated_seeds"] = tuple(int(x) for x in data["generated_seeds"])
         if "shipped_weights" in data:
             data["shipped_weights"] = tuple(float(w) for w in data["shipped_weights"])
         return cls(**data)

@@ -61,7 +61,8 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             shares = weights / weights.sum() if weights.size else None  # None: the old draw
             scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED, p=shares)))
         else:
-            member = int(rng.integers(0, TRAIN_JUNCTIONS))
+            low, high = config.generated_seeds or (0, TRAIN_JUNCTIONS - 1)
+            member = int(rng.integers(low, high + 1))
             # a stream of its own, so that grid_share = 0 draws every net as before
             grid = np.random.default_rng([seed, 3]).random() < config.grid_share
             scenario = get_scenario(f"random-{'grid' if grid else 'junction'}:{member}")

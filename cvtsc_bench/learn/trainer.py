@@ -37,6 +37,7 @@ from cvtsc_bench.learn.rollout import (
     MIXTURE,
     MIXTURE_SHIPPED,
     TOKENS,
+    TRAIN_JUNCTIONS,
     collect_episode,
     controls_of,
     evaluate_episode,
@@ -435,6 +436,16 @@ def _check_settings(config: TrainConfig) -> None:
         raise CvtscError(
             f"shipped_weights are a mixture's {len(MIXTURE_SHIPPED)} weights of "
             f"{', '.join(MIXTURE_SHIPPED)}: none negative, not all 0"
+        )
+    seeds = config.generated_seeds
+    if seeds and (
+        config.scenario != MIXTURE
+        or len(seeds) != 2
+        or not 0 <= seeds[0] <= seeds[1] < TRAIN_JUNCTIONS
+    ):
+        raise CvtscError(
+            f"generated_seeds are a mixture's (low, high) of its nets' seeds, "
+            f"0 <= low <= high <= {TRAIN_JUNCTIONS - 1}"
         )
     if not 0.0 <= config.grid_share <= 1.0 or (config.grid_share and config.scenario != MIXTURE):
         raise CvtscError("grid_share is a share (0 to 1) of a mixture's generated episodes")
