@@ -353,3 +353,22 @@ def test_the_refining_teacher_is_the_specialist_on_t3_and_the_universal_policy_e
         universal = _actions_played("cvtsc-universal", scenario, "tokens")
         assert any(any(a.values()) for a in universal)
         assert _actions_played(SELF_TEACHER, scenario, "tokens") == universal
+
+
+def test_the_survey_teacher_lets_the_rule_teach_where_it_beat_the_universal_policy() -> None:
+    """experiments/teachers.py: on training net 23, where courteous beat the shipped policy
+    in the committed survey, the rule's actions; on net 68, where it lost, the universal
+    policy's; on t3 the specialist's, as SpecialistOrUniversal."""
+    root = Path(__file__).resolve().parents[1]
+    teacher = f"{root / 'experiments' / 'teachers.py'}:SpecialistRuleOrUniversal"
+    from cvtsc_bench.controllers import load_controller
+
+    rule_nets = load_controller(teacher).rule_nets
+    assert "random-junction-v1:23" in rule_nets and "random-junction-v1:68" not in rule_nets
+    rule = _actions_played("courteous", "random-junction:23", "tokens")
+    assert rule != _actions_played("cvtsc-universal", "random-junction:23", "tokens")
+    assert _actions_played(teacher, "random-junction:23", "tokens") == rule
+    universal = _actions_played("cvtsc-universal", "random-junction:68", "tokens")
+    assert any(any(a.values()) for a in universal)
+    assert _actions_played(teacher, "random-junction:68", "tokens") == universal
+    assert _actions_played(teacher, "t3", "tokens") == _actions_played("cvtsc", "t3", "slots")
