@@ -1,0 +1,66 @@
+"""SUMO's own collisions on generated nets under road signs: netconvert's lane spread as the
+generator builds today (``right``) against ``roadCenter``, on the same route files.
+
+For each seed, ``cvtsc-bench run --controller rs`` writes one one-hour episode's route file
+(50 % CAVs, 1000-2000 v/h, seed 760000 + the net's, as ``survey_training_nets.py``); the
+plain ``sumo`` binary then replays it on the net built both ways, with the env's collision
+options. A turn pocket widens the approach outwards under ``right``, so the main straight's
+path inside the junction moves a lane sideways into the opposite left turner's waiting place.
+
+    python experiments/pocket_collisions.py 57 69 85 133 160 3 5
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import tempfile
+from pathlib import Path
+
+from cvtsc_bench.generator import NETCONVERT_OPTIONS, build_plain_net, draw_layout, plain_sources
+from cvtsc_bench.sumo_home import sumo_binary
+
+SPREADS = {"right": (), "roadCenter": ("--default.spreadtype", "roadCenter")}
+SUMO_OPTIONS = ("--collision.check-junctions", "true", "--collision.action", "remove",
+                "--time-to-teleport", "-1", "--step-length", "1", "--seed", "0",
+                "--end", "3600", "--no-step-log", "true", "--no-warnings", "true")  # fmt: skip
+
+
+def route_file(seed: int, folder: Path) -> Path:
+    """The env's route file of the net's survey episode."""
+    subprocess.run(["cvtsc-bench", "run", "--scenario", f"random-junction:{seed}", "--controller",
+                    "rs", "--cav-rate", "0.5", "--demand", "1000-2000", "--duration", "3600",
+                    "--seed", str(760_000 + seed), "--episodes", "1", "--out", str(folder),
+                    "--no-progress"], check=True, capture_output=True)  # fmt: skip
+    return next((folder / "routes").glob("*.rou.xml"))
+
+
+def collisions(net: Path, routes: Path, out: Path) -> int:
+    """Collisions of the plain ``sumo`` binary replaying ``routes`` on ``net``."""
+    subprocess.run([sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *SUMO_OPTIONS,
+                    "--collision-output", str(out)], check=True, capture_output=True)  # fmt: skip
+    return out.read_text().count("<collision ")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("seeds", nargs="+", type=int, help="random-junction training seeds")
+    args = parser.parse_args()
+    print(f"| net | turn pockets | {' | '.join(SPREADS)} |\n|---|---|{'---|' * len(SPREADS)}")
+    for seed in args.seeds:
+        layout = draw_layout(seed)
+        nodes, edges = plain_sources(layout)
+        with tempfile.TemporaryDirectory(prefix="cvtsc-pockets-") as tmp:
+            folder = Path(tmp)
+            routes = route_file(seed, folder / "run")
+            counts = []
+            for name, extra in SPREADS.items():
+                net = build_plain_net(nodes, edges, folder / f"{name}.net.xml", name,
+                                      (*NETCONVERT_OPTIONS, *extra))  # fmt: skip
+                counts.append(collisions(net, routes, folder / f"{name}-collisions.xml"))
+        pockets = f"{layout.turn_pockets:.0f} m" if layout.turn_pockets else "none"
+        print(f"| {seed} | {pockets} | {' | '.join(map(str, counts))} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
