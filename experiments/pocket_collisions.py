@@ -3,9 +3,10 @@ generator builds today (``right``) against ``roadCenter``, on the same route fil
 
 For each seed, ``cvtsc-bench run --controller rs`` writes one one-hour episode's route file
 (50 % CAVs, 1000-2000 v/h, seed 760000 + the net's, as ``survey_training_nets.py``); the
-plain ``sumo`` binary then replays it on the net built both ways, with the env's collision
-options. A turn pocket widens the approach outwards under ``right``, so the main straight's
-path inside the junction moves a lane sideways into the opposite left turner's waiting place.
+plain ``sumo`` binary then replays it on the net built both ways, with the scenario's SUMO
+options (the env's). A turn pocket widens the approach outwards under ``right``, so the
+main straight's path inside the junction moves a lane sideways into the opposite left
+turner's waiting place.
 
     python experiments/pocket_collisions.py 57 69 85 133 160 3 5
 """
@@ -18,12 +19,12 @@ import tempfile
 from pathlib import Path
 
 from cvtsc_bench.generator import NETCONVERT_OPTIONS, build_plain_net, draw_layout, plain_sources
+from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.sumo_home import sumo_binary
 
 SPREADS = {"right": (), "roadCenter": ("--default.spreadtype", "roadCenter")}
-SUMO_OPTIONS = ("--collision.check-junctions", "true", "--collision.action", "remove",
-                "--time-to-teleport", "-1", "--step-length", "1", "--seed", "0",
-                "--end", "3600", "--no-step-log", "true", "--no-warnings", "true")  # fmt: skip
+REPLAY_OPTIONS = ("--seed", "0", "--end", "3600", "--no-step-log", "true", "--no-warnings", "true")
+"""Beside the scenario's own options: episode 0's SUMO seed, the hour, a quiet run."""
 
 
 def route_file(seed: int, folder: Path) -> Path:
@@ -35,10 +36,11 @@ def route_file(seed: int, folder: Path) -> Path:
     return next((folder / "routes").glob("*.rou.xml"))
 
 
-def collisions(net: Path, routes: Path, out: Path) -> int:
+def collisions(net: Path, routes: Path, options: tuple[str, ...], out: Path) -> int:
     """Collisions of the plain ``sumo`` binary replaying ``routes`` on ``net``."""
-    subprocess.run([sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *SUMO_OPTIONS,
-                    "--collision-output", str(out)], check=True, capture_output=True)  # fmt: skip
+    subprocess.run([sumo_binary("sumo"), "-n", str(net), "-r", str(routes), *options,
+                    *REPLAY_OPTIONS, "--collision-output", str(out)],
+                   check=True, capture_output=True)  # fmt: skip
     return out.read_text().count("<collision ")
 
 
@@ -49,6 +51,7 @@ def main() -> None:
     print(f"| net | turn pockets | {' | '.join(SPREADS)} |\n|---|---|{'---|' * len(SPREADS)}")
     for seed in args.seeds:
         layout = draw_layout(seed)
+        options = get_scenario(f"random-junction:{seed}").sumo_options  # what the env runs with
         nodes, edges = plain_sources(layout)
         with tempfile.TemporaryDirectory(prefix="cvtsc-pockets-") as tmp:
             folder = Path(tmp)
@@ -57,7 +60,7 @@ def main() -> None:
             for name, extra in SPREADS.items():
                 net = build_plain_net(nodes, edges, folder / f"{name}.net.xml", name,
                                       (*NETCONVERT_OPTIONS, *extra))  # fmt: skip
-                counts.append(collisions(net, routes, folder / f"{name}-collisions.xml"))
+                counts.append(collisions(net, routes, options, folder / f"{name}-collisions.xml"))
         pockets = f"{layout.turn_pockets:.0f} m" if layout.turn_pockets else "none"
         print(f"| {seed} | {pockets} | {' | '.join(map(str, counts))} |", flush=True)
 

@@ -203,7 +203,9 @@ def main() -> None:
     parser.add_argument("--out", type=Path)
     parser.add_argument("--table", type=Path, help="print this stored run's table and stop")
     args = parser.parse_args()
-    if args.table and args.mode != "board":
+    if args.table and args.mode == "board":
+        parser.error("--table is for between-rates and real-nets (board reads --board)")
+    if args.table:
         try:
             results = json.loads(args.table.read_text())["results"]
         except (OSError, ValueError, KeyError) as exc:

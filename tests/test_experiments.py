@@ -116,6 +116,9 @@ def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
     broken = subprocess.run([sys.executable, script, "real-nets", "--table", str(tmp_path)],
                             capture_output=True, text=True)  # fmt: skip
     assert broken.returncode == 2 and "cannot read" in broken.stderr
+    board = subprocess.run([sys.executable, script, "board", "--table", str(nets)],
+                           capture_output=True, text=True)  # fmt: skip
+    assert board.returncode == 2 and "--table is for between-rates" in board.stderr
 
 
 def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
