@@ -54,3 +54,15 @@ class SpecialistRuleOrUniversal(SpecialistOrUniversal):
             self.acting.reset(env)
         else:
             super().reset(env)
+
+
+class SpecialistRuleOrUniversalAllNets(SpecialistRuleOrUniversal):
+    """SpecialistRuleOrUniversal over the survey of every training net (0-999), so that
+    a mixture need not narrow its generated episodes to the surveyed seeds."""
+
+    name = "specialist-rule-or-universal-all-nets"
+
+    SURVEYS = SpecialistRuleOrUniversal.SURVEYS + (
+        HERE / "training-nets-survey-s20-300-599.json",
+        HERE / "training-nets-survey-s20-600-999.json",
+    )
