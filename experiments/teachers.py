@@ -62,7 +62,8 @@ class SpecialistRuleOrUniversalAllNets(SpecialistRuleOrUniversal):
 
     name = "specialist-rule-or-universal-all-nets"
 
-    SURVEYS = SpecialistRuleOrUniversal.SURVEYS + (
+    SURVEYS = (
+        *SpecialistRuleOrUniversal.SURVEYS,
         HERE / "training-nets-survey-s20-300-599.json",
         HERE / "training-nets-survey-s20-600-999.json",
     )
