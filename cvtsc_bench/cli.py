@@ -546,9 +546,10 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
         for sid, scenario in shipped_scenarios().items():
             net = scenario.network()
             print(f"{sid:14}{len(net.intersections):>7}{len(net.routes):>7}  {scenario.title}")
-        print("generated, a net per seed: random-junction:SEED (1-3 junctions on a road; "
-              "random-junction-v0:SEED without the clearances), random-grid:SEED (4 or 6 in "
-              "a grid); seeds from 1000000 on held out")  # fmt: skip
+        print("generated, a net per seed: random-junction:SEED (1-3 junctions on a road, "
+              "v2; v1: turn pockets built as first published, v0: also without the "
+              "clearances), random-grid:SEED (4 or 6 in a grid); seeds from 1000000 on held "
+              "out")  # fmt: skip
         return 0
     if args.net is not None:
         scenario = custom_scenario(args.net)

@@ -9,10 +9,17 @@ of any net (``--demand`` is the total inflow).
 
 Seeds from :data:`HELD_OUT_SEEDS` on are kept out of training: they measure zero-shot results.
 
-Every version of the family runs the same nets (drawn and cached as :data:`NET_VERSION`):
+Every version of the family draws the same layouts (:data:`DRAW_VERSION`):
 ``random-junction-v0`` without the clearances, as first published; ``random-junction-v1``
-(the newest, what ``random-junction:SEED`` names) as a user's net runs, both clearances on
-(``scenario.generated_scenario``).
+as a user's net runs, both clearances on (``scenario.generated_scenario``);
+``random-junction-v2`` (the newest, what ``random-junction:SEED`` names) as v1, its nets
+built with netconvert's ``roadCenter`` lane spread (:data:`NET_BUILDS`) and run without
+driver impatience (as corridor-v1). Under the default spread a turn pocket widens its
+approach outwards, so the main road's straight moves a lane sideways inside the junction,
+into the opposite left turner's waiting place, and SUMO itself collides there under plain
+road signs; on a few nets without pockets, drivers grown impatient in a jam force their way
+in (``experiments/pocket_collisions.py``). Nets without turn pockets are the same files in
+every version.
 """
 
 from __future__ import annotations
@@ -32,11 +39,17 @@ import numpy as np
 from cvtsc_bench.errors import CvtscError
 
 FAMILY = "random-junction"
-VERSIONS = (0, 1)
+VERSIONS = (0, 1, 2)
 VERSION = VERSIONS[-1]
 """The family's newest version (``random-junction:SEED``)."""
-NET_VERSION = 0
-"""The draw and build of the nets, which every version shares."""
+DRAW_VERSION = 0
+"""The draw of the layouts (:func:`draw_layout`), which every version shares."""
+NET_BUILDS: dict[int, tuple[str, ...]] = {0: (), 1: ("--default.spreadtype", "roadCenter")}
+"""netconvert options of each build of the nets beside :data:`NETCONVERT_OPTIONS`: 0 the
+default lane spread (``right``), 1 ``roadCenter`` (turn pockets widen the road on both sides
+of its centre line; nets without pockets come out the same)."""
+NET_BUILD_OF_VERSION = {0: 0, 1: 0, 2: 1}
+"""The build of the nets each version of the family runs."""
 HELD_OUT_SEEDS = 1_000_000
 """Seeds at or above this are held out: training refuses them, zero-shot results use them."""
 NETCONVERT_OPTIONS = ("--no-turnarounds", "true", "--offset.disable-normalization", "true")
@@ -73,7 +86,7 @@ def draw_layout(seed: int) -> JunctionLayout:
     """The layout of seed ``seed`` (a pure function of it)."""
     if seed < 0:
         raise CvtscError(f"{FAMILY} seeds are non-negative integers, not {seed}")
-    rng = np.random.default_rng([NET_VERSION, seed])
+    rng = np.random.default_rng([DRAW_VERSION, seed])
     count = int(rng.choice([1, 2, 3], p=[0.6, 0.25, 0.15]))
     legs: list[tuple[float, ...]] = []
     for _ in range(count):
@@ -146,18 +159,19 @@ def plain_sources(
                 edge_lines.append(f"    <edge {attributes}>{split}</edge>")
             else:
                 edge_lines.append(f"    <edge {attributes}/>")
-    header = f"<!-- {FAMILY}-v{NET_VERSION} seed {layout.seed} -->"
+    header = f"<!-- {FAMILY}-v{DRAW_VERSION} seed {layout.seed} -->"
     return (
         "\n".join(["<nodes>", header, *node_lines, "</nodes>"]) + "\n",
         "\n".join(["<edges>", header, *edge_lines, "</edges>"]) + "\n",
     )
 
 
-def build_net(layout: JunctionLayout, out: Path, **placement: object) -> Path:
-    """Build a layout's net with netconvert into ``out`` (``placement``: see plain_sources;
-    a mirrored net drives on the left, so that it is the mirror image of the traffic too)."""
+def build_net(layout: JunctionLayout, out: Path, build: int = 0, **placement: object) -> Path:
+    """Build a layout's net with netconvert into ``out`` as build ``build`` of
+    :data:`NET_BUILDS` (``placement``: see plain_sources; a mirrored net drives on the
+    left, so that it is the mirror image of the traffic too)."""
     nodes, edges = plain_sources(layout, **placement)  # type: ignore[arg-type]
-    options = list(NETCONVERT_OPTIONS)
+    options = [*NETCONVERT_OPTIONS, *NET_BUILDS[build]]
     if placement.get("mirror"):
         options += ["--lefthand", "true"]
     return build_plain_net(nodes, edges, out, f"{FAMILY} seed {layout.seed}", tuple(options))
@@ -186,7 +200,7 @@ def build_plain_net(
     return Path(out)
 
 
-def cache_folder(family: str = f"{FAMILY}-v{NET_VERSION}") -> Path:
+def cache_folder(family: str = f"{FAMILY}-v0") -> Path:
     """Where a family's generated nets are kept: under ``$CVTSC_BENCH_CACHE`` or the user's
     cache folder."""
     root = os.environ.get("CVTSC_BENCH_CACHE") or os.path.join(
@@ -196,7 +210,7 @@ def cache_folder(family: str = f"{FAMILY}-v{NET_VERSION}") -> Path:
 
 
 def cached_net(family: str, seed: int, build: Callable[[Path], object]) -> Path:
-    """Member ``seed`` of ``family`` (``random-junction-v0``: the nets' draw), made by
+    """Member ``seed`` of ``family`` (a cache folder's name, :func:`net_family`), made by
     ``build(path)`` on first use and cached (written atomically, so that parallel workers
     never read half a file)."""
     path = cache_folder(family) / f"{seed}.net.xml"
@@ -211,11 +225,16 @@ def cached_net(family: str, seed: int, build: Callable[[Path], object]) -> Path:
     return path
 
 
-def generated_net(seed: int) -> Path:
-    """The net of ``seed``, built on first use and cached."""
-    return cached_net(
-        f"{FAMILY}-v{NET_VERSION}", seed, lambda out: build_net(draw_layout(seed), out)
-    )
+def net_family(build: int) -> str:
+    """The cache folder's name of a build of the nets (build 0 keeps its first name)."""
+    return f"{FAMILY}-v0" if build == 0 else f"{FAMILY}-build{build}"
+
+
+def generated_net(seed: int, version: int = VERSION) -> Path:
+    """The net of ``seed`` in version ``version`` of the family, built on first use and
+    cached."""
+    build = NET_BUILD_OF_VERSION[version]
+    return cached_net(net_family(build), seed, lambda out: build_net(draw_layout(seed), out, build))
 
 
 def parse_instance(

@@ -50,6 +50,8 @@ from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_example_nets
 
 HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
+HELD_OUT_FAMILY = "random-junction-v1"
+"""Pinned, as in ``universal_zero_shot.py``: earlier runs' rows stay comparable."""
 SEED = 710_000
 AGENT = "tl-universal"
 LIGHTS = ("fixed-time", "max-pressure", "actuated", "gap-out")
@@ -81,7 +83,7 @@ def held_out_scenarios(
 ) -> list[Scenario]:
     """The held-out nets, every one with the junction clearance of users' nets and the
     given ``light_phases`` and ``min_green`` (users' nets have ``USERS_NET_MIN_GREEN``)."""
-    nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    nets = [get_scenario(f"{HELD_OUT_FAMILY}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []

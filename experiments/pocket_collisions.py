@@ -1,5 +1,6 @@
-"""SUMO's own collisions on generated nets under road signs: netconvert's lane spread as the
-generator builds today (``right``) against ``roadCenter``, on the same route files.
+"""SUMO's own collisions on generated nets under road signs: netconvert's lane spread as
+random-junction-v1 builds its nets (``right``) against ``roadCenter``, and without driver
+impatience, on the same route files.
 
 For each seed, ``cvtsc-bench run --controller rs`` writes one one-hour episode's route file
 (50 % CAVs, 1000-2000 v/h, seed 760000 + the net's, as ``survey_training_nets.py``); the
@@ -22,14 +23,23 @@ from cvtsc_bench.generator import NETCONVERT_OPTIONS, build_plain_net, draw_layo
 from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.sumo_home import sumo_binary
 
+FAMILY = "random-junction-v1"
+"""The version whose nets the default spread builds (v2 builds them with roadCenter)."""
 SPREADS = {"right": (), "roadCenter": ("--default.spreadtype", "roadCenter")}
+VARIANTS = {
+    "right": ("right", ()),
+    "roadCenter": ("roadCenter", ()),
+    "roadCenter, no impatience": ("roadCenter", ("--time-to-impatience", "0")),
+}
+"""Each replay's net (its lane spread) and the SUMO options it adds to the scenario's: the
+last also keeps waiting drivers from growing impatient, as corridor-v1 does."""
 REPLAY_OPTIONS = ("--seed", "0", "--end", "3600", "--no-step-log", "true", "--no-warnings", "true")
 """Beside the scenario's own options: episode 0's SUMO seed, the hour, a quiet run."""
 
 
 def route_file(seed: int, folder: Path) -> Path:
     """The env's route file of the net's survey episode."""
-    subprocess.run(["cvtsc-bench", "run", "--scenario", f"random-junction:{seed}", "--controller",
+    subprocess.run(["cvtsc-bench", "run", "--scenario", f"{FAMILY}:{seed}", "--controller",
                     "rs", "--cav-rate", "0.5", "--demand", "1000-2000", "--duration", "3600",
                     "--seed", str(760_000 + seed), "--episodes", "1", "--out", str(folder),
                     "--no-progress"], check=True, capture_output=True)  # fmt: skip
@@ -48,21 +58,27 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("seeds", nargs="+", type=int, help="random-junction training seeds")
     args = parser.parse_args()
-    print(f"| net | turn pockets | {' | '.join(SPREADS)} |\n|---|---|{'---|' * len(SPREADS)}")
+    print(f"| net | turn pockets | {' | '.join(VARIANTS)} |\n|---|---|{'---|' * len(VARIANTS)}")
+    totals = dict.fromkeys(VARIANTS, 0)
     for seed in args.seeds:
         layout = draw_layout(seed)
-        options = get_scenario(f"random-junction:{seed}").sumo_options  # what the env runs with
+        options = get_scenario(f"{FAMILY}:{seed}").sumo_options  # what the env runs with
         nodes, edges = plain_sources(layout)
         with tempfile.TemporaryDirectory(prefix="cvtsc-pockets-") as tmp:
             folder = Path(tmp)
             routes = route_file(seed, folder / "run")
+            nets = {name: build_plain_net(nodes, edges, folder / f"{name}.net.xml", name,
+                                          (*NETCONVERT_OPTIONS, *extra))
+                    for name, extra in SPREADS.items()}  # fmt: skip
             counts = []
-            for name, extra in SPREADS.items():
-                net = build_plain_net(nodes, edges, folder / f"{name}.net.xml", name,
-                                      (*NETCONVERT_OPTIONS, *extra))  # fmt: skip
-                counts.append(collisions(net, routes, options, folder / f"{name}-collisions.xml"))
+            for k, (name, (spread, extra)) in enumerate(VARIANTS.items()):
+                found = collisions(nets[spread], routes, (*options, *extra),
+                                   folder / f"{k}-collisions.xml")  # fmt: skip
+                counts.append(found)
+                totals[name] += found
         pockets = f"{layout.turn_pockets:.0f} m" if layout.turn_pockets else "none"
         print(f"| {seed} | {pockets} | {' | '.join(map(str, counts))} |", flush=True)
+    print(f"| all | | {' | '.join(map(str, totals.values()))} |")
 
 
 if __name__ == "__main__":

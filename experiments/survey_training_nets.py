@@ -8,6 +8,10 @@ nets: what this finds may steer training, unlike the held-out study
 
     python experiments/survey_training_nets.py --agent training/universal-s20/best.pt \\
         --seeds 0-39 --out experiments/training-nets-survey-s20.json
+
+``--controllers rs --family random-junction-v2 --turn-pockets`` counts SUMO's own
+collisions on the nets that v2 builds anew (those with turn pockets), against the same
+episodes on v1 (the surveys' ``rs`` rows).
 """
 
 from __future__ import annotations
@@ -20,13 +24,14 @@ from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
 
-from cvtsc_bench.generator import HELD_OUT_SEEDS
+from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSIONS, draw_layout
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import get_scenario
 
 EPISODE_SEED = 760_000
 """Each net's episode seed is this plus the net's seed (off every other study's seeds)."""
 FAMILY = "random-junction-v1"
+"""The version surveyed by default, the one the training mixtures have played."""
 CONTROLLERS = ("rs", "courteous", "cvtsc-universal")
 
 
@@ -42,10 +47,19 @@ def seed_range(text: str) -> range:
     return seeds
 
 
-def survey_net(seed: int, agent: Path, cav_rate: float, demand: str, duration: float) -> dict:
-    """One net's row: each controller's mean travel time and collisions."""
-    row: dict = {"net": f"{FAMILY}:{seed}"}
-    for name in CONTROLLERS:
+def survey_net(
+    seed: int,
+    agent: Path | None,
+    cav_rate: float,
+    demand: str,
+    duration: float,
+    family: str = FAMILY,
+    controllers: tuple[str, ...] = CONTROLLERS,
+) -> dict:
+    """One net's row: each controller's mean travel time and collisions, and the agent's
+    travel time over the rule's where both ran."""
+    row: dict = {"net": f"{family}:{seed}"}
+    for name in controllers:
         options = (("agent_file", str(agent)),) if name == "cvtsc-universal" else ()
         config = RunConfig(scenario=get_scenario(row["net"]), controller=name, cav_rate=cav_rate,
                            demand=demand, episodes=1, duration=duration,
@@ -54,47 +68,81 @@ def survey_net(seed: int, agent: Path, cav_rate: float, demand: str, duration: f
         summary = run(config, progress=False).summary
         row[name] = {"travel_time_mean": summary["travel_time_mean"],
                      "collisions": summary["collisions"]}  # fmt: skip
-    mine, rule = row["cvtsc-universal"]["travel_time_mean"], row["courteous"]["travel_time_mean"]
-    row["vs_courteous"] = mine / rule if rule and not math.isnan(rule) else None
+    if "cvtsc-universal" in row and "courteous" in row:
+        mine, rule = (row[n]["travel_time_mean"] for n in ("cvtsc-universal", "courteous"))
+        row["vs_courteous"] = mine / rule if rule and not math.isnan(rule) else None
     return row
 
 
-def survey(agent: Path, seeds: range, cav_rate: float, demand: str, duration: float,
-           workers: int) -> list[dict]:  # fmt: skip
+def survey(agent: Path | None, seeds: list[int], cav_rate: float, demand: str, duration: float,
+           workers: int, family: str = FAMILY,
+           controllers: tuple[str, ...] = CONTROLLERS) -> list[dict]:  # fmt: skip
     """Every net's row, in seed order whatever the number of workers."""
-    play = partial(survey_net, agent=agent, cav_rate=cav_rate, demand=demand, duration=duration)
+    play = partial(survey_net, agent=agent, cav_rate=cav_rate, demand=demand, duration=duration,
+                   family=family, controllers=controllers)  # fmt: skip
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
         rows = []
         for row in pool.map(play, seeds):
             rows.append(row)
-            print(f"{row['net']:24s} rs {row['rs']['travel_time_mean']:7.1f}  courteous "
-                  f"{row['courteous']['travel_time_mean']:7.1f}  agent "
-                  f"{row['cvtsc-universal']['travel_time_mean']:7.1f}", flush=True)  # fmt: skip
+            parts = (f"{name} {row[name]['travel_time_mean']:7.1f} ({row[name]['collisions']})"
+                     for name in controllers)  # fmt: skip
+            print(f"{row['net']:24s} {'  '.join(parts)}", flush=True)
     return rows
+
+
+def controller_list(text: str) -> tuple[str, ...]:
+    """``rs,courteous,...``: some of :data:`CONTROLLERS`, in their order."""
+    names = tuple(n for n in text.split(",") if n)
+    unknown = sorted(set(names) - set(CONTROLLERS))
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(f"controllers are some of {', '.join(CONTROLLERS)}")
+    return tuple(n for n in CONTROLLERS if n in names)
+
+
+def family_name(text: str) -> str:
+    """``random-junction-vN`` of an existing version."""
+    known = [f"random-junction-v{v}" for v in VERSIONS]
+    if text not in known:
+        raise argparse.ArgumentTypeError(f"the family is one of {', '.join(known)}")
+    return text
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--agent", type=Path, required=True, help="a token agent file (.pt)")
+    parser.add_argument("--agent", type=Path, help="a token agent file (.pt)")
     parser.add_argument("--seeds", type=seed_range, default=seed_range("0-39"))
+    parser.add_argument("--controllers", type=controller_list, default=CONTROLLERS,
+                        help=f"some of {','.join(CONTROLLERS)} (default: all)")  # fmt: skip
+    parser.add_argument("--family", type=family_name, default=FAMILY)
+    parser.add_argument("--turn-pockets", action="store_true",
+                        help="only the nets whose layout has turn pockets")  # fmt: skip
     parser.add_argument("--cav-rate", type=float, default=0.5)
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=1200.0)
     parser.add_argument("--workers", type=int, default=1, help="nets played side by side")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
-    if not args.agent.is_file():
-        parser.error(f"no such agent file: {args.agent}")
-    rows = survey(args.agent, args.seeds, args.cav_rate, args.demand, args.duration,
-                  args.workers)  # fmt: skip
-    ranked = sorted((r for r in rows if r["vs_courteous"] is not None),
+    if "cvtsc-universal" in args.controllers:
+        if args.agent is None or not args.agent.is_file():
+            parser.error(f"cvtsc-universal needs --agent FILE (no such file: {args.agent})")
+    elif args.agent is not None:
+        parser.error("--agent is for cvtsc-universal, which --controllers leaves out")
+    seeds = [s for s in args.seeds if not args.turn_pockets or draw_layout(s).turn_pockets]
+    rows = survey(args.agent, seeds, args.cav_rate, args.demand, args.duration, args.workers,
+                  args.family, args.controllers)  # fmt: skip
+    ranked = sorted((r for r in rows if r.get("vs_courteous") is not None),
                     key=lambda r: -r["vs_courteous"])  # fmt: skip
-    print("\n| net | rs | courteous | agent | / courteous |\n|---|---|---|---|---|")
-    for r in ranked:
-        times = " | ".join(f"{r[n]['travel_time_mean']:.1f}" for n in CONTROLLERS)
-        print(f"| {r['net']} | {times} | {r['vs_courteous']:.2f} |")
-    losing = sum(r["vs_courteous"] > 1 for r in ranked)
-    print(f"\nthe agent is above the rule on {losing} of {len(ranked)} nets")
+    if ranked:
+        print("\n| net | rs | courteous | agent | / courteous |\n|---|---|---|---|---|")
+        for r in ranked:
+            times = " | ".join(f"{r[n]['travel_time_mean']:.1f}" for n in CONTROLLERS)
+            print(f"| {r['net']} | {times} | {r['vs_courteous']:.2f} |")
+        losing = sum(r["vs_courteous"] > 1 for r in ranked)
+        print(f"\nthe agent is above the rule on {losing} of {len(ranked)} nets")
+    for name in args.controllers:
+        hit = [r for r in rows if r[name]["collisions"]]
+        total = sum(r[name]["collisions"] for r in rows)
+        print(f"{name}: {total} collisions on {len(hit)} of {len(rows)} nets")
     if args.out:
         settings = {k: str(v) for k, v in vars(args).items()}
         args.out.write_text(json.dumps({"settings": settings, "results": rows}, indent=2) + "\n")

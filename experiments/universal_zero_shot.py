@@ -49,11 +49,16 @@ def ratios(row: dict) -> dict[str, float]:
             "vs_rs": agent / row["rs"]["travel_time_mean"]}  # fmt: skip
 
 
+HELD_OUT_FAMILY = "random-junction-v1"
+"""The generated nets' version, pinned so that earlier runs' rows stay comparable (and
+reusable with ``--baselines``); v2 drives them without impatience."""
+
+
 def held_out_scenarios(generated: int, grids: int = 0) -> list:
     """The held-out nets, every one with the courtesy clearance (users' nets and
     random-junction-v1 have it; set here too, so that the studies run on v0, which has not,
     read the same)."""
-    nets = [get_scenario(f"random-junction:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    nets = [get_scenario(f"{HELD_OUT_FAMILY}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     return [with_overrides(net, courtesy_clearance=True) for net in nets]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from pathlib import Path
 
@@ -24,8 +25,25 @@ def test_the_same_seed_gives_the_same_net_file(tmp_path: Path) -> None:
     assert first == second
     other = build_net(draw_layout(12), tmp_path / "c.net.xml").read_bytes()
     assert other != first
-    cached = generated_net(11)
-    assert cached.read_bytes() == first and generated_net(11) == cached  # built once
+    cached = generated_net(11, version=1)
+    assert cached.read_bytes() == first and generated_net(11, version=1) == cached  # built once
+
+
+def net_body(net: Path) -> str:
+    """A net file without its comments (netconvert's options) and its spread attribute."""
+    text = re.sub(r"<!--.*?-->", "", net.read_text(), flags=re.S)
+    return text.replace(' spreadType="roadCenter"', "", 1)
+
+
+def test_v2_changes_only_the_nets_with_turn_pockets() -> None:
+    """roadCenter (v2) keeps a pocket's main lanes in line with the exit; a net without
+    pockets is the same as v1's but for the header's options and spread attribute."""
+    plain = next(s for s in range(50) if not draw_layout(s).turn_pockets)
+    pockets = next(s for s in range(50) if draw_layout(s).turn_pockets)
+    for seed, same in ((plain, True), (pockets, False)):
+        old, new = generated_net(seed, version=1), generated_net(seed, version=2)
+        assert old != new and new.read_text() != old.read_text()
+        assert (net_body(new) == net_body(old)) is same
 
 
 def test_seeds_cover_the_family() -> None:
@@ -46,10 +64,14 @@ def test_seeds_cover_the_family() -> None:
 def test_scenario_names_and_bad_ones() -> None:
     scenario = get_scenario("random-junction:5")
     assert (
-        scenario.id == "random-junction-v1:5" and get_scenario("random-junction-v1:5") is scenario
+        scenario.id == "random-junction-v2:5" and get_scenario("random-junction-v2:5") is scenario
     )
+    guarded = get_scenario("random-junction-v1:5")
     first = get_scenario("random-junction-v0:5")  # as published: the same net, unguarded
-    assert first.net_file == scenario.net_file
+    assert first.net_file == guarded.net_file != scenario.net_file
+    assert guarded.courtesy_clearance and guarded.min_green == scenario.min_green
+    assert "--time-to-impatience" in scenario.sumo_options  # v2 drives without impatience
+    assert "--time-to-impatience" not in guarded.sumo_options
     assert scenario.courtesy_clearance and scenario.light_clearance and scenario.min_green > 0
     assert not (first.courtesy_clearance or first.light_clearance or first.min_green)
     assert scenario.notes["held_out"] == "false"

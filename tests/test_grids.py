@@ -129,6 +129,21 @@ def test_generated_seeds_narrow_a_mixture_to_some_training_nets(tmp_path: Path) 
     assert TrainConfig.from_toml(written).generated_seeds == (10, 12)
 
 
+def test_a_mixture_plays_its_pinned_junction_version(tmp_path: Path) -> None:
+    """junction_version pins the generated nets (1 by default, as before the field), so a
+    run's episodes stay the same when the family gets a new version."""
+    base = TrainConfig(scenario=MIXTURE, shipped_share=0.0, generated_seeds=(69, 70))
+    seeds = range(6)
+    pinned = [episode_scenario(base, s) for s in seeds]
+    newer = [episode_scenario(replace(base, junction_version=2), s) for s in seeds]
+    assert {s.id.partition(":")[0] for s in pinned} == {"random-junction-v1"}
+    assert [s.id for s in newer] == [s.id.replace("-v1:", "-v2:") for s in pinned]
+    assert newer[0].net_file != pinned[0].net_file
+    for bad in (3, -1):
+        with pytest.raises(CvtscError, match="junction_version"):
+            Trainer(replace(base, junction_version=bad), tmp_path)
+
+
 def test_training_refuses_held_out_seeds_and_a_grid_share_outside_a_mixture(
     tmp_path: Path,
 ) -> None:

@@ -189,13 +189,30 @@ def test_random_junction_v1_keeps_the_universal_agents_released_cav_out() -> Non
     junction is clear."""
     agent = Path(__file__).resolve().parents[1] / "training" / "universal-s13" / "best.pt"
     found = {}
-    for name in ("random-junction-v0:457", "random-junction:457"):
+    for name in ("random-junction-v0:457", "random-junction-v1:457"):
         scenario = get_scenario(name)
         controller = load_controller("cvtsc-universal", agent_file=str(agent))
         found[scenario.id, scenario.courtesy_clearance] = _collisions_until(
             scenario, controller, 900000, 925, cav_rate=0.1831, demand="0-1000", duration=1200
         )
     assert found == {("random-junction-v0:457", False): 1, ("random-junction-v1:457", True): 0}
+
+
+def test_random_junction_v2_turn_pockets_keep_road_signs_from_colliding() -> None:
+    """On v1's net 69 (turn pockets before a four-way) SUMO collides under plain road signs:
+    the main straight, moved a lane sideways inside the junction, runs into the opposite
+    left turner waiting there. v2 builds its nets with the roadCenter lane spread (and
+    drives without impatience); the same episode there has none, and no longer travel
+    times (patient side-road drivers no longer block the main road)."""
+    found = {}
+    for name in ("random-junction-v1:69", "random-junction-v2:69"):
+        config = RunConfig(get_scenario(name), "rs", cav_rate=0.5, demand="1000-2000",
+                           episodes=1, duration=600.0, seed=760069)  # fmt: skip
+        found[name] = run(config, progress=False).summary
+    before, after = found["random-junction-v1:69"], found["random-junction-v2:69"]
+    assert (before["collisions"] > 0, after["collisions"]) == (True, 0)
+    assert after["travel_time_mean"] < before["travel_time_mean"]
+    assert after["throughput"] >= before["throughput"]
 
 
 def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:

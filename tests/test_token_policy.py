@@ -140,6 +140,7 @@ def test_the_universal_recipe_trains_layout_free_over_a_mixture() -> None:
     config = TrainConfig.from_toml(recipe)
     assert (config.observation, config.scenario) == ("tokens", "mixture")
     assert config.cav_rate_range == (0.05, 0.95)
+    assert config.junction_version == 2  # the nets whose turn pockets do not collide
 
 
 def test_workers_act_with_numpy_maths_equal_to_the_network() -> None:

@@ -65,7 +65,8 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             member = int(rng.integers(low, high + 1))
             # a stream of its own, so that grid_share = 0 draws every net as before
             grid = np.random.default_rng([seed, 3]).random() < config.grid_share
-            scenario = get_scenario(f"random-{'grid' if grid else 'junction'}:{member}")
+            family = "random-grid" if grid else f"random-junction-v{config.junction_version}"
+            scenario = get_scenario(f"{family}:{member}")
     published = np.random.default_rng([seed, 4]).random() < config.published_share
     if published:
         return scenario  # no overrides

@@ -23,6 +23,7 @@ from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, parse_instance
+from cvtsc_bench.generator import VERSIONS as GENERATOR_VERSIONS
 from cvtsc_bench.grids import parse_grid
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, concatenate
@@ -446,6 +447,11 @@ def _check_settings(config: TrainConfig) -> None:
         raise CvtscError(
             f"generated_seeds are a mixture's (low, high) of its nets' seeds, "
             f"0 <= low <= high <= {TRAIN_JUNCTIONS - 1}"
+        )
+    if config.junction_version not in GENERATOR_VERSIONS:
+        raise CvtscError(
+            f"junction_version is the random-junction version a mixture's generated episodes "
+            f"play: one of {', '.join(map(str, GENERATOR_VERSIONS))}"
         )
     if not 0.0 <= config.grid_share <= 1.0 or (config.grid_share and config.scenario != MIXTURE):
         raise CvtscError("grid_share is a share (0 to 1) of a mixture's generated episodes")
