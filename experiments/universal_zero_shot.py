@@ -32,12 +32,13 @@ from pathlib import Path
 import numpy as np
 
 from cvtsc_bench.cli import add_controller_options
-from cvtsc_bench.generator import HELD_OUT_SEEDS
+from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSIONS
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
 
 HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
+FAMILIES = tuple(f"random-junction-v{v}" for v in VERSIONS)
 SEED = 700_000
 AGENT = "cvtsc-universal"
 
@@ -50,15 +51,15 @@ def ratios(row: dict) -> dict[str, float]:
 
 
 HELD_OUT_FAMILY = "random-junction-v1"
-"""The generated nets' version, pinned so that earlier runs' rows stay comparable (and
-reusable with ``--baselines``); v2 drives them without impatience."""
+"""The generated nets' version by default (``--family``), pinned so that earlier runs' rows
+stay comparable (and reusable with ``--baselines``); v2 drives them without impatience."""
 
 
-def held_out_scenarios(generated: int, grids: int = 0) -> list:
+def held_out_scenarios(generated: int, grids: int = 0, family: str = HELD_OUT_FAMILY) -> list:
     """The held-out nets, every one with the courtesy clearance (users' nets and
     random-junction-v1 have it; set here too, so that the studies run on v0, which has not,
     read the same)."""
-    nets = [get_scenario(f"{HELD_OUT_FAMILY}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    nets = [get_scenario(f"{family}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     return [with_overrides(net, courtesy_clearance=True) for net in nets]
@@ -131,6 +132,8 @@ def main() -> None:
     parser.add_argument("--table", type=Path, help="print a saved run's results; simulate nothing")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
+    parser.add_argument("--family", default=HELD_OUT_FAMILY, choices=FAMILIES,
+                        help="the generated nets' version")  # fmt: skip
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--demand", default="1000-2000")
@@ -156,7 +159,7 @@ def main() -> None:
     }
     reused = reusable_rows(args.baselines, args) if args.baselines else {}
     results = []
-    for scenario in held_out_scenarios(args.generated, args.grids):
+    for scenario in held_out_scenarios(args.generated, args.grids, args.family):
         row = {"net": scenario.id}
         for name, options in controllers.items():
             if name != AGENT and scenario.id in reused:

@@ -166,3 +166,27 @@ def test_spot_checks_refuse_a_missing_agent_file_in_one_line(tmp_path: Path) -> 
     )  # fmt: skip
     assert done.returncode == 2
     assert done.stderr.splitlines()[-1].endswith(f"no such agent file: {tmp_path / 'no.pt'}")
+
+
+def test_the_training_net_survey_refuses_bad_choices_in_one_line(tmp_path: Path) -> None:
+    survey = str(ROOT / "experiments" / "survey_training_nets.py")
+    for extra, says in (
+        (["--controllers", "rs,actuated"], "controllers are some of"),
+        (["--family", "random-junction-v9"], "the family is one of"),
+        (["--controllers", "rs", "--agent", "a.pt"], "--agent is for cvtsc-universal"),
+        ([], "cvtsc-universal needs --agent FILE"),
+    ):
+        done = subprocess.run([sys.executable, survey, *extra], capture_output=True, text=True)
+        assert done.returncode == 2 and says in done.stderr.splitlines()[-1], extra
+
+
+def test_the_survey_counts_rows_with_only_the_rules() -> None:
+    """--controllers rs,courteous: rows without the agent have no ratio to the rule."""
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        from survey_training_nets import survey_net
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+    row = survey_net(5, None, 0.5, "1000-2000", 120.0, "random-junction-v2", ("rs",))
+    assert row["net"] == "random-junction-v2:5" and "vs_courteous" not in row
+    assert set(row["rs"]) == {"travel_time_mean", "collisions"}
