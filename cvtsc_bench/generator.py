@@ -13,13 +13,11 @@ Every version of the family draws the same layouts (:data:`DRAW_VERSION`):
 ``random-junction-v0`` without the clearances, as first published; ``random-junction-v1``
 as a user's net runs, both clearances on (``scenario.generated_scenario``);
 ``random-junction-v2`` (the newest, what ``random-junction:SEED`` names) as v1, its nets
-built with netconvert's ``roadCenter`` lane spread (:data:`NET_BUILDS`) and run without
-driver impatience (as corridor-v1). Under the default spread a turn pocket widens its
-approach outwards, so the main road's straight moves a lane sideways inside the junction,
-into the opposite left turner's waiting place, and SUMO itself collides there under plain
-road signs; on a few nets without pockets, drivers grown impatient in a jam force their way
-in (``experiments/pocket_collisions.py``). Nets without turn pockets are the same files in
-every version.
+built with netconvert's ``roadCenter`` lane spread (:data:`NET_BUILDS`). Under the default
+spread a turn pocket widens its approach outwards, so the main road's straight moves a lane
+sideways inside the junction, into the opposite left turner's waiting place, and SUMO
+itself collides there under plain road signs (``experiments/pocket_collisions.py``). Nets
+without turn pockets are the same in every version.
 """
 
 from __future__ import annotations

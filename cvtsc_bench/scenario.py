@@ -384,14 +384,13 @@ def get_scenario(name: str) -> Scenario:
 def generated_scenario(seed: int, version: int = GENERATOR_VERSION) -> Scenario:
     """Member ``seed`` of ``random-junction-v{version}`` (see :mod:`cvtsc_bench.generator`).
     v1 and v2 run as a user's net does (both clearances on, the users' minimum green); v2
-    on nets whose turn pockets keep the main road's lanes in line (``roadCenter``) and
-    without driver impatience, as corridor-v1 (both made SUMO itself collide under road
-    signs, ``experiments/pocket_collisions.py``); v0 keeps its published behaviour, with
-    neither clearance: a CAV released at the line there can drive into a vehicle that
-    yields to it and went while it stood (``tests/test_safety.py``)."""
+    on nets whose turn pockets keep the main road's lanes in line (``roadCenter``: v1's
+    made SUMO itself collide under road signs, ``experiments/pocket_collisions.py``); v0
+    keeps its published behaviour, with neither clearance: a CAV released at the line there
+    can drive into a vehicle that yields to it and went while it stood
+    (``tests/test_safety.py``)."""
     layout = draw_layout(seed)
     guarded = version >= 1
-    patient = ("--time-to-impatience", "0") if version >= 2 else ()
     legs = "/".join(str(len(legs) + 2) for legs in layout.side_legs)
     return Scenario(
         name=FAMILY,
@@ -399,7 +398,6 @@ def generated_scenario(seed: int, version: int = GENERATOR_VERSION) -> Scenario:
         title=f"generated junctions, seed {seed}: {layout.junctions} junction(s) with "
         f"{legs} legs, {layout.main_lanes}-lane main road",
         net_file=generated_net(seed, version),
-        sumo_options=PINNED_SUMO_OPTIONS + patient,
         instance=str(seed),
         courtesy_clearance=guarded,
         light_clearance=guarded,

@@ -52,7 +52,8 @@ def ratios(row: dict) -> dict[str, float]:
 
 HELD_OUT_FAMILY = "random-junction-v1"
 """The generated nets' version by default (``--family``), pinned so that earlier runs' rows
-stay comparable (and reusable with ``--baselines``); v2 drives them without impatience."""
+stay comparable (and reusable with ``--baselines``); v2 changes only nets with turn
+pockets, which the first ten held-out seeds have none of."""
 
 
 def held_out_scenarios(generated: int, grids: int = 0, family: str = HELD_OUT_FAMILY) -> list:

@@ -70,8 +70,7 @@ def test_scenario_names_and_bad_ones() -> None:
     first = get_scenario("random-junction-v0:5")  # as published: the same net, unguarded
     assert first.net_file == guarded.net_file != scenario.net_file
     assert guarded.courtesy_clearance and guarded.min_green == scenario.min_green
-    assert "--time-to-impatience" in scenario.sumo_options  # v2 drives without impatience
-    assert "--time-to-impatience" not in guarded.sumo_options
+    assert scenario.sumo_options == guarded.sumo_options  # only the nets differ
     assert scenario.courtesy_clearance and scenario.light_clearance and scenario.min_green > 0
     assert not (first.courtesy_clearance or first.light_clearance or first.min_green)
     assert scenario.notes["held_out"] == "false"

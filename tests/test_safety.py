@@ -201,9 +201,8 @@ def test_random_junction_v1_keeps_the_universal_agents_released_cav_out() -> Non
 def test_random_junction_v2_turn_pockets_keep_road_signs_from_colliding() -> None:
     """On v1's net 69 (turn pockets before a four-way) SUMO collides under plain road signs:
     the main straight, moved a lane sideways inside the junction, runs into the opposite
-    left turner waiting there. v2 builds its nets with the roadCenter lane spread (and
-    drives without impatience); the same episode there has none, and no longer travel
-    times (patient side-road drivers no longer block the main road)."""
+    left turner waiting there. v2 builds its nets with the roadCenter lane spread; the same
+    episode there has none, and about the same travel time."""
     found = {}
     for name in ("random-junction-v1:69", "random-junction-v2:69"):
         config = RunConfig(get_scenario(name), "rs", cav_rate=0.5, demand="1000-2000",
@@ -211,8 +210,7 @@ def test_random_junction_v2_turn_pockets_keep_road_signs_from_colliding() -> Non
         found[name] = run(config, progress=False).summary
     before, after = found["random-junction-v1:69"], found["random-junction-v2:69"]
     assert (before["collisions"] > 0, after["collisions"]) == (True, 0)
-    assert after["travel_time_mean"] < before["travel_time_mean"]
-    assert after["throughput"] >= before["throughput"]
+    assert abs(after["travel_time_mean"] / before["travel_time_mean"] - 1) < 0.1
 
 
 def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:

@@ -35,9 +35,8 @@ class TrainConfig:
     """Mixtures only: the ``random-junction`` version whose nets the generated episodes play,
     pinned so that a run's episodes stay the same when the family gets a new version. 1: as
     from its release until the field existed (runs up to s13 played 0, the newest then);
-    2: the nets on which SUMO itself no longer collides under road signs (turn pockets in
-    line, no driver impatience: :mod:`cvtsc_bench.generator`), what the shipped recipes
-    train on."""
+    2: the nets whose turn pockets no longer make SUMO itself collide under road signs
+    (:mod:`cvtsc_bench.generator`), what the shipped recipes train on."""
     grid_share: float = 0.0
     """Mixtures only: share of the generated episodes played on a generated grid
     (``random-grid``, seeds 0-999: roads that form loops) instead of a chain; 0 leaves every
