@@ -365,10 +365,10 @@ def test_the_survey_teacher_lets_the_rule_teach_where_it_beat_the_universal_poli
 
     rule_nets = load_controller(teacher).rule_nets
     assert "random-junction-v1:23" in rule_nets and "random-junction-v1:68" not in rule_nets
-    rule = _actions_played("courteous", "random-junction:23", "tokens")
-    assert rule != _actions_played("cvtsc-universal", "random-junction:23", "tokens")
-    assert _actions_played(teacher, "random-junction:23", "tokens") == rule
-    universal = _actions_played("cvtsc-universal", "random-junction:68", "tokens")
+    rule = _actions_played("courteous", "random-junction-v1:23", "tokens")
+    assert rule != _actions_played("cvtsc-universal", "random-junction-v1:23", "tokens")
+    assert _actions_played(teacher, "random-junction-v1:23", "tokens") == rule
+    universal = _actions_played("cvtsc-universal", "random-junction-v1:68", "tokens")
     assert any(any(a.values()) for a in universal)
-    assert _actions_played(teacher, "random-junction:68", "tokens") == universal
+    assert _actions_played(teacher, "random-junction-v1:68", "tokens") == universal
     assert _actions_played(teacher, "t3", "tokens") == _actions_played("cvtsc", "t3", "slots")
