@@ -40,6 +40,8 @@ FAMILY = "random-junction"
 VERSIONS = (0, 1, 2)
 VERSION = VERSIONS[-1]
 """The family's newest version (``random-junction:SEED``)."""
+VERSION_NAMES = tuple(f"{FAMILY}-v{v}" for v in VERSIONS)
+"""``random-junction-v0`` and on: what names one version."""
 DRAW_VERSION = 0
 """The draw of the layouts (:func:`draw_layout`), which every version shares."""
 NET_BUILDS: dict[int, tuple[str, ...]] = {0: (), 1: ("--default.spreadtype", "roadCenter")}
@@ -198,7 +200,7 @@ def build_plain_net(
     return Path(out)
 
 
-def cache_folder(family: str = f"{FAMILY}-v0") -> Path:
+def cache_folder(family: str) -> Path:
     """Where a family's generated nets are kept: under ``$CVTSC_BENCH_CACHE`` or the user's
     cache folder."""
     root = os.environ.get("CVTSC_BENCH_CACHE") or os.path.join(

@@ -1,10 +1,10 @@
-"""SUMO's own collisions on generated nets under road signs: netconvert's lane spread as
-random-junction-v1 builds its nets (``right``) against ``roadCenter``, and without driver
-impatience, on the same route files.
+"""SUMO's own collisions on generated nets under road signs: random-junction-v1's nets
+(netconvert's default lane spread, ``right``) against v2's (``roadCenter``), and v2's
+without driver impatience, on the same route files.
 
 For each seed, ``cvtsc-bench run --controller rs`` writes one one-hour episode's route file
-(50 % CAVs, 1000-2000 v/h, seed 760000 + the net's, as ``survey_training_nets.py``); the
-plain ``sumo`` binary then replays it on the net built both ways, with the scenario's SUMO
+on v1 (50 % CAVs, 1000-2000 v/h, seed 760000 + the net's, as ``survey_training_nets.py``);
+the plain ``sumo`` binary then replays it on each version's net, with that scenario's SUMO
 options (the env's). A turn pocket widens the approach outwards under ``right``, so the
 main straight's path inside the junction moves a lane sideways into the opposite left
 turner's waiting place.
@@ -19,20 +19,19 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from cvtsc_bench.generator import NETCONVERT_OPTIONS, build_plain_net, draw_layout, plain_sources
+from cvtsc_bench.generator import draw_layout
 from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.sumo_home import sumo_binary
 
 FAMILY = "random-junction-v1"
-"""The version whose nets the default spread builds (v2 builds them with roadCenter)."""
-SPREADS = {"right": (), "roadCenter": ("--default.spreadtype", "roadCenter")}
+"""The version whose episode writes the route file."""
 VARIANTS = {
-    "right": ("right", ()),
-    "roadCenter": ("roadCenter", ()),
-    "roadCenter, no impatience": ("roadCenter", ("--time-to-impatience", "0")),
+    "right": ("random-junction-v1", ()),
+    "roadCenter": ("random-junction-v2", ()),
+    "roadCenter, no impatience": ("random-junction-v2", ("--time-to-impatience", "0")),
 }
-"""Each replay's net (its lane spread) and the SUMO options it adds to the scenario's: the
-last also keeps waiting drivers from growing impatient, as corridor-v1 does."""
+"""Each replay's version (its net and SUMO options) and the options it adds: the last also
+keeps waiting drivers from growing impatient, as corridor-v1 does."""
 REPLAY_OPTIONS = ("--seed", "0", "--end", "3600", "--no-step-log", "true", "--no-warnings", "true")
 """Beside the scenario's own options: episode 0's SUMO seed, the hour, a quiet run."""
 
@@ -62,17 +61,13 @@ def main() -> None:
     totals = dict.fromkeys(VARIANTS, 0)
     for seed in args.seeds:
         layout = draw_layout(seed)
-        options = get_scenario(f"{FAMILY}:{seed}").sumo_options  # what the env runs with
-        nodes, edges = plain_sources(layout)
         with tempfile.TemporaryDirectory(prefix="cvtsc-pockets-") as tmp:
             folder = Path(tmp)
             routes = route_file(seed, folder / "run")
-            nets = {name: build_plain_net(nodes, edges, folder / f"{name}.net.xml", name,
-                                          (*NETCONVERT_OPTIONS, *extra))
-                    for name, extra in SPREADS.items()}  # fmt: skip
             counts = []
-            for k, (name, (spread, extra)) in enumerate(VARIANTS.items()):
-                found = collisions(nets[spread], routes, (*options, *extra),
+            for k, (name, (family, extra)) in enumerate(VARIANTS.items()):
+                scenario = get_scenario(f"{family}:{seed}")  # its cached net, the env's options
+                found = collisions(scenario.net_file, routes, (*scenario.sumo_options, *extra),
                                    folder / f"{k}-collisions.xml")  # fmt: skip
                 counts.append(found)
                 totals[name] += found

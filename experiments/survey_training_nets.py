@@ -24,7 +24,7 @@ from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
 
-from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSIONS, draw_layout
+from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES, draw_layout
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import get_scenario
 
@@ -101,9 +101,8 @@ def controller_list(text: str) -> tuple[str, ...]:
 
 def family_name(text: str) -> str:
     """``random-junction-vN`` of an existing version."""
-    known = [f"random-junction-v{v}" for v in VERSIONS]
-    if text not in known:
-        raise argparse.ArgumentTypeError(f"the family is one of {', '.join(known)}")
+    if text not in VERSION_NAMES:
+        raise argparse.ArgumentTypeError(f"the family is one of {', '.join(VERSION_NAMES)}")
     return text
 
 

@@ -32,13 +32,12 @@ from pathlib import Path
 import numpy as np
 
 from cvtsc_bench.cli import add_controller_options
-from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSIONS
+from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
 
 HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
-FAMILIES = tuple(f"random-junction-v{v}" for v in VERSIONS)
 SEED = 700_000
 AGENT = "cvtsc-universal"
 
@@ -133,7 +132,7 @@ def main() -> None:
     parser.add_argument("--table", type=Path, help="print a saved run's results; simulate nothing")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
-    parser.add_argument("--family", default=HELD_OUT_FAMILY, choices=FAMILIES,
+    parser.add_argument("--family", default=HELD_OUT_FAMILY, choices=VERSION_NAMES,
                         help="the generated nets' version")  # fmt: skip
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3600.0)
