@@ -303,7 +303,11 @@ class UniversalCvtsc(Controller):
     movements, a pointer over actions) for any junction and any CAV rate, zero-shot.
     ``agent_file=PATH`` loads another token agent, e.g. a training run's ``best.pt``.
     ``max_hold=S`` (an experiment; off by default): an action chosen for S s in a row is
-    barred for ``HOLD_COOLDOWN`` s, so no halt lasts longer than S s at a stretch."""
+    barred for ``HOLD_COOLDOWN`` s, so no halt lasts longer than S s at a stretch.
+    ``serve_after=S`` (an experiment; off by default): a wait guard. Where the ``courteous``
+    rule with threshold S serves a yielding movement (one of its vehicles stood near the
+    line S s or more) and the policy's action does not halt every movement it yields to,
+    the rule's action is taken instead, so no side-road vehicle starves behind the policy."""
 
     name = "cvtsc-universal"
     controls = "cav"
@@ -313,9 +317,17 @@ class UniversalCvtsc(Controller):
     HOLD_COOLDOWN = 10.0
     """s an action stays barred once it reached ``max_hold``."""
 
-    def __init__(self, agent_file: str | Path | None = None, max_hold: float = 0.0) -> None:
+    def __init__(
+        self, agent_file: str | Path | None = None, max_hold: float = 0.0, serve_after: float = 0.0
+    ) -> None:
         self.agent_file = Path(agent_file) if agent_file is not None else None
         self.max_hold = float(max_hold)
+        self.serve_after = float(serve_after)
+        if self.serve_after < 0:
+            raise CvtscError(f"serve_after is a wait in s (0: off), got {serve_after}")
+        if self.serve_after and self.controls != "cav":
+            raise CvtscError(f"{self.name} has no serve_after: it is a courtesy guard")
+        self.guard = RuleCourteous(threshold=self.serve_after) if self.serve_after else None
         self.actor: Any = None
         self._held: dict[str, tuple[int, float]] = {}
         """agent -> (its action, since when it has chosen it)"""
@@ -349,6 +361,9 @@ class UniversalCvtsc(Controller):
                 raise CvtscError(f"{self.weights()} is not a layout-free {kind} agent")
             self.actor = policy.frozen()
         self.env, self._held, self._barred = env, {}, {}
+        if self.guard is not None:
+            self.guard.reset(env)
+            self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         from cvtsc_bench.learn.inference import stack
@@ -362,6 +377,8 @@ class UniversalCvtsc(Controller):
                 self._bar_long_holds(deciding, logits)
             for agent, best in zip(deciding, logits.argmax(axis=1), strict=True):
                 actions[agent] = int(best)
+        if self.guard is not None:
+            self._guard_waits(observations, infos, actions)
         if self.max_hold > 0:
             now = self.env.time
             for agent, action in actions.items():
@@ -369,6 +386,19 @@ class UniversalCvtsc(Controller):
                 if held is None or held[0] != action:
                     self._held[agent] = (action, now)
         return actions
+
+    def _guard_waits(
+        self, observations: dict[str, Any], infos: dict[str, dict], actions: dict[str, int]
+    ) -> None:
+        """Replace (in place) the actions that leave a movement the rule serves unfreed.
+        The rule sees every step, so its serving state is the rule's own."""
+        assert self.guard is not None
+        served = self.guard.act(observations, infos)
+        for agent, rule_action in served.items():
+            if rule_action and infos[agent]["needs_action"]:
+                halts = self._halts[agent]
+                if not halts[rule_action] <= halts[actions[agent]]:
+                    actions[agent] = rule_action
 
     def _bar_long_holds(self, deciding: list[str], logits: Any) -> None:
         """Mask (in place) each deciding agent's action held ``max_hold`` s, and those still

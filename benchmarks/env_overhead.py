@@ -45,13 +45,20 @@ def env_episode(seed: int, routes_copy: Path) -> tuple[float, list[str]]:
     return elapsed, [str(routes_copy) if a == original else a for a in arguments]
 
 
-def plain_sumo(arguments: list[str], folder: Path) -> float:
-    """Seconds for the sumo binary on the same inputs and options."""
+def outputs_in(arguments: list[str], folder: Path) -> list[str]:
+    """``arguments`` with SUMO's output files moved into ``folder`` (the env's own folder
+    is gone with the env)."""
     args = list(arguments)
     for option, name in (("--statistic-output", "statistics.xml"),
                          ("--collision-output", "collisions.xml")):  # fmt: skip
-        if option in args:  # the env's own folder is gone with the env
+        if option in args:
             args[args.index(option) + 1] = str(folder / name)
+    return args
+
+
+def plain_sumo(arguments: list[str], folder: Path) -> float:
+    """Seconds for the sumo binary on the same inputs and options."""
+    args = outputs_in(arguments, folder)
     start = time.perf_counter()
     subprocess.run([sumo_binary("sumo"), *args], check=True, capture_output=True)
     return time.perf_counter() - start
@@ -144,8 +151,7 @@ def breakdown(seed: int, repeats: int, folder: Path) -> None:
         env.close()
     routes = folder / "episode.rou.xml"
     _, arguments = env_episode(seed, routes)
-    i = arguments.index("--statistic-output")
-    arguments[i + 1] = str(folder / "statistics.xml")
+    arguments = outputs_in(arguments, folder)
     times: dict[str, list[float]] = {way: [] for way in WAYS}
     for _ in range(repeats):
         for way in WAYS:

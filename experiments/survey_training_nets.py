@@ -24,6 +24,7 @@ from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
 
+from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES, draw_layout
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import get_scenario
@@ -55,12 +56,14 @@ def survey_net(
     duration: float,
     family: str = FAMILY,
     controllers: tuple[str, ...] = CONTROLLERS,
+    agent_options: tuple[tuple[str, object], ...] = (),
 ) -> dict:
     """One net's row: each controller's mean travel time and collisions, and the agent's
     travel time over the rule's where both ran."""
     row: dict = {"net": f"{family}:{seed}"}
     for name in controllers:
-        options = (("agent_file", str(agent)),) if name == "cvtsc-universal" else ()
+        options = ((("agent_file", str(agent)), *agent_options)
+                   if name == "cvtsc-universal" else ())  # fmt: skip
         config = RunConfig(scenario=get_scenario(row["net"]), controller=name, cav_rate=cav_rate,
                            demand=demand, episodes=1, duration=duration,
                            seed=EPISODE_SEED + seed, workers=1,
@@ -76,10 +79,12 @@ def survey_net(
 
 def survey(agent: Path | None, seeds: list[int], cav_rate: float, demand: str, duration: float,
            workers: int, family: str = FAMILY,
-           controllers: tuple[str, ...] = CONTROLLERS) -> list[dict]:  # fmt: skip
+           controllers: tuple[str, ...] = CONTROLLERS,
+           agent_options: tuple[tuple[str, object], ...] = ()) -> list[dict]:  # fmt: skip
     """Every net's row, in seed order whatever the number of workers."""
     play = partial(survey_net, agent=agent, cav_rate=cav_rate, demand=demand, duration=duration,
-                   family=family, controllers=controllers)  # fmt: skip
+                   family=family, controllers=controllers,
+                   agent_options=agent_options)  # fmt: skip
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
         rows = []
         for row in pool.map(play, seeds):
@@ -115,6 +120,7 @@ def main() -> None:
     parser.add_argument("--family", type=family_name, default=FAMILY)
     parser.add_argument("--turn-pockets", action="store_true",
                         help="only the nets whose layout has turn pockets")  # fmt: skip
+    add_controller_options(parser, "--agent-option", "an option of cvtsc-universal")
     parser.add_argument("--cav-rate", type=float, default=0.5)
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=1200.0)
@@ -124,11 +130,12 @@ def main() -> None:
     if "cvtsc-universal" in args.controllers:
         if args.agent is None or not args.agent.is_file():
             parser.error(f"cvtsc-universal needs --agent FILE (no such file: {args.agent})")
-    elif args.agent is not None:
-        parser.error("--agent is for cvtsc-universal, which --controllers leaves out")
+    elif args.agent is not None or args.agent_option:
+        parser.error("--agent and --agent-option are for cvtsc-universal, which --controllers "
+                     "leaves out")  # fmt: skip
     seeds = [s for s in args.seeds if not args.turn_pockets or draw_layout(s).turn_pockets]
     rows = survey(args.agent, seeds, args.cav_rate, args.demand, args.duration, args.workers,
-                  args.family, args.controllers)  # fmt: skip
+                  args.family, args.controllers, tuple(args.agent_option))  # fmt: skip
     ranked = sorted((r for r in rows if r.get("vs_courteous") is not None),
                     key=lambda r: -r["vs_courteous"])  # fmt: skip
     if ranked:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -14,12 +15,14 @@ from cvtsc_bench import shipped
 from cvtsc_bench.baselines import cvtsc as cvtsc_baseline
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import stack
 from cvtsc_bench.learn.policy import AgentFile
 from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer
+from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.tokens import TokenLimits
@@ -263,6 +266,52 @@ def test_max_hold_bars_an_action_chosen_that_long_for_the_cooldown() -> None:
         if text[start : start + 5] == "hhhhh":
             cooldown = int(controller.HOLD_COOLDOWN)
             assert "h" not in text[start + 5 : start + 5 + cooldown]  # then barred
+
+
+class _PrefersRoadSigns:
+    """Logits that always rank road signs first."""
+
+    def logits(self, batch: dict[str, np.ndarray]) -> np.ndarray:
+        out = np.zeros(batch["action_mask"].shape)
+        out[:, 0] = 1.0
+        return out
+
+
+def _play_t3(controller: Any, seed: int = 3) -> tuple[list[int], float]:
+    """Actions taken on a busy t3 episode (400 s) and the vehicles' mean travel time."""
+    env = CvtscParallelEnv("t3", cav_rate=0.9, demand="1500-2500", seed=seed, duration=400,
+                           observation="tokens")  # fmt: skip
+    chosen = []
+    try:
+        observations, infos = env.reset(seed=seed)
+        controller.reset(env)
+        while env.agents:
+            (action,) = controller.act(observations, infos).values()
+            chosen.append(action)
+            observations, _, _, _, infos = env.step({a: action for a in env.agents})
+        record = env.episode_record()
+    finally:
+        env.close()
+    summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
+    return chosen, float(summary["travel_time_mean"])
+
+
+def test_serve_after_gives_the_rule_its_way_where_the_policy_would_starve_a_side_road() -> None:
+    from cvtsc_bench.baselines.courteous import RuleCourteous
+
+    guarded = cvtsc_baseline.UniversalCvtsc(serve_after=20)
+    guarded.actor = _PrefersRoadSigns()  # set: reset loads no weights
+    plain = cvtsc_baseline.UniversalCvtsc()
+    plain.actor = _PrefersRoadSigns()
+    guarded_actions, guarded_time = _play_t3(guarded)
+    plain_actions, plain_time = _play_t3(plain)
+    rule_actions, rule_time = _play_t3(RuleCourteous(threshold=20))
+    assert not any(plain_actions) and any(guarded_actions)  # the guard stepped in
+    # a policy that never halts, guarded, is the rule wherever a CAV can be told anything
+    assert guarded_time == pytest.approx(rule_time) and guarded_time != pytest.approx(plain_time)
+    assert all(g in (0, r) for g, r in zip(guarded_actions, rule_actions, strict=True))
+    with pytest.raises(CvtscError, match="serve_after"):
+        cvtsc_baseline.UniversalCvtsc(serve_after=-1)
 
 
 def test_agents_saved_before_the_exit_queue_feature_load_and_act_the_same() -> None:
