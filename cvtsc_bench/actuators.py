@@ -22,7 +22,11 @@ ENTERING, MOVING = 10.0, 0.5
 (courtesy clearance)."""
 PRIORITY_HOLD_MAX = 10
 """s: the most the courtesy clearance keeps a CAV of a priority movement stopped after its
-halt ended (two vehicles waiting inside the junction for each other can wait long)."""
+halt ended (two vehicles waiting inside the junction for each other can wait long), and a
+CAV it stopped at the line on its way in (:meth:`CourtesyStops._guard_entries`)."""
+GUARD_RANGE = 15.0
+"""m: while an agent is halting, a CAV of a movement it does not halt that is this close to
+its stop line is stopped there while a vehicle that yields to it is inside the junction."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
 AMBER = 3
@@ -54,6 +58,9 @@ class CourtesyStops:
         """vehicle -> its comfortable deceleration (asked once per vehicle)"""
         self._held: dict[str, int] = {}
         """CAV of a priority movement -> s the clearance has kept it stopped past its halt"""
+        self._guarded: set[str] = set()
+        """CAVs the clearance stopped on their way in, never halted (held at most
+        ``PRIORITY_HOLD_MAX`` s whatever their movement)"""
 
     def apply(self, agent: AgentState) -> None:
         """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
@@ -72,10 +79,7 @@ class CourtesyStops:
             if vid in agent.commanded:
                 keep.add(vid)
                 continue
-            decel = self._decel.get(vid)
-            if decel is None:
-                decel = self._decel[vid] = float(api.vehicle.getDecel(vid))
-            if distance < speed**2 / (2.0 * decel) + STOP_MARGIN:
+            if not self._can_stop(vid, distance, speed):
                 continue  # too close to stop comfortably: it ignores the command
             edge, index = lane.rsplit("_", 1)
             try:
@@ -84,12 +88,52 @@ class CourtesyStops:
                 continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
             agent.commanded[vid] = (edge, stop_at, int(index))
             keep.add(vid)
+        if self.clearance and halted:
+            self._guard_entries(agent, halted)
         released = [v for v in agent.commanded if v not in keep]
         if released and self.clearance:
             released = self._cleared(agent, released)
         for vid in released:
             del agent.commanded[vid]
             self._cancel(vid)
+
+    def _guard_entries(self, agent: AgentState, halted: frozenset[int]) -> None:
+        """Stop at the line the CAVs of movements not halted that are about to enter (within
+        ``GUARD_RANGE`` m) while a vehicle of a movement that yields to theirs is inside the
+        junction; :meth:`_cleared` lets them go. A halt sends yielding vehicles into gaps
+        that the CAVs with priority over them did not expect, and SUMO lets such a CAV (a
+        main-road left turner, most often) drive into one that stands inside the junction
+        (``tests/test_safety.py``)."""
+        segments = agent.inter.segments
+        inside = {row.movement for row in agent.zone
+                  if row.movement >= 0 and segments[row.segment].kind == "internal"}  # fmt: skip
+        if not inside:
+            return
+        movements = agent.inter.movements
+        for row in agent.zone:
+            m = row.movement
+            if (not row.is_cav or m < 0 or m in halted or row.id in agent.commanded
+                    or not movements[m].yields_to or row.distance > GUARD_RANGE
+                    or not any(m in movements[f].yields_to for f in inside)):  # fmt: skip
+                continue
+            stop_at = agent.lanes[row.lane].stop_at
+            if stop_at < 0 or not self._can_stop(row.id, row.distance, row.speed):
+                continue
+            edge, index = row.lane.rsplit("_", 1)
+            try:
+                self._api.vehicle.setStop(row.id, edge, stop_at, int(index), STOP_DURATION)
+            except Exception:
+                continue
+            agent.commanded[row.id] = (edge, stop_at, int(index))
+            self._guarded.add(row.id)
+
+    def _can_stop(self, vid: str, distance: float, speed: float) -> bool:
+        """Whether ``vid`` can stop comfortably ``STOP_MARGIN`` m before a line ``distance``
+        m ahead."""
+        decel = self._decel.get(vid)
+        if decel is None:
+            decel = self._decel[vid] = float(self._api.vehicle.getDecel(vid))
+        return distance >= speed**2 / (2.0 * decel) + STOP_MARGIN
 
     def _cleared(self, agent: AgentState, vehicles: list[str]) -> list[str]:
         """Those of ``vehicles`` (stopped CAVs about to go) that may go now: all but those
@@ -120,12 +164,13 @@ class CourtesyStops:
             foes = inside | entering if minor else inside
             if m < 0 or not any(m in movements[f].yields_to for f in foes):
                 out.append(vid)
-            elif not minor:
+            elif not minor or vid in self._guarded:
                 held = self._held[vid] = self._held.get(vid, 0) + 1
                 if held > PRIORITY_HOLD_MAX:
                     out.append(vid)
         for vid in out:
             self._held.pop(vid, None)
+            self._guarded.discard(vid)
         return out
 
     def _cancel(self, vid: str) -> None:

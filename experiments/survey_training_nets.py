@@ -118,8 +118,11 @@ def main() -> None:
     parser.add_argument("--controllers", type=controller_list, default=CONTROLLERS,
                         help=f"some of {','.join(CONTROLLERS)} (default: all)")  # fmt: skip
     parser.add_argument("--family", type=family_name, default=FAMILY)
-    parser.add_argument("--turn-pockets", action="store_true",
-                        help="only the nets whose layout has turn pockets")  # fmt: skip
+    pockets = parser.add_mutually_exclusive_group()
+    pockets.add_argument("--turn-pockets", action="store_true",
+                         help="only the nets whose layout has turn pockets")  # fmt: skip
+    pockets.add_argument("--without-turn-pockets", action="store_true",
+                         help="only the nets without (the same in v1 and v2)")  # fmt: skip
     add_controller_options(parser, "--agent-option", "an option of cvtsc-universal")
     parser.add_argument("--cav-rate", type=float, default=0.5)
     parser.add_argument("--demand", default="1000-2000")
@@ -133,7 +136,9 @@ def main() -> None:
     elif args.agent is not None or args.agent_option:
         parser.error("--agent and --agent-option are for cvtsc-universal, which --controllers "
                      "leaves out")  # fmt: skip
-    seeds = [s for s in args.seeds if not args.turn_pockets or draw_layout(s).turn_pockets]
+    seeds = [s for s in args.seeds
+             if not (args.turn_pockets or args.without_turn_pockets)
+             or draw_layout(s).turn_pockets == args.turn_pockets]  # fmt: skip
     rows = survey(args.agent, seeds, args.cav_rate, args.demand, args.duration, args.workers,
                   args.family, args.controllers, tuple(args.agent_option))  # fmt: skip
     ranked = sorted((r for r in rows if r.get("vs_courteous") is not None),

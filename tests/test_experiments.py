@@ -173,7 +173,9 @@ def test_the_training_net_survey_refuses_bad_choices_in_one_line(tmp_path: Path)
     for extra, says in (
         (["--controllers", "rs,actuated"], "controllers are some of"),
         (["--family", "random-junction-v9"], "the family is one of"),
-        (["--controllers", "rs", "--agent", "a.pt"], "--agent is for cvtsc-universal"),
+        (["--controllers", "rs", "--agent", "a.pt"], "are for cvtsc-universal"),
+        (["--controllers", "rs", "--agent-option", "serve_after=30"], "are for cvtsc-universal"),
+        (["--turn-pockets", "--without-turn-pockets"], "not allowed with argument"),
         ([], "cvtsc-universal needs --agent FILE"),
     ):
         done = subprocess.run([sys.executable, survey, *extra], capture_output=True, text=True)

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from conftest import T3_NET, route_file
 
+from cvtsc_bench import actuators
 from cvtsc_bench.actuators import ALL_RED, CLEARANCE_EXTENSION_MAX, JunctionClearance
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
@@ -211,6 +212,29 @@ def test_random_junction_v2_turn_pockets_keep_road_signs_from_colliding() -> Non
     before, after = found["random-junction-v1:69"], found["random-junction-v2:69"]
     assert (before["collisions"] > 0, after["collisions"]) == (True, 0)
     assert abs(after["travel_time_mean"] / before["travel_time_mean"] - 1) < 0.1
+
+
+def test_the_entry_guard_keeps_a_main_road_left_turner_out_while_a_side_vehicle_crosses(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """On v1's net 173 (three junctions, no turn pockets) the rule halts a main straight at
+    J2 (t = 2615 s on); a side-road straight goes into the gap and waits inside the junction,
+    and an oncoming main-road left turner, a CAV the halt does not concern, drives into it
+    (t = 2631 s; traced). Road signs do not collide there. The courtesy clearance's entry
+    guard (``actuators.CourtesyStops._guard_entries``) stops such a CAV at its line while
+    the side vehicle is inside: no collision, and about the same travel time."""
+    found = {}
+    for guard in (False, True):
+        if not guard:
+            monkeypatch.setattr(actuators, "GUARD_RANGE", -1.0)  # no CAV is near enough
+        else:
+            monkeypatch.undo()
+        config = RunConfig(get_scenario("random-junction-v1:173"), "courteous",
+                           cav_rate=0.5, demand="1000-2000", episodes=1, duration=3600.0,
+                           seed=760173)  # fmt: skip
+        found[guard] = run(config, progress=False).summary
+    assert (found[False]["collisions"], found[True]["collisions"]) == (1, 0)
+    assert abs(found[True]["travel_time_mean"] / found[False]["travel_time_mean"] - 1) < 0.05
 
 
 def test_cvtsc_corridor_collision_on_the_board_is_a_resumed_cav() -> None:
