@@ -1,0 +1,90 @@
+"""Compare a training-net survey with earlier ones on the same episodes (same nets, seeds and
+settings): per controller, the geometric mean of its travel time over the earlier one's, its
+collisions on both sides, and for the agent its ratios to the earlier rule and road signs.
+
+    python experiments/compare_surveys.py \\
+        experiments/training-nets-survey-s20-serve-after-45.json \\
+        --before experiments/training-nets-survey-s20.json
+
+``--before`` takes several files (the four s20 surveys cover nets 0-999 between them); a net
+in the new survey and none of them is an error. Controllers missing on either side are left
+out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+AGENT, RULE, ROAD_SIGNS = "cvtsc-universal", "courteous", "rs"
+
+
+def rows_by_net(paths: list[Path]) -> dict[str, dict]:
+    """Every survey row of ``paths`` by its net id (a later file wins)."""
+    found: dict[str, dict] = {}
+    for path in paths:
+        for row in json.loads(path.read_text())["results"]:
+            found[row["net"]] = row
+    return found
+
+
+def geometric_mean(values: list[float]) -> float:
+    return math.exp(sum(math.log(v) for v in values) / len(values)) if values else math.nan
+
+
+def time_of(row: dict, name: str) -> float:
+    return float(row[name]["travel_time_mean"])
+
+
+def compare(after: list[dict], before: dict[str, dict]) -> list[str]:
+    """The comparison's lines."""
+    missing = [r["net"] for r in after if r["net"] not in before]
+    if missing:
+        raise ValueError(f"no earlier row for {', '.join(missing[:5])}")
+    pairs = [(r, before[r["net"]]) for r in after]
+    names = [n for n in (ROAD_SIGNS, RULE, AGENT) if all(n in a and n in b for a, b in pairs)]
+    lines = [f"{len(pairs)} nets"]
+    for name in names:
+        ratio = geometric_mean([time_of(a, name) / time_of(b, name) for a, b in pairs])
+        hits = (sum(r[name]["collisions"] for r, _ in pairs),
+                sum(r[name]["collisions"] for _, r in pairs))  # fmt: skip
+        nets = (sum(bool(r[name]["collisions"]) for r, _ in pairs),
+                sum(bool(r[name]["collisions"]) for _, r in pairs))  # fmt: skip
+        lines.append(f"{name}: travel time {ratio:.3f}x the earlier (geometric mean); "
+                     f"collisions {hits[0]} on {nets[0]} nets "
+                     f"(earlier {hits[1]} on {nets[1]})")  # fmt: skip
+    if AGENT in names and all(RULE in b and ROAD_SIGNS in b for _, b in pairs):
+        rule = [time_of(b, RULE) for _, b in pairs]
+        road = [time_of(b, ROAD_SIGNS) for _, b in pairs]
+        for label, side in (("now", 0), ("earlier", 1)):
+            agent = [time_of(p[side], AGENT) for p in pairs]
+            trio = list(zip(agent, rule, road, strict=True))
+            ratio = geometric_mean([a / r for a, r, _ in trio])
+            above = sum(a > r for a, r, _ in trio)
+            both = sum(a <= 0.8 * r and a <= 0.4 * s for a, r, s in trio)
+            lines.append(f"agent {label}: {ratio:.3f}x the earlier rule (geometric mean), "
+                         f"above it on {above}, at most 0.8x it and 0.4x road signs on "
+                         f"{both}")  # fmt: skip
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("survey", type=Path)
+    parser.add_argument("--before", type=Path, nargs="+", required=True)
+    args = parser.parse_args(argv)
+    try:
+        after = json.loads(args.survey.read_text())["results"]
+        lines = compare(after, rows_by_net(args.before))
+    except (OSError, ValueError, KeyError) as exc:
+        print(f"compare_surveys: {exc}", file=sys.stderr)
+        return 2
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
