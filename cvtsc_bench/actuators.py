@@ -140,7 +140,8 @@ class CourtesyStops:
         while a vehicle of a movement yielding to theirs is inside the junction (for a CAV
         on a priority movement, at most ``PRIORITY_HOLD_MAX`` s), or, for a CAV on a
         movement that itself yields (a main-road left turn), entering it too (moving, within
-        ``ENTERING`` m of its stop line)."""
+        ``ENTERING`` m of its stop line). A CAV the entry guard stopped waits for those
+        inside at most ``PRIORITY_HOLD_MAX`` s, and for those entering until they are in."""
         movements = agent.inter.movements
         segments = agent.inter.segments
         inside: set[int] = set()
@@ -166,7 +167,11 @@ class CourtesyStops:
                 out.append(vid)
             elif not minor or vid in self._guarded:
                 held = self._held[vid] = self._held.get(vid, 0) + 1
-                if held > PRIORITY_HOLD_MAX:
+                # past the bound a vehicle stuck inside no longer holds it; one entering does,
+                # for a CAV the guard stopped (it would meet it inside)
+                if held > PRIORITY_HOLD_MAX and not (
+                    vid in self._guarded and any(m in movements[f].yields_to for f in entering)
+                ):
                     out.append(vid)
         for vid in out:
             self._held.pop(vid, None)
