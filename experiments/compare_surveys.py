@@ -1,6 +1,7 @@
 """Compare a training-net survey with earlier ones on the same episodes (same nets, seeds and
-settings): per controller, the geometric mean of its travel time over the earlier one's, its
-collisions on both sides, and for the agent its ratios to the earlier rule and road signs.
+settings): per controller, the geometric mean of its travel time over the earlier one's, the
+nets more than 20 % slower and faster, its collisions on both sides, and for the agent its
+ratios to the earlier rule and road signs.
 
     python experiments/compare_surveys.py \\
         experiments/training-nets-survey-s20-serve-after-45.json \\
@@ -20,6 +21,9 @@ import sys
 from pathlib import Path
 
 AGENT, RULE, ROAD_SIGNS = "cvtsc-universal", "courteous", "rs"
+MOVED = 1.2
+"""A net counts as slower (faster) when its time is over this times (under 1 / this) the
+earlier."""
 
 
 def rows_by_net(paths: list[Path]) -> dict[str, dict]:
@@ -48,12 +52,15 @@ def compare(after: list[dict], before: dict[str, dict]) -> list[str]:
     names = [n for n in (ROAD_SIGNS, RULE, AGENT) if all(n in a and n in b for a, b in pairs)]
     lines = [f"{len(pairs)} nets"]
     for name in names:
-        ratio = geometric_mean([time_of(a, name) / time_of(b, name) for a, b in pairs])
+        ratios = [time_of(a, name) / time_of(b, name) for a, b in pairs]
+        ratio = geometric_mean(ratios)
+        slower, faster = sum(r > MOVED for r in ratios), sum(r < 1 / MOVED for r in ratios)
         hits = (sum(r[name]["collisions"] for r, _ in pairs),
                 sum(r[name]["collisions"] for _, r in pairs))  # fmt: skip
         nets = (sum(bool(r[name]["collisions"]) for r, _ in pairs),
                 sum(bool(r[name]["collisions"]) for _, r in pairs))  # fmt: skip
-        lines.append(f"{name}: travel time {ratio:.3f}x the earlier (geometric mean); "
+        lines.append(f"{name}: travel time {ratio:.3f}x the earlier (geometric mean), "
+                     f"{MOVED:g}x slower on {slower} nets and faster on {faster}; "
                      f"collisions {hits[0]} on {nets[0]} nets "
                      f"(earlier {hits[1]} on {nets[1]})")  # fmt: skip
     if AGENT in names and all(RULE in b and ROAD_SIGNS in b for _, b in pairs):
