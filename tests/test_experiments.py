@@ -192,3 +192,47 @@ def test_the_survey_counts_rows_with_only_the_rules() -> None:
     row = survey_net(5, None, 0.5, "1000-2000", 120.0, "random-junction-v2", ("rs",))
     assert row["net"] == "random-junction-v2:5" and "vs_courteous" not in row
     assert set(row["rs"]) == {"travel_time_mean", "collisions"}
+
+
+def _survey_row(net: int, rs: float, rule: float, agent: float, hits: int = 0) -> dict:
+    cell = lambda t, c=0: {"travel_time_mean": t, "collisions": c}  # noqa: E731
+    return {"net": f"random-junction-v1:{net}", "rs": cell(rs), "courteous": cell(rule, hits),
+            "cvtsc-universal": cell(agent)}  # fmt: skip
+
+
+def test_compare_surveys_pairs_nets_and_counts_what_moved(tmp_path: Path) -> None:
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        from compare_surveys import compare
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+    earlier = (_survey_row(1, 100, 50, 40, hits=2), _survey_row(2, 100, 50, 60))
+    before = {r["net"]: r for r in earlier}
+    after = [_survey_row(1, 100, 25, 45), _survey_row(2, 100, 100, 30)]
+    lines = compare(after, before)
+    assert lines[0] == "2 nets"
+    rule = next(line for line in lines if line.startswith("courteous:"))
+    # 0.5x and 2x: a geometric mean of 1, one net slower and one faster; 0 collisions, from 2
+    assert "1.000x the earlier" in rule and "slower on 1 nets and faster on 1" in rule
+    assert "collisions 0 on 0 nets (earlier 2 on 1)" in rule
+    # the agent against the earlier rule: 45/50 and 30/50; only the second within both bounds
+    assert lines[-2].startswith("agent now: 0.735x") and lines[-2].endswith("road signs on 1")
+    with pytest.raises(ValueError, match="no earlier row for random-junction-v1:3"):
+        compare([_survey_row(3, 1, 1, 1)], before)
+
+
+def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        from survey_by_layout import table
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+    from cvtsc_bench.generator import draw_layout
+
+    first = draw_layout(0).junctions
+    other = next(s for s in range(1, 50) if draw_layout(s).junctions == first)
+    lines = table([_survey_row(0, 100, 50, 25), _survey_row(other, 100, 50, 100)])
+    (row,) = [line for line in lines if line.startswith(f"| junctions | {first} |")]
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    # both nets in the group: agent / rule 0.5 and 2 (geometric mean 1), one above the rule
+    assert cells[2:4] == ["2", "1.000"] and cells[-1] == "1"
