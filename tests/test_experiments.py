@@ -195,7 +195,11 @@ def test_the_survey_counts_rows_with_only_the_rules() -> None:
 
 
 def _survey_row(net: int, rs: float, rule: float, agent: float, hits: int = 0) -> dict:
-    cell = lambda t, c=0: {"travel_time_mean": t, "collisions": c}  # noqa: E731
+    """A survey's row for net ``net``: each controller's travel time, the rule's collisions."""
+
+    def cell(time: float, collisions: int = 0) -> dict:
+        return {"travel_time_mean": time, "collisions": collisions}
+
     return {"net": f"random-junction-v1:{net}", "rs": cell(rs), "courteous": cell(rule, hits),
             "cvtsc-universal": cell(agent)}  # fmt: skip
 
