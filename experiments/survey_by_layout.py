@@ -15,14 +15,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from collections import defaultdict
 from pathlib import Path
 
-from cvtsc_bench.generator import JunctionLayout, draw_layout
+from compare_surveys import AGENT, ROAD_SIGNS, RULE, geometric_mean
 
-AGENT, RULE, ROAD_SIGNS = "cvtsc-universal", "courteous", "rs"
+from cvtsc_bench.generator import JunctionLayout, draw_layout
 
 
 def features(layout: JunctionLayout) -> dict[str, object]:
@@ -37,10 +36,6 @@ def features(layout: JunctionLayout) -> dict[str, object]:
         "crossing road has priority": layout.side_has_priority,
         "turn pockets": layout.turn_pockets > 0,
     }
-
-
-def geometric_mean(values: list[float]) -> float:
-    return math.exp(sum(math.log(v) for v in values) / len(values))
 
 
 def table(rows: list[dict]) -> list[str]:
