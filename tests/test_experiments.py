@@ -240,3 +240,25 @@ def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
     cells = [c.strip() for c in row.strip("|").split("|")]
     # both nets in the group: agent / rule 0.5 and 2 (geometric mean 1), one above the rule
     assert cells[2:4] == ["2", "1.000"] and cells[-1] == "1"
+
+
+def test_action_churn_refuses_bad_nets_and_a_missing_agent_in_one_line(tmp_path: Path) -> None:
+    script = str(ROOT / "experiments" / "action_churn.py")
+    for extra, says in (
+        (["--nets", "9,x", "--agent", "a.pt"], "nets are seeds like"),
+        (["--nets", "1000000", "--agent", "a.pt"], "training nets lie in"),
+        (["--nets", "9", "--agent", str(tmp_path / "no.pt")], "no such agent file"),
+    ):
+        done = subprocess.run([sys.executable, script, *extra], capture_output=True, text=True)
+        assert done.returncode == 2 and says in done.stderr.splitlines()[-1], extra
+
+
+def test_action_churn_counts_a_rule_that_halts_steadily() -> None:
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        from action_churn import churn
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+    changes, halting = churn(9, "courteous", None, 300.0)
+    assert 0 < changes < 50 and 0 < halting <= 1  # it halts, and not every decision anew
+    assert churn(9, "rs", None, 300.0) == (0.0, 0.0)  # road signs never halt or change
