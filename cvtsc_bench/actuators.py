@@ -25,8 +25,9 @@ PRIORITY_HOLD_MAX = 10
 halt ended (two vehicles waiting inside the junction for each other can wait long), and a
 CAV it stopped at the line on its way in (:meth:`CourtesyStops._guard_entries`)."""
 GUARD_RANGE = 15.0
-"""m: while an agent is halting, a CAV of a movement it does not halt that is this close to
-its stop line is stopped there while a vehicle that yields to it is inside the junction."""
+"""m: while an agent is halting, a CAV this close to its stop line, on a movement that itself
+yields and is not halted, is stopped there while a vehicle that yields to it is inside the
+junction (the entry guard, :meth:`CourtesyStops._guard_entries`)."""
 STOP_DURATION = 1e6
 """s: a courtesy stop lasts until it is cancelled."""
 AMBER = 3
@@ -49,7 +50,9 @@ class CourtesyStops:
     resuming from its stop at the line drive into a yielding vehicle that went while it stood
     and is crossing now (``tests/test_safety.py``: a main-road left turner on a two-lane
     four-way; on the corridor a release from a main-road stop set off two vehicles waiting
-    inside the junction into each other)."""
+    inside the junction into each other). The clearance also keeps out, while an agent
+    halts, the CAVs its halt does not concern that would drive into a yielding vehicle inside
+    the junction (:meth:`_guard_entries`)."""
 
     def __init__(self, api: Any, clearance: bool = False) -> None:
         self._api = api
@@ -59,8 +62,8 @@ class CourtesyStops:
         self._held: dict[str, int] = {}
         """CAV of a priority movement -> s the clearance has kept it stopped past its halt"""
         self._guarded: set[str] = set()
-        """CAVs the clearance stopped on their way in, never halted (held at most
-        ``PRIORITY_HOLD_MAX`` s whatever their movement)"""
+        """CAVs the entry guard stopped on their way in (held at most ``PRIORITY_HOLD_MAX``
+        s for those inside the junction, and while one is entering)"""
 
     def apply(self, agent: AgentState) -> None:
         """Set or cancel stop-line stops so that exactly the halted movements' CAVs wait."""
@@ -98,12 +101,13 @@ class CourtesyStops:
             self._cancel(vid)
 
     def _guard_entries(self, agent: AgentState, halted: frozenset[int]) -> None:
-        """Stop at the line the CAVs of movements not halted that are about to enter (within
-        ``GUARD_RANGE`` m) while a vehicle of a movement that yields to theirs is inside the
-        junction; :meth:`_cleared` lets them go. A halt sends yielding vehicles into gaps
-        that the CAVs with priority over them did not expect, and SUMO lets such a CAV (a
-        main-road left turner, most often) drive into one that stands inside the junction
-        (``tests/test_safety.py``)."""
+        """The entry guard: stop at the line the CAVs about to enter (within ``GUARD_RANGE``
+        m) on movements that themselves yield and are not halted, while a vehicle of a
+        movement that yields to theirs is inside the junction; :meth:`_cleared` lets them go.
+        A halt sends yielding vehicles into gaps that the CAVs with priority over them did
+        not expect, and SUMO lets such a CAV (a main-road left turner, most often) drive into
+        one that stands inside the junction (``tests/test_safety.py``). Guarding priority
+        movements too gridlocked a generated net (v1's 232)."""
         segments = agent.inter.segments
         inside = {row.movement for row in agent.zone
                   if row.movement >= 0 and segments[row.segment].kind == "internal"}  # fmt: skip
