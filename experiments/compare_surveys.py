@@ -26,13 +26,18 @@ MOVED = 1.2
 earlier."""
 
 
-def rows_by_net(paths: list[Path]) -> dict[str, dict]:
-    """Every survey row of ``paths`` by its net id (a later file wins)."""
+def rows_by_net(paths: list[Path], by_seed: bool = False) -> dict[str, dict]:
+    """Every survey row of ``paths`` by its net id, or with ``by_seed`` by the id's seed
+    alone (another version of the family; a later file wins)."""
     found: dict[str, dict] = {}
     for path in paths:
         for row in json.loads(path.read_text())["results"]:
-            found[row["net"]] = row
+            found[net_key(row["net"], by_seed)] = row
     return found
+
+
+def net_key(net: str, by_seed: bool) -> str:
+    return net.rpartition(":")[2] if by_seed else net
 
 
 def geometric_mean(values: list[float]) -> float:
@@ -43,12 +48,12 @@ def time_of(row: dict, name: str) -> float:
     return float(row[name]["travel_time_mean"])
 
 
-def compare(after: list[dict], before: dict[str, dict]) -> list[str]:
+def compare(after: list[dict], before: dict[str, dict], by_seed: bool = False) -> list[str]:
     """The comparison's lines."""
-    missing = [r["net"] for r in after if r["net"] not in before]
+    missing = [r["net"] for r in after if net_key(r["net"], by_seed) not in before]
     if missing:
         raise ValueError(f"no earlier row for {', '.join(missing[:5])}")
-    pairs = [(r, before[r["net"]]) for r in after]
+    pairs = [(r, before[net_key(r["net"], by_seed)]) for r in after]
     names = [n for n in (ROAD_SIGNS, RULE, AGENT) if all(n in a and n in b for a, b in pairs)]
     lines = [f"{len(pairs)} nets"]
     for name in names:
@@ -82,10 +87,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("survey", type=Path)
     parser.add_argument("--before", type=Path, nargs="+", required=True)
+    parser.add_argument("--by-seed", action="store_true",
+                        help="pair nets by seed alone (surveys of two versions)")  # fmt: skip
     args = parser.parse_args(argv)
     try:
         after = json.loads(args.survey.read_text())["results"]
-        lines = compare(after, rows_by_net(args.before))
+        lines = compare(after, rows_by_net(args.before, args.by_seed), args.by_seed)
     except (OSError, ValueError, KeyError) as exc:
         print(f"compare_surveys: {exc}", file=sys.stderr)
         return 2

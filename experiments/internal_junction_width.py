@@ -1,0 +1,83 @@
+"""A probe for the next generated-net build: SUMO's own collisions with a wider vehicle assumed
+where netconvert places the internal junctions (the points inside a junction where a turning
+vehicle waits for the traffic it yields to).
+
+On the generated nets without turn pockets, most collisions left under road signs and under
+the courteous rule are a main-road left turner driving into a side-road vehicle that waits
+inside the junction at such a point (``docs/cvtsc-universal-runs.md``, the entry guard).
+netconvert computes those points for ``--internal-junctions.vehicle-width`` (1.8 m by
+default). This plays road signs and the rule on ``random-junction-v2``'s training nets built
+with that option added (a separate cache folder; the family's published nets are untouched),
+one hour each at the surveys' settings (``survey_training_nets.py``: 50 % CAVs, 1000-2000
+v/h, seed 760000 + net), and writes the survey's rows:
+
+    python experiments/internal_junction_width.py --width 3.0 --seeds 0-299 \\
+        --out experiments/internal-junction-width-3.0.json
+
+Compare with ``compare_surveys.py FILE --by-seed --before ...`` (v1's surveys: the nets
+without pockets are the same).
+Only nets without turn pockets are played (those are the same in v1 and v2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+from survey_training_nets import seed_range, survey_net
+
+from cvtsc_bench.generator import draw_layout
+
+OPTION = "--internal-junctions.vehicle-width"
+
+
+def use_width(width: float, cache: Path) -> None:
+    """In this process: build 1 (v2's) with ``OPTION width``, cached under ``cache``."""
+    os.environ["CVTSC_BENCH_CACHE"] = str(cache)
+    from cvtsc_bench import generator
+
+    generator.NET_BUILDS[1] = (*generator.NET_BUILDS[1], OPTION, f"{width:g}")
+
+
+def net_row(seed: int) -> dict:
+    return survey_net(seed, None, 0.5, "1000-2000", 3600.0, "random-junction-v2",
+                      ("rs", "courteous"))  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--width", type=float, required=True, help="m (netconvert: 1.8)")
+    parser.add_argument("--seeds", type=seed_range, default=seed_range("0-299"))
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args(argv)
+    if not 0.5 <= args.width <= 10:
+        parser.error(f"--width is a vehicle width in m (0.5-10), got {args.width:g}")
+    cache = Path(os.environ.get("TMPDIR", "/tmp")) / f"cvtsc-bench-width-{args.width:g}"
+    seeds = [s for s in args.seeds if not draw_layout(s).turn_pockets]
+    with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn"),
+                             initializer=use_width, initargs=(args.width, cache)) as pool:  # fmt: skip
+        rows = []
+        for row in pool.map(net_row, seeds):
+            rows.append(row)
+            print(f"{row['net']:24s} rs {row['rs']['travel_time_mean']:7.1f} "
+                  f"({row['rs']['collisions']})  courteous "
+                  f"{row['courteous']['travel_time_mean']:7.1f} "
+                  f"({row['courteous']['collisions']})", flush=True)  # fmt: skip
+    for name in ("rs", "courteous"):
+        total = sum(r[name]["collisions"] for r in rows)
+        print(f"{name}: {total} collisions on {sum(bool(r[name]['collisions']) for r in rows)} "
+              f"of {len(rows)} nets")  # fmt: skip
+    settings = {"width": args.width, "option": OPTION, "seeds": str(args.seeds),
+                "nets": "without turn pockets", "out": str(args.out)}  # fmt: skip
+    args.out.write_text(json.dumps({"settings": settings, "results": rows}, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
