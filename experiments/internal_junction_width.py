@@ -60,8 +60,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--width is a vehicle width in m (0.5-10), got {args.width:g}")
     cache = Path(os.environ.get("TMPDIR", "/tmp")) / f"cvtsc-bench-width-{args.width:g}"
     seeds = [s for s in args.seeds if not draw_layout(s).turn_pockets]
-    with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn"),
-                             initializer=use_width, initargs=(args.width, cache)) as pool:  # fmt: skip
+    context = get_context("spawn")
+    with ProcessPoolExecutor(args.workers, context, use_width, (args.width, cache)) as pool:
         rows = []
         for row in pool.map(net_row, seeds):
             rows.append(row)
