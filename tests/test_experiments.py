@@ -262,3 +262,13 @@ def test_action_churn_counts_a_rule_that_halts_steadily() -> None:
     changes, halting = churn(9, "courteous", None, 300.0)
     assert 0 < changes < 50 and 0 < halting <= 1  # it halts, and not every decision anew
     assert churn(9, "rs", None, 300.0) == (0.0, 0.0)  # road signs never halt or change
+
+
+def test_internal_junction_width_refuses_a_width_that_is_no_vehicle_in_one_line(
+    tmp_path: Path,
+) -> None:
+    script = str(ROOT / "experiments" / "internal_junction_width.py")
+    done = subprocess.run([sys.executable, script, "--width", "0", "--out", str(tmp_path / "o")],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 2 and "a vehicle width in m" in done.stderr.splitlines()[-1]
+    assert not (tmp_path / "o").exists()
