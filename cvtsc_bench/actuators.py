@@ -14,6 +14,7 @@ from collections.abc import Iterable
 from typing import Any
 
 from cvtsc_bench.agent import AgentState
+from cvtsc_bench.records import ZoneRow
 
 STOP_MARGIN = 0.5
 """m: a CAV must be able to stop this far before the line with its comfortable deceleration."""
@@ -70,83 +71,42 @@ class CourtesyStops:
         halted = agent.inter.actions[agent.action]
         if not halted and not agent.commanded:
             return  # road signs rule: nothing to do
-        api = self._api
         keep: set[str] = set()
         for row in agent.zone:
             if not row.is_cav or row.movement not in halted:
                 continue
-            vid, lane, distance, speed = row.id, row.lane, row.distance, row.speed
-            stop_at = agent.lanes[lane].stop_at
+            stop_at = agent.lanes[row.lane].stop_at
             if stop_at < 0:
                 continue  # inside the junction, or upstream of the stop-line lane
-            if vid in agent.commanded:
-                keep.add(vid)
-                continue
-            if not self._can_stop(vid, distance, speed):
-                continue  # too close to stop comfortably: it ignores the command
-            edge, index = lane.rsplit("_", 1)
-            try:
-                api.vehicle.setStop(vid, edge, stop_at, int(index), STOP_DURATION)
-            except Exception:
-                continue  # SUMO refused (e.g. cannot brake in time): treat as ignored
-            agent.commanded[vid] = (edge, stop_at, int(index))
-            keep.add(vid)
-        if self.clearance and halted:
-            self._guard_entries(agent, halted)
+            if row.id in agent.commanded or self._stop_at_line(agent, row, stop_at):
+                keep.add(row.id)
+        occupancy = self._occupancy(agent) if self.clearance else None
+        if occupancy is not None and halted:
+            self._guard_entries(agent, halted, occupancy[0])
         released = [v for v in agent.commanded if v not in keep]
-        if released and self.clearance:
-            released = self._cleared(agent, released)
+        if released and occupancy is not None:
+            released = self._cleared(agent, released, *occupancy)
         for vid in released:
             del agent.commanded[vid]
             self._cancel(vid)
 
-    def _guard_entries(self, agent: AgentState, halted: frozenset[int]) -> None:
-        """The entry guard: stop at the line the CAVs about to enter (within ``GUARD_RANGE``
-        m) on movements that themselves yield and are not halted, while a vehicle of a
-        movement that yields to theirs is inside the junction; :meth:`_cleared` lets them go.
-        A halt sends yielding vehicles into gaps that the CAVs with priority over them did
-        not expect, and SUMO lets such a CAV (a main-road left turner, most often) drive into
-        one that stands inside the junction (``tests/test_safety.py``). Guarding priority
-        movements too gridlocked a generated net (v1's 232)."""
-        segments = agent.inter.segments
-        inside = {row.movement for row in agent.zone
-                  if row.movement >= 0 and segments[row.segment].kind == "internal"}  # fmt: skip
-        if not inside:
-            return
-        movements = agent.inter.movements
-        for row in agent.zone:
-            m = row.movement
-            if (not row.is_cav or m < 0 or m in halted or row.id in agent.commanded
-                    or not movements[m].yields_to or row.distance > GUARD_RANGE
-                    or not any(m in movements[f].yields_to for f in inside)):  # fmt: skip
-                continue
-            stop_at = agent.lanes[row.lane].stop_at
-            if stop_at < 0 or not self._can_stop(row.id, row.distance, row.speed):
-                continue
-            edge, index = row.lane.rsplit("_", 1)
-            try:
-                self._api.vehicle.setStop(row.id, edge, stop_at, int(index), STOP_DURATION)
-            except Exception:
-                continue
-            agent.commanded[row.id] = (edge, stop_at, int(index))
-            self._guarded.add(row.id)
+    def _stop_at_line(self, agent: AgentState, row: ZoneRow, stop_at: float) -> bool:
+        """Give the zone vehicle ``row`` a stop ``stop_at`` m along its lane (its stop line)
+        and record it as commanded; False if it is too close to stop comfortably (it ignores
+        the command) or SUMO refuses (e.g. it cannot brake in time)."""
+        if not self._can_stop(row.id, row.distance, row.speed):
+            return False
+        edge, index = row.lane.rsplit("_", 1)
+        try:
+            self._api.vehicle.setStop(row.id, edge, stop_at, int(index), STOP_DURATION)
+        except Exception:
+            return False
+        agent.commanded[row.id] = (edge, stop_at, int(index))
+        return True
 
-    def _can_stop(self, vid: str, distance: float, speed: float) -> bool:
-        """Whether ``vid`` can stop comfortably ``STOP_MARGIN`` m before a line ``distance``
-        m ahead."""
-        decel = self._decel.get(vid)
-        if decel is None:
-            decel = self._decel[vid] = float(self._api.vehicle.getDecel(vid))
-        return distance >= speed**2 / (2.0 * decel) + STOP_MARGIN
-
-    def _cleared(self, agent: AgentState, vehicles: list[str]) -> list[str]:
-        """Those of ``vehicles`` (stopped CAVs about to go) that may go now: all but those
-        while a vehicle of a movement yielding to theirs is inside the junction (for a CAV
-        on a priority movement, at most ``PRIORITY_HOLD_MAX`` s), or, for a CAV on a
-        movement that itself yields (a main-road left turn), entering it too (moving, within
-        ``ENTERING`` m of its stop line). A CAV the entry guard stopped waits for those
-        inside at most ``PRIORITY_HOLD_MAX`` s, and for those entering until they are in."""
-        movements = agent.inter.movements
+    def _occupancy(self, agent: AgentState) -> tuple[set[int], set[int]]:
+        """The movements with a vehicle inside the junction, and those with one entering it
+        (moving, within ``ENTERING`` m of its stop line)."""
         segments = agent.inter.segments
         inside: set[int] = set()
         entering: set[int] = set()
@@ -157,6 +117,49 @@ class CourtesyStops:
                 inside.add(row.movement)
             elif row.distance < ENTERING and row.speed > MOVING:
                 entering.add(row.movement)
+        return inside, entering
+
+    def _guard_entries(self, agent: AgentState, halted: frozenset[int], inside: set[int]) -> None:
+        """The entry guard: stop at the line the CAVs about to enter (within ``GUARD_RANGE``
+        m) on movements that themselves yield and are not halted, while a vehicle of a
+        movement that yields to theirs is inside the junction; :meth:`_cleared` lets them go.
+        A halt sends yielding vehicles into gaps that the CAVs with priority over them did
+        not expect, and SUMO lets such a CAV (a main-road left turner, most often) drive into
+        one that stands inside the junction (``tests/test_safety.py``). Guarding priority
+        movements too gridlocked a generated net (v1's 232). ``inside``: the movements with a
+        vehicle inside the junction."""
+        if not inside:
+            return
+        movements = agent.inter.movements
+        for row in agent.zone:
+            m = row.movement
+            if (not row.is_cav or m < 0 or m in halted or row.id in agent.commanded
+                    or not movements[m].yields_to or row.distance > GUARD_RANGE
+                    or not any(m in movements[f].yields_to for f in inside)):  # fmt: skip
+                continue
+            stop_at = agent.lanes[row.lane].stop_at
+            if stop_at >= 0 and self._stop_at_line(agent, row, stop_at):
+                self._guarded.add(row.id)
+
+    def _can_stop(self, vid: str, distance: float, speed: float) -> bool:
+        """Whether ``vid`` can stop comfortably ``STOP_MARGIN`` m before a line ``distance``
+        m ahead."""
+        decel = self._decel.get(vid)
+        if decel is None:
+            decel = self._decel[vid] = float(self._api.vehicle.getDecel(vid))
+        return distance >= speed**2 / (2.0 * decel) + STOP_MARGIN
+
+    def _cleared(
+        self, agent: AgentState, vehicles: list[str], inside: set[int], entering: set[int]
+    ) -> list[str]:
+        """Those of ``vehicles`` (stopped CAVs about to go) that may go now: all but those
+        while a vehicle of a movement yielding to theirs is inside the junction (for a CAV
+        on a priority movement, at most ``PRIORITY_HOLD_MAX`` s), or, for a CAV on a
+        movement that itself yields (a main-road left turn), entering it too (moving, within
+        ``ENTERING`` m of its stop line). A CAV the entry guard stopped waits for those
+        inside at most ``PRIORITY_HOLD_MAX`` s, and for those entering until they are in
+        (``inside`` and ``entering``: :meth:`_occupancy`)."""
+        movements = agent.inter.movements
         if not inside and not entering:
             return vehicles
         movement_of = {row.id: row.movement for row in agent.zone}
