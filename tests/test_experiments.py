@@ -3,16 +3,35 @@
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import subprocess
 import sys
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
 from cvtsc_bench.errors import CvtscError
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _experiment(name: str) -> ModuleType:
+    """The script ``experiments/NAME.py`` as a module (its folder on the path while it
+    imports, as when it runs)."""
+    sys.path.insert(0, str(ROOT / "experiments"))
+    try:
+        return importlib.import_module(name)
+    finally:
+        sys.path.remove(str(ROOT / "experiments"))
+
+
+def _refuses_in_one_line(script: str, arguments: list[str], says: str) -> None:
+    """``experiments/SCRIPT`` with ``arguments`` exits with 2, its last line saying ``says``."""
+    done = subprocess.run([sys.executable, str(ROOT / "experiments" / script), *arguments],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 2 and says in done.stderr.splitlines()[-1], arguments
 
 
 def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
@@ -52,11 +71,7 @@ def test_universal_targets_judge_the_boards_rows(tmp_path: Path) -> None:
 
 
 def test_zero_shot_ratios_take_each_controller_by_name() -> None:
-    sys.path.insert(0, str(ROOT / "experiments"))
-    try:
-        from universal_zero_shot import ratios
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
+    ratios = _experiment("universal_zero_shot").ratios
     row = {"rs": {"travel_time_mean": 150.0}, "courteous": {"travel_time_mean": 50.0},
            "cvtsc-universal": {"travel_time_mean": 60.0}}  # fmt: skip
     assert ratios(row) == {"vs_courteous": 1.2, "vs_rs": 0.4}
@@ -122,18 +137,15 @@ def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
 
 
 def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
-    sys.path.insert(0, str(ROOT / "experiments"))
-    try:
-        from lights_zero_shot import SAME_SETTINGS, SEED, earlier_baselines
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
-    settings = dict.fromkeys(SAME_SETTINGS, 1) | {"agent": "a.pt"}
+    lights = _experiment("lights_zero_shot")
+    settings = dict.fromkeys(lights.SAME_SETTINGS, 1) | {"agent": "a.pt"}
     row = {"net": "n", "rs": {"travel_time_mean": 9.0}, "tl-universal": {"travel_time_mean": 1.0}}
     earlier = tmp_path / "earlier.json"
-    earlier.write_text(json.dumps({"settings": settings, "seed": SEED, "nets": [row]}))
-    assert earlier_baselines(earlier, settings | {"agent": "b.pt"}) == {"n": {"rs": row["rs"]}}
+    earlier.write_text(json.dumps({"settings": settings, "seed": lights.SEED, "nets": [row]}))
+    reused = lights.earlier_baselines(earlier, settings | {"agent": "b.pt"})
+    assert reused == {"n": {"rs": row["rs"]}}
     with pytest.raises(CvtscError, match="ran other settings: min_green"):
-        earlier_baselines(earlier, settings | {"min_green": 5.0})
+        lights.earlier_baselines(earlier, settings | {"min_green": 5.0})
 
 
 def test_the_board_replay_names_a_missing_entry_in_one_line() -> None:
@@ -169,7 +181,6 @@ def test_spot_checks_refuse_a_missing_agent_file_in_one_line(tmp_path: Path) -> 
 
 
 def test_the_training_net_survey_refuses_bad_choices_in_one_line(tmp_path: Path) -> None:
-    survey = str(ROOT / "experiments" / "survey_training_nets.py")
     for extra, says in (
         (["--controllers", "rs,actuated"], "controllers are some of"),
         (["--family", "random-junction-v9"], "the family is one of"),
@@ -178,17 +189,12 @@ def test_the_training_net_survey_refuses_bad_choices_in_one_line(tmp_path: Path)
         (["--turn-pockets", "--without-turn-pockets"], "not allowed with argument"),
         ([], "cvtsc-universal needs --agent FILE"),
     ):
-        done = subprocess.run([sys.executable, survey, *extra], capture_output=True, text=True)
-        assert done.returncode == 2 and says in done.stderr.splitlines()[-1], extra
+        _refuses_in_one_line("survey_training_nets.py", extra, says)
 
 
 def test_the_survey_counts_rows_with_only_the_rules() -> None:
     """--controllers rs,courteous: rows without the agent have no ratio to the rule."""
-    sys.path.insert(0, str(ROOT / "experiments"))
-    try:
-        from survey_training_nets import survey_net
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
+    survey_net = _experiment("survey_training_nets").survey_net
     row = survey_net(5, None, 0.5, "1000-2000", 120.0, "random-junction-v2", ("rs",))
     assert row["net"] == "random-junction-v2:5" and "vs_courteous" not in row
     assert set(row["rs"]) == {"travel_time_mean", "collisions"}
@@ -205,11 +211,7 @@ def _survey_row(net: int, rs: float, rule: float, agent: float, hits: int = 0) -
 
 
 def test_compare_surveys_pairs_nets_and_counts_what_moved(tmp_path: Path) -> None:
-    sys.path.insert(0, str(ROOT / "experiments"))
-    try:
-        from compare_surveys import compare
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
+    compare = _experiment("compare_surveys").compare
     earlier = (_survey_row(1, 100, 50, 40, hits=2), _survey_row(2, 100, 50, 60))
     before = {r["net"]: r for r in earlier}
     after = [_survey_row(1, 100, 25, 45), _survey_row(2, 100, 100, 30)]
@@ -226,11 +228,7 @@ def test_compare_surveys_pairs_nets_and_counts_what_moved(tmp_path: Path) -> Non
 
 
 def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
-    sys.path.insert(0, str(ROOT / "experiments"))
-    try:
-        from survey_by_layout import table
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
+    table = _experiment("survey_by_layout").table
     from cvtsc_bench.generator import draw_layout
 
     first = draw_layout(0).junctions
@@ -243,22 +241,16 @@ def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
 
 
 def test_action_churn_refuses_bad_nets_and_a_missing_agent_in_one_line(tmp_path: Path) -> None:
-    script = str(ROOT / "experiments" / "action_churn.py")
     for extra, says in (
         (["--nets", "9,x", "--agent", "a.pt"], "nets are seeds like"),
         (["--nets", "1000000", "--agent", "a.pt"], "training nets lie in"),
         (["--nets", "9", "--agent", str(tmp_path / "no.pt")], "no such agent file"),
     ):
-        done = subprocess.run([sys.executable, script, *extra], capture_output=True, text=True)
-        assert done.returncode == 2 and says in done.stderr.splitlines()[-1], extra
+        _refuses_in_one_line("action_churn.py", extra, says)
 
 
 def test_action_churn_counts_a_rule_that_halts_steadily() -> None:
-    sys.path.insert(0, str(ROOT / "experiments"))
-    try:
-        from action_churn import churn
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
+    churn = _experiment("action_churn").churn
     changes, halting = churn(9, "courteous", None, 300.0)
     assert 0 < changes < 50 and 0 < halting <= 1  # it halts, and not every decision anew
     assert churn(9, "rs", None, 300.0) == (0.0, 0.0)  # road signs never halt or change
@@ -267,8 +259,7 @@ def test_action_churn_counts_a_rule_that_halts_steadily() -> None:
 def test_internal_junction_width_refuses_a_width_that_is_no_vehicle_in_one_line(
     tmp_path: Path,
 ) -> None:
-    script = str(ROOT / "experiments" / "internal_junction_width.py")
-    done = subprocess.run([sys.executable, script, "--width", "0", "--out", str(tmp_path / "o")],
-                          capture_output=True, text=True)  # fmt: skip
-    assert done.returncode == 2 and "a vehicle width in m" in done.stderr.splitlines()[-1]
-    assert not (tmp_path / "o").exists()
+    out = tmp_path / "o"
+    _refuses_in_one_line("internal_junction_width.py", ["--width", "0", "--out", str(out)],
+                         "a vehicle width in m")  # fmt: skip
+    assert not out.exists()
