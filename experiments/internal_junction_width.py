@@ -25,11 +25,9 @@ import argparse
 import json
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
 from pathlib import Path
 
-from survey_training_nets import seed_range, survey_net
+from survey_training_nets import print_collisions, seed_range, survey
 
 from cvtsc_bench.generator import draw_layout
 
@@ -44,11 +42,6 @@ def use_width(width: float, cache: Path) -> None:
     generator.NET_BUILDS[1] = (*generator.NET_BUILDS[1], OPTION, f"{width:g}")
 
 
-def net_row(seed: int) -> dict:
-    return survey_net(seed, None, 0.5, "1000-2000", 3600.0, "random-junction-v2",
-                      ("rs", "courteous"))  # fmt: skip
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--width", type=float, required=True, help="m (netconvert: 1.8)")
@@ -60,19 +53,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--width is a vehicle width in m (0.5-10), got {args.width:g}")
     cache = Path(os.environ.get("TMPDIR", "/tmp")) / f"cvtsc-bench-width-{args.width:g}"
     seeds = [s for s in args.seeds if not draw_layout(s).turn_pockets]
-    context = get_context("spawn")
-    with ProcessPoolExecutor(args.workers, context, use_width, (args.width, cache)) as pool:
-        rows = []
-        for row in pool.map(net_row, seeds):
-            rows.append(row)
-            print(f"{row['net']:24s} rs {row['rs']['travel_time_mean']:7.1f} "
-                  f"({row['rs']['collisions']})  courteous "
-                  f"{row['courteous']['travel_time_mean']:7.1f} "
-                  f"({row['courteous']['collisions']})", flush=True)  # fmt: skip
-    for name in ("rs", "courteous"):
-        total = sum(r[name]["collisions"] for r in rows)
-        print(f"{name}: {total} collisions on {sum(bool(r[name]['collisions']) for r in rows)} "
-              f"of {len(rows)} nets")  # fmt: skip
+    controllers = ("rs", "courteous")
+    rows = survey(None, seeds, 0.5, "1000-2000", 3600.0, args.workers, "random-junction-v2",
+                  controllers, initializer=use_width, initargs=(args.width, cache))  # fmt: skip
+    print_collisions(rows, controllers)
     settings = {"width": args.width, "option": OPTION, "seeds": str(args.seeds),
                 "nets": "without turn pockets", "out": str(args.out)}  # fmt: skip
     args.out.write_text(json.dumps({"settings": settings, "results": rows}, indent=2) + "\n")

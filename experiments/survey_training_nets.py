@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from functools import partial
 from multiprocessing import get_context
@@ -80,12 +81,15 @@ def survey_net(
 def survey(agent: Path | None, seeds: list[int], cav_rate: float, demand: str, duration: float,
            workers: int, family: str = FAMILY,
            controllers: tuple[str, ...] = CONTROLLERS,
-           agent_options: tuple[tuple[str, object], ...] = ()) -> list[dict]:  # fmt: skip
-    """Every net's row, in seed order whatever the number of workers."""
+           agent_options: tuple[tuple[str, object], ...] = (),
+           initializer: Callable[..., None] | None = None,
+           initargs: tuple = ()) -> list[dict]:  # fmt: skip
+    """Every net's row, in seed order whatever the number of workers (``initializer``: run
+    in each worker before its first net, with ``initargs``)."""
     play = partial(survey_net, agent=agent, cav_rate=cav_rate, demand=demand, duration=duration,
                    family=family, controllers=controllers,
                    agent_options=agent_options)  # fmt: skip
-    with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
+    with ProcessPoolExecutor(workers, get_context("spawn"), initializer, initargs) as pool:
         rows = []
         for row in pool.map(play, seeds):
             rows.append(row)
@@ -93,6 +97,14 @@ def survey(agent: Path | None, seeds: list[int], cav_rate: float, demand: str, d
                      for name in controllers)  # fmt: skip
             print(f"{row['net']:24s} {'  '.join(parts)}", flush=True)
     return rows
+
+
+def print_collisions(rows: list[dict], controllers: tuple[str, ...]) -> None:
+    """Each controller's collisions over the rows, and on how many nets."""
+    for name in controllers:
+        hit = [r for r in rows if r[name]["collisions"]]
+        total = sum(r[name]["collisions"] for r in rows)
+        print(f"{name}: {total} collisions on {len(hit)} of {len(rows)} nets")
 
 
 def controller_list(text: str) -> tuple[str, ...]:
@@ -150,10 +162,7 @@ def main() -> None:
             print(f"| {r['net']} | {times} | {r['vs_courteous']:.2f} |")
         losing = sum(r["vs_courteous"] > 1 for r in ranked)
         print(f"\nthe agent is above the rule on {losing} of {len(ranked)} nets")
-    for name in args.controllers:
-        hit = [r for r in rows if r[name]["collisions"]]
-        total = sum(r[name]["collisions"] for r in rows)
-        print(f"{name}: {total} collisions on {len(hit)} of {len(rows)} nets")
+    print_collisions(rows, args.controllers)
     if args.out:
         settings = {k: str(v) for k, v in vars(args).items()}
         args.out.write_text(json.dumps({"settings": settings, "results": rows}, indent=2) + "\n")
