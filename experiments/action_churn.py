@@ -16,16 +16,14 @@ import argparse
 import sys
 from pathlib import Path
 
+from survey_training_nets import EPISODE_SEED, FAMILY
+
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, JunctionLayout, draw_layout
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import get_scenario
-
-FAMILY = "random-junction-v1"
-EPISODE_SEED = 760_000
-"""As ``survey_training_nets.py``: each net's episode seed is this plus the net's seed."""
 
 
 def churn(net: int, controller: str, agent: Path | None, duration: float) -> tuple[float, float]:
