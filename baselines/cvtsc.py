@@ -307,7 +307,10 @@ class UniversalCvtsc(Controller):
     ``serve_after=S`` (an experiment; off by default): a wait guard. Where the ``courteous``
     rule with threshold S serves a yielding movement (one of its vehicles stood near the
     line S s or more) and the policy's action does not halt every movement it yields to,
-    the rule's action is taken instead, so no side-road vehicle starves behind the policy."""
+    the rule's action is taken instead, so no side-road vehicle starves behind the policy.
+    ``switch_margin=M`` (an experiment; off by default): hysteresis. A deciding agent keeps
+    its previous action while that is still allowed and the best action's logit beats it by
+    less than M, so the policy stops flipping between near-equal halts."""
 
     name = "cvtsc-universal"
     controls = "cav"
@@ -318,9 +321,16 @@ class UniversalCvtsc(Controller):
     """s an action stays barred once it reached ``max_hold``."""
 
     def __init__(
-        self, agent_file: str | Path | None = None, max_hold: float = 0.0, serve_after: float = 0.0
+        self,
+        agent_file: str | Path | None = None,
+        max_hold: float = 0.0,
+        serve_after: float = 0.0,
+        switch_margin: float = 0.0,
     ) -> None:
         self.agent_file = Path(agent_file) if agent_file is not None else None
+        self.switch_margin = float(switch_margin)
+        if self.switch_margin < 0:
+            raise CvtscError(f"switch_margin is a logit margin (0: off), got {switch_margin}")
         self.max_hold = float(max_hold)
         self.serve_after = float(serve_after)
         if self.serve_after < 0:
@@ -360,7 +370,7 @@ class UniversalCvtsc(Controller):
                 kind = "light (phase)" if want == len(PHASE_FEATURES) else "courtesy"
                 raise CvtscError(f"{self.weights()} is not a layout-free {kind} agent")
             self.actor = policy.frozen()
-        self.env, self._held, self._barred = env, {}, {}
+        self.env, self._held, self._barred, self._previous = env, {}, {}, {}
         if self.guard is not None:
             self.guard.reset(env)
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
@@ -375,8 +385,15 @@ class UniversalCvtsc(Controller):
             logits = self.actor.logits(stack([observations[a] for a in deciding]))
             if self.max_hold > 0:
                 self._bar_long_holds(deciding, logits)
-            for agent, best in zip(deciding, logits.argmax(axis=1), strict=True):
+            for row, (agent, best) in enumerate(zip(deciding, logits.argmax(axis=1), strict=True)):
                 actions[agent] = int(best)
+                previous = self._previous.get(agent)
+                if self.switch_margin > 0 and previous is not None:
+                    kept = logits[row, previous]
+                    if kept > -1e8 and logits[row, best] - kept < self.switch_margin:
+                        actions[agent] = previous
+        if self.switch_margin > 0:
+            self._previous = {a: actions[a] for a in deciding}
         if self.guard is not None:
             self._guard_waits(observations, infos, actions)
         if self.max_hold > 0:

@@ -16,7 +16,8 @@ v/h, seed 760000 + net), and writes the survey's rows:
 
 Compare with ``compare_surveys.py FILE --by-seed --before ...`` (v1's surveys: the nets
 without pockets are the same).
-Only nets without turn pockets are played (those are the same in v1 and v2).
+Only nets without turn pockets are played (those are the same in v1 and v2), or with
+``--turn-pockets`` only those with (compare with v2's ``training-nets-survey-v2-pockets.json``).
 """
 
 from __future__ import annotations
@@ -27,9 +28,7 @@ import os
 import sys
 from pathlib import Path
 
-from survey_training_nets import print_collisions, seed_range, survey
-
-from cvtsc_bench.generator import draw_layout
+from survey_training_nets import print_collisions, seed_range, select_nets, survey
 
 OPTION = "--internal-junctions.vehicle-width"
 
@@ -47,18 +46,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--width", type=float, required=True, help="m (netconvert: 1.8)")
     parser.add_argument("--seeds", type=seed_range, default=seed_range("0-299"))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--turn-pockets",
+        action="store_true",
+        help="play the nets with turn pockets instead of those without",
+    )
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     if not 0.5 <= args.width <= 10:
         parser.error(f"--width is a vehicle width in m (0.5-10), got {args.width:g}")
     cache = Path(os.environ.get("TMPDIR", "/tmp")) / f"cvtsc-bench-width-{args.width:g}"
-    seeds = [s for s in args.seeds if not draw_layout(s).turn_pockets]
+    seeds = select_nets(args.seeds, args.turn_pockets)
     controllers = ("rs", "courteous")
     rows = survey(None, seeds, 0.5, "1000-2000", 3600.0, args.workers, "random-junction-v2",
                   controllers, initializer=use_width, initargs=(args.width, cache))  # fmt: skip
     print_collisions(rows, controllers)
     settings = {"width": args.width, "option": OPTION, "seeds": str(args.seeds),
-                "nets": "without turn pockets", "out": str(args.out)}  # fmt: skip
+                "nets": "with turn pockets" if args.turn_pockets else "without turn pockets",
+                "out": str(args.out)}  # fmt: skip
     args.out.write_text(json.dumps({"settings": settings, "results": rows}, indent=2) + "\n")
     return 0
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
 from functools import partial
 from multiprocessing import get_context
@@ -123,6 +123,15 @@ def family_name(text: str) -> str:
     return text
 
 
+def select_nets(seeds: Iterable[int], turn_pockets: bool | None) -> list[int]:
+    """The seeds whose layout has turn pockets (True), has none (False), or all (None)."""
+    return [
+        s
+        for s in seeds
+        if turn_pockets is None or bool(draw_layout(s).turn_pockets) == turn_pockets
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", type=Path, help="a token agent file (.pt)")
@@ -148,9 +157,8 @@ def main() -> None:
     elif args.agent is not None or args.agent_option:
         parser.error("--agent and --agent-option are for cvtsc-universal, which --controllers "
                      "leaves out")  # fmt: skip
-    seeds = [s for s in args.seeds
-             if not (args.turn_pockets or args.without_turn_pockets)
-             or draw_layout(s).turn_pockets == args.turn_pockets]  # fmt: skip
+    pockets = True if args.turn_pockets else False if args.without_turn_pockets else None
+    seeds = select_nets(args.seeds, pockets)
     rows = survey(args.agent, seeds, args.cav_rate, args.demand, args.duration, args.workers,
                   args.family, args.controllers, tuple(args.agent_option))  # fmt: skip
     ranked = sorted((r for r in rows if r.get("vs_courteous") is not None),

@@ -200,6 +200,17 @@ def test_the_survey_counts_rows_with_only_the_rules() -> None:
     assert set(row["rs"]) == {"travel_time_mean", "collisions"}
 
 
+def test_the_survey_selects_nets_with_or_without_turn_pockets() -> None:
+    from cvtsc_bench.generator import draw_layout
+
+    select_nets = _experiment("survey_training_nets").select_nets
+    seeds = range(40)
+    with_pockets, without = select_nets(seeds, True), select_nets(seeds, False)
+    assert with_pockets and without and sorted(with_pockets + without) == list(seeds)
+    assert all(draw_layout(s).turn_pockets > 0 for s in with_pockets)
+    assert select_nets(seeds, None) == list(seeds)
+
+
 def _survey_row(net: int, rs: float, rule: float, agent: float, hits: int = 0) -> dict:
     """A survey's row for net ``net``: each controller's travel time, the rule's collisions."""
 

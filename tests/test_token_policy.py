@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 from typing import Any
@@ -266,6 +267,35 @@ def test_max_hold_bars_an_action_chosen_that_long_for_the_cooldown() -> None:
         if text[start : start + 5] == "hhhhh":
             cooldown = int(controller.HOLD_COOLDOWN)
             assert "h" not in text[start + 5 : start + 5 + cooldown]  # then barred
+
+
+class _FlipsBetweenTwoHalts:
+    """Logits that rank halts 1 and 2 first in turn, 0.5 apart, at each call."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def logits(self, batch: dict[str, np.ndarray]) -> np.ndarray:
+        out = np.full(batch["action_mask"].shape, -1e9)
+        self.calls += 1
+        out[:, 1], out[:, 2] = (1.0, 0.5) if self.calls % 2 else (0.5, 1.0)
+        return out
+
+
+def _direct_switches(margin: float) -> int:
+    """How often a busy t3 episode goes straight from one halt to the other."""
+    controller = cvtsc_baseline.UniversalCvtsc(switch_margin=margin)
+    controller.actor = _FlipsBetweenTwoHalts()  # set: reset loads no weights
+    chosen, _ = _play_t3(controller)
+    return sum(1 for a, b in itertools.pairwise(chosen) if a and b and a != b)
+
+
+def test_switch_margin_keeps_the_previous_action_against_a_smaller_lead() -> None:
+    assert _direct_switches(0.0) > 50  # without it the flipping policy flips
+    assert _direct_switches(0.25) == _direct_switches(0.0)  # a lead above the margin wins
+    assert _direct_switches(1.0) == 0  # kept while the other leads by less than the margin
+    with pytest.raises(CvtscError, match="switch_margin"):
+        cvtsc_baseline.UniversalCvtsc(switch_margin=-1)
 
 
 class _PrefersRoadSigns:
