@@ -3,7 +3,8 @@
 Trains with the default settings (``TrainConfig()``: t3, 50 % CAVs, evaluations included) for
 ``--steps`` simulated seconds with 1 and with 2 rollout workers, then runs the very same
 episodes through the env alone (action 0 every second, one process): the training episodes,
-and the evaluation episodes the run played (road signs' reference and the policy's own).
+and the evaluation episodes the run played (road signs' reference, the rule's where the
+recipe asks for one (``rule_reference``), and the policy's own).
 Prints where the training time went (rollouts, updates, evaluations) and the ratios that
 issue 13 sets targets for: training / env-only of the same episodes (target <= 3x, 1
 worker) and 1-worker / 2-worker training time (target >= 1.7x).
@@ -76,6 +77,12 @@ def env_only(config: TrainConfig, iterations: int, evaluations: int) -> tuple[fl
     return training, time.perf_counter() - start
 
 
+def reference_evaluations(config: TrainConfig) -> int:
+    """Evaluation rounds a fresh run plays before it trains: road signs' reference, and the
+    rule's (``rule_reference``) where the config names one."""
+    return 1 + bool(config.rule_reference)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=38_400, help="simulated s to train")
@@ -98,7 +105,7 @@ def main() -> None:
         base = replace(base, overlap_update=True)
     runs = {w: train(replace(base, workers=w)) for w in (1, 2)}
     iterations = int(runs[1]["iterations"])
-    evaluations = 1 + sum(  # the reference, and each iteration that evaluated
+    evaluations = reference_evaluations(base) + sum(  # and each iteration that evaluated
         1 for i in range(1, iterations + 1) if i % base.eval_every == 0 or i == iterations
     )
     training_env, eval_env = env_only(base, iterations, evaluations)

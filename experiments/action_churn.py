@@ -8,6 +8,10 @@ halts stops and starts CAVs that a steadier one would leave alone. Training nets
 
     python experiments/action_churn.py --nets 9,21,23,29,30,2,5,6,7,11 \\
         --agent training/universal-s20/best.pt
+
+``--leads`` prints, over all the nets, by how much the agent's new action's logit led the
+previous one's where it changed while the previous was still allowed (the hysteresis that
+``switch_margin`` tries, ``docs/cvtsc-universal-runs.md``).
 """
 
 from __future__ import annotations
@@ -16,18 +20,23 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
 from survey_training_nets import EPISODE_SEED, FAMILY
 
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, JunctionLayout, draw_layout
+from cvtsc_bench.learn.inference import stack
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import get_scenario
 
 
-def churn(net: int, controller: str, agent: Path | None, duration: float) -> tuple[float, float]:
-    """(action changes per 100 decisions, share of decisions that halt) on one episode."""
+def churn(
+    net: int, controller: str, agent: Path | None, duration: float, leads: list[float] | None = None
+) -> tuple[float, float]:
+    """(action changes per 100 decisions, share of decisions that halt) on one episode; for
+    the agent, ``leads`` gets each change's logit lead over the previous action (if given)."""
     options = {"agent_file": str(agent)} if controller == "cvtsc-universal" else {}
     acting = load_controller(controller, **options)
     scenario = get_scenario(f"{FAMILY}:{net}")
@@ -42,9 +51,15 @@ def churn(net: int, controller: str, agent: Path | None, duration: float) -> tup
         acting.reset(env)
         while env.agents:
             actions = acting.act(observations, infos)
-            for agent_id, action in actions.items():
-                if not infos[agent_id]["needs_action"]:
-                    continue
+            deciding = [a for a in actions if infos[a]["needs_action"]]
+            if leads is not None and deciding and controller == "cvtsc-universal":
+                logits = acting.actor.logits(stack([observations[a] for a in deciding]))
+                for row, agent_id in enumerate(deciding):
+                    before = last.get(agent_id, 0)
+                    if actions[agent_id] != before and logits[row, before] > -1e8:
+                        leads.append(float(logits[row, actions[agent_id]] - logits[row, before]))
+            for agent_id in deciding:
+                action = actions[agent_id]
                 decisions += 1
                 halts += action != 0
                 changes += action != last.get(agent_id, 0)
@@ -77,20 +92,32 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--nets", type=net_list, required=True, help="training seeds, e.g. 9,21")
     parser.add_argument("--agent", type=Path, required=True, help="a token agent file (.pt)")
     parser.add_argument("--duration", type=float, default=1800.0)
+    parser.add_argument(
+        "--leads",
+        action="store_true",
+        help="also the agent's logit leads where it changed its action",
+    )
     args = parser.parse_args(argv)
     if not args.agent.is_file():
         parser.error(f"no such agent file: {args.agent}")
     print("| net | shape | controller | changes per 100 decisions | decisions that halt |")
     print("|---|---|---|---|---|")
+    leads: list[float] | None = [] if args.leads else None
     try:
         for net in args.nets:
             for controller in ("courteous", "cvtsc-universal"):
-                changes, halting = churn(net, controller, args.agent, args.duration)
+                changes, halting = churn(net, controller, args.agent, args.duration, leads)
                 print(f"| {net} | {shape(draw_layout(net))} | {controller} | {changes:.1f} | "
                       f"{100 * halting:.1f} % |", flush=True)  # fmt: skip
     except CvtscError as exc:
         print(f"action_churn: {exc}", file=sys.stderr)
         return 2
+    if leads:
+        q1, median, q3 = np.percentile(leads, [25, 50, 75])
+        print(
+            f"\nthe agent's {len(leads)} changes with the previous action allowed: the new "
+            f"action led by {median:.2f} logits (median; quartiles {q1:.2f} and {q3:.2f})"
+        )
     return 0
 
 

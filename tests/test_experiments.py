@@ -267,6 +267,15 @@ def test_action_churn_counts_a_rule_that_halts_steadily() -> None:
     assert churn(9, "rs", None, 300.0) == (0.0, 0.0)  # road signs never halt or change
 
 
+def test_action_churn_leads_are_the_greedy_agents_margins_over_its_previous_action() -> None:
+    from cvtsc_bench.baselines.cvtsc import universal_weights
+
+    leads: list[float] = []
+    agent = universal_weights("cvtsc-universal")
+    changes, _ = _experiment("action_churn").churn(9, "cvtsc-universal", agent, 300.0, leads)
+    assert changes > 0 and leads and min(leads) >= 0  # it acts on its best logit
+
+
 def test_internal_junction_width_refuses_a_width_that_is_no_vehicle_in_one_line(
     tmp_path: Path,
 ) -> None:
