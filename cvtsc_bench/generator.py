@@ -12,12 +12,16 @@ Seeds from :data:`HELD_OUT_SEEDS` on are kept out of training: they measure zero
 Every version of the family draws the same layouts (:data:`DRAW_VERSION`):
 ``random-junction-v0`` without the clearances, as first published; ``random-junction-v1``
 as a user's net runs, both clearances on (``scenario.generated_scenario``);
-``random-junction-v2`` (the newest, what ``random-junction:SEED`` names) as v1, its nets
-built with netconvert's ``roadCenter`` lane spread (:data:`NET_BUILDS`). Under the default
-spread a turn pocket widens its approach outwards, so the main road's straight moves a lane
-sideways inside the junction, into the opposite left turner's waiting place, and SUMO
-itself collides there under plain road signs (``experiments/pocket_collisions.py``). Nets
-without turn pockets are the same in every version.
+``random-junction-v2`` as v1, its nets built with netconvert's ``roadCenter`` lane spread
+(:data:`NET_BUILDS`). Under the default spread a turn pocket widens its approach outwards,
+so the main road's straight moves a lane sideways inside the junction, into the opposite
+left turner's waiting place, and SUMO itself collides there under plain road signs
+(``experiments/pocket_collisions.py``). Nets without turn pockets are the same in v0-v2.
+``random-junction-v3`` (the newest, what ``random-junction:SEED`` names) as v2, with the
+internal junctions (where a turning vehicle waits inside the junction for the traffic it
+yields to) placed for a 2.5 m wide vehicle instead of netconvert's 1.8 m: at 1.8 m a main-road
+left turner can drive into a side-road vehicle waiting at such a point, under plain road
+signs too (``experiments/internal_junction_width.py``).
 """
 
 from __future__ import annotations
@@ -37,18 +41,26 @@ import numpy as np
 from cvtsc_bench.errors import CvtscError
 
 FAMILY = "random-junction"
-VERSIONS = (0, 1, 2)
+VERSIONS = (0, 1, 2, 3)
 VERSION = VERSIONS[-1]
 """The family's newest version (``random-junction:SEED``)."""
 VERSION_NAMES = tuple(f"{FAMILY}-v{v}" for v in VERSIONS)
 """``random-junction-v0`` and on: what names one version."""
 DRAW_VERSION = 0
 """The draw of the layouts (:func:`draw_layout`), which every version shares."""
-NET_BUILDS: dict[int, tuple[str, ...]] = {0: (), 1: ("--default.spreadtype", "roadCenter")}
+INTERNAL_JUNCTION_WIDTH = 2.5
+"""m: the vehicle width for which build 2 places the internal junctions (netconvert: 1.8)."""
+NET_BUILDS: dict[int, tuple[str, ...]] = {
+    0: (),
+    1: ("--default.spreadtype", "roadCenter"),
+    2: ("--default.spreadtype", "roadCenter",
+        "--internal-junctions.vehicle-width", f"{INTERNAL_JUNCTION_WIDTH:g}"),
+}  # fmt: skip
 """netconvert options of each build of the nets beside :data:`NETCONVERT_OPTIONS`: 0 the
 default lane spread (``right``), 1 ``roadCenter`` (turn pockets widen the road on both sides
-of its centre line; nets without pockets come out the same)."""
-NET_BUILD_OF_VERSION = {0: 0, 1: 0, 2: 1}
+of its centre line; nets without pockets come out the same), 2 as 1 with the internal
+junctions placed for a wider vehicle (:data:`INTERNAL_JUNCTION_WIDTH`)."""
+NET_BUILD_OF_VERSION = {0: 0, 1: 0, 2: 1, 3: 2}
 """The build of the nets each version of the family runs."""
 HELD_OUT_SEEDS = 1_000_000
 """Seeds at or above this are held out: training refuses them, zero-shot results use them."""

@@ -383,9 +383,10 @@ def get_scenario(name: str) -> Scenario:
 @cache
 def generated_scenario(seed: int, version: int = GENERATOR_VERSION) -> Scenario:
     """Member ``seed`` of ``random-junction-v{version}`` (see :mod:`cvtsc_bench.generator`).
-    v1 and v2 run as a user's net does (both clearances on, the users' minimum green); v2
+    v1-v3 run as a user's net does (both clearances on, the users' minimum green); v2
     on nets whose turn pockets keep the main road's lanes in line (``roadCenter``: v1's
-    made SUMO itself collide under road signs, ``experiments/pocket_collisions.py``); v0
+    made SUMO itself collide under road signs, ``experiments/pocket_collisions.py``); v3 on
+    v2's nets with the internal junctions placed for a wider vehicle; v0
     keeps its published behaviour, with neither clearance: a CAV released at the line there
     can drive into a vehicle that yields to it and went while it stood
     (``tests/test_safety.py``)."""

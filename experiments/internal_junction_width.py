@@ -18,6 +18,11 @@ Compare with ``compare_surveys.py FILE --by-seed --before ...`` (v1's surveys: t
 without pockets are the same).
 Only nets without turn pockets are played (those are the same in v1 and v2), or with
 ``--turn-pockets`` only those with (compare with v2's ``training-nets-survey-v2-pockets.json``).
+
+``--real-nets`` plays the package's OpenStreetMap nets instead (``universal_targets.py
+real-nets``' nets, episodes and seed, in this process), re-processed with the option added
+where users' nets are re-processed without it; compare with the road-signs and rule rows
+of ``experiments/universal-targets-real-nets-s20.json``.
 """
 
 from __future__ import annotations
@@ -41,6 +46,46 @@ def use_width(width: float, cache: Path) -> None:
     generator.NET_BUILDS[1] = (*generator.NET_BUILDS[1], OPTION, f"{width:g}")
 
 
+def real_nets(width: float, episodes: int = 2) -> list[dict]:
+    """Road signs and the rule on the package's OSM nets, re-processed with ``OPTION width``
+    (one process: the patched re-processing is this process's)."""
+    from universal_targets import REAL_NET_SEED, REAL_NETS
+
+    from cvtsc_bench import scenario
+    from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
+    from cvtsc_bench.sumo_home import ensure_sumo_home
+
+    def reprocessed(net_file: Path) -> Path:
+        arguments = ["--sumo-net-file", str(net_file), OPTION, f"{width:g}"]
+
+        def command(out: Path) -> list[str]:
+            return [*arguments, "-o", str(out)]
+
+        return scenario._netconvert_copy(str(net_file), f"width{width:g}", command, "re-process")
+
+    scenario.reprocessed_net = reprocessed
+    home, rows = Path(ensure_sumo_home() or ""), []
+    for where in REAL_NETS:
+        net = scenario.custom_scenario(home / where)
+        row: dict = {"net": where}
+        for controller in ("rs", "courteous"):
+            config = RunConfig(scenario=net, controller=controller, cav_rate=0.5, duration=3600.0,
+                               episodes=episodes, seed=REAL_NET_SEED)  # fmt: skip
+            result = run(config, progress=False)
+            row[controller] = {
+                **{
+                    k: result.summary[k]
+                    for k in ("trip_time_mean", "travel_time_mean", "collisions")
+                },
+                "collisions_by_junction": collisions_by_junction(result),
+            }
+        rows.append(row)
+        print(f"{where}: " + "  ".join(f"{c} {row[c]['trip_time_mean']:.1f} s "
+                                       f"({row[c]['collisions']})" for c in ("rs", "courteous")),
+              flush=True)  # fmt: skip
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--width", type=float, required=True, help="m (netconvert: 1.8)")
@@ -51,10 +96,20 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="play the nets with turn pockets instead of those without",
     )
+    parser.add_argument(
+        "--real-nets",
+        action="store_true",
+        help="the package's OSM nets instead of the generated ones",
+    )
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     if not 0.5 <= args.width <= 10:
         parser.error(f"--width is a vehicle width in m (0.5-10), got {args.width:g}")
+    if args.real_nets:
+        rows = real_nets(args.width)
+        settings = {"width": args.width, "option": OPTION, "nets": "real", "out": str(args.out)}
+        args.out.write_text(json.dumps({"settings": settings, "results": rows}, indent=2) + "\n")
+        return 0
     cache = Path(os.environ.get("TMPDIR", "/tmp")) / f"cvtsc-bench-width-{args.width:g}"
     seeds = select_nets(args.seeds, args.turn_pockets)
     controllers = ("rs", "courteous")

@@ -46,6 +46,17 @@ def test_v2_changes_only_the_nets_with_turn_pockets() -> None:
         assert (net_body(new) == net_body(old)) is same
 
 
+def test_v3_moves_the_internal_junctions_of_every_net_and_nothing_else() -> None:
+    """v3 is v2 with netconvert's internal junctions (the waiting points inside a junction)
+    placed for a wider vehicle: on a net without pockets, the lanes and connections are v2's;
+    only internal junctions and internal lanes (split where those points sit) move."""
+    plain = next(s for s in range(50) if not draw_layout(s).turn_pockets)
+    old, new = net_body(generated_net(plain, version=2)), net_body(generated_net(plain, 3))
+    assert old != new
+    outer = re.compile(r'<(?:edge|lane) id="[^:][^"]*".*?>|<connection from="[^:].*?/>')
+    assert outer.findall(new) == outer.findall(old)
+
+
 def test_seeds_cover_the_family() -> None:
     layouts = [draw_layout(seed) for seed in range(200)]
     assert Counter(la.junctions for la in layouts).keys() == {1, 2, 3}
@@ -64,11 +75,12 @@ def test_seeds_cover_the_family() -> None:
 def test_scenario_names_and_bad_ones() -> None:
     scenario = get_scenario("random-junction:5")
     assert (
-        scenario.id == "random-junction-v2:5" and get_scenario("random-junction-v2:5") is scenario
+        scenario.id == "random-junction-v3:5" and get_scenario("random-junction-v3:5") is scenario
     )
     guarded = get_scenario("random-junction-v1:5")
     first = get_scenario("random-junction-v0:5")  # as published: the same net, unguarded
-    assert first.net_file == guarded.net_file != scenario.net_file
+    pockets = get_scenario("random-junction-v2:5")  # its turn pockets built another way
+    assert first.net_file == guarded.net_file != pockets.net_file != scenario.net_file
     assert guarded.courtesy_clearance and guarded.min_green == scenario.min_green
     assert scenario.sumo_options == guarded.sumo_options  # only the nets differ
     assert scenario.courtesy_clearance and scenario.light_clearance and scenario.min_green > 0

@@ -139,7 +139,7 @@ def test_a_mixture_plays_its_pinned_junction_version(tmp_path: Path) -> None:
     assert {s.id.partition(":")[0] for s in pinned} == {"random-junction-v1"}
     assert [s.id for s in newer] == [s.id.replace("-v1:", "-v2:") for s in pinned]
     assert newer[0].net_file != pinned[0].net_file
-    for bad in (3, -1):
+    for bad in (4, -1):
         with pytest.raises(CvtscError, match="junction_version"):
             Trainer(replace(base, junction_version=bad), tmp_path)
 

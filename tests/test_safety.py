@@ -214,6 +214,19 @@ def test_random_junction_v2_turn_pockets_keep_road_signs_from_colliding() -> Non
     assert abs(after["travel_time_mean"] / before["travel_time_mean"] - 1) < 0.1
 
 
+def test_random_junction_v3_internal_junctions_keep_road_signs_from_colliding() -> None:
+    """On v2's net 38 (no turn pockets) SUMO collides under plain road signs within the
+    first half hour: a main-road left turner drives into a side-road vehicle waiting inside
+    the junction at one of netconvert's internal junctions, placed for a 1.8 m wide vehicle.
+    v3 builds the same layout with them placed for a 2.5 m one; the same episode has none."""
+    found = {}
+    for name in ("random-junction-v2:38", "random-junction-v3:38"):
+        config = RunConfig(get_scenario(name), "rs", cav_rate=0.5, demand="1000-2000",
+                           episodes=1, duration=1800.0, seed=760038)  # fmt: skip
+        found[name] = run(config, progress=False).summary["collisions"]
+    assert found == {"random-junction-v2:38": 1, "random-junction-v3:38": 0}
+
+
 def test_the_entry_guard_keeps_a_main_road_left_turner_out_while_a_side_vehicle_crosses(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

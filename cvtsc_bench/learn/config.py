@@ -36,7 +36,8 @@ class TrainConfig:
     pinned so that a run's episodes stay the same when the family gets a new version. 1: as
     from its release until the field existed (runs up to s13 played 0, the newest then);
     2: the nets whose turn pockets no longer make SUMO itself collide under road signs
-    (:mod:`cvtsc_bench.generator`), what the shipped recipes train on."""
+    (:mod:`cvtsc_bench.generator`), what the shipped recipes train on; 3: v2's nets with
+    the internal junctions placed for a wider vehicle."""
     grid_share: float = 0.0
     """Mixtures only: share of the generated episodes played on a generated grid
     (``random-grid``, seeds 0-999: roads that form loops) instead of a chain; 0 leaves every
