@@ -24,7 +24,14 @@ from cvtsc_bench.demand import (
     parse_demand,
 )
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.generator import FAMILY, HELD_OUT_SEEDS, draw_layout, generated_net, parse_instance
+from cvtsc_bench.generator import (
+    FAMILY,
+    HELD_OUT_SEEDS,
+    INTERNAL_JUNCTION_WIDTH,
+    draw_layout,
+    generated_net,
+    parse_instance,
+)
 from cvtsc_bench.generator import VERSION as GENERATOR_VERSION
 from cvtsc_bench.network import Network, load_network
 from cvtsc_bench.versioning import pick
@@ -111,6 +118,12 @@ class Scenario:
     min_green: float = 0.0
     """s a green of the env's lights is shown before it may change (the declaration's
     ``[control] min_green``; 0: none, the published behaviour of the shipped scenarios)."""
+    internal_junction_width: float | None = None
+    """m: the vehicle width for which netconvert places the internal junctions (the waiting
+    points inside a junction) when the net is rebuilt at run time: re-processed, or made
+    signalized. None: netconvert's default (1.8 m), the published behaviour; users' nets
+    (v1 on) and ``random-junction-v3`` have :data:`INTERNAL_JUNCTION_WIDTH`, at which SUMO's
+    left turners stop driving into vehicles waiting at those points."""
     notes: dict[str, str] = field(default_factory=dict)
     instance: str = ""
     """Which member of a generated family (its seed); empty for a single scenario."""
@@ -132,7 +145,7 @@ class Scenario:
 
     def network(self) -> Network:
         """The parsed net for courtesy control (cached per scenario file and zone settings)."""
-        net = reprocessed_net(self.net_file) if self.reprocess else self.net_file
+        net = self._reprocessed() if self.reprocess else self.net_file
         return _cached_network(
             str(net), self.zone_range, self.vehicle_spacing, self.agents
         ).require_agents(name=self.net_file.name)
@@ -148,15 +161,19 @@ class Scenario:
         """
         if kind not in TLS_KINDS:
             raise CvtscError(f"unknown signal variant {kind!r}; valid: {', '.join(TLS_KINDS)}")
+        width = self.internal_junction_width
         if self.own_lights:
             if kind == "actuated":
-                return _built_signals_net(str(self.net_file), None, kind)
-            return reprocessed_net(self.net_file) if self.reprocess else self.net_file
+                return _built_signals_net(str(self.net_file), None, kind, width)
+            return self._reprocessed() if self.reprocess else self.net_file
         if kind == "static":
             kind = "signals"
         if self.directory is not None:
             return self.directory / self.net_file.name.replace(".net.xml", f".{kind}.net.xml")
-        return _built_signals_net(str(self.net_file), self.agent_ids(), kind)
+        return _built_signals_net(str(self.net_file), self.agent_ids(), kind, width)
+
+    def _reprocessed(self) -> Path:
+        return reprocessed_net(self.net_file, self.internal_junction_width)
 
     def agent_ids(self) -> tuple[str, ...]:
         return tuple(i.id for i in self.network().intersections)
@@ -220,10 +237,15 @@ ACTUATED_ALL_RED = 2
 
 
 def signals_netconvert_args(
-    net_file: Path, agents: tuple[str, ...] | None, out: Path, kind: str = "signals"
+    net_file: Path,
+    agents: tuple[str, ...] | None,
+    out: Path,
+    kind: str = "signals",
+    internal_junction_width: float | None = None,
 ) -> list[str]:
     """netconvert arguments that turn a net into its signalized variant (``agents`` None:
-    the net's own lights, their programs rebuilt).
+    the net's own lights, their programs rebuilt; ``internal_junction_width``: see
+    :attr:`Scenario.internal_junction_width`).
 
     SUMO's actuated programs get the same all-red clearance after every amber as the env's
     own phases (``ALL_RED`` s): netconvert's defaults have none, and with junction collision
@@ -238,35 +260,59 @@ def signals_netconvert_args(
         "--tls.default-type",
         TLS_KINDS[kind],
         *clearance,
+        *width_options(internal_junction_width),
         "-o",
         str(out),
     ]
 
 
-@cache
-def reprocessed_net(net_file: Path) -> Path:
+def width_options(internal_junction_width: float | None) -> list[str]:
+    """netconvert's option for :attr:`Scenario.internal_junction_width` (none for None)."""
+    if internal_junction_width is None:
+        return []
+    return ["--internal-junctions.vehicle-width", f"{internal_junction_width:g}"]
+
+
+def reprocessed_net(
+    net_file: Path, internal_junction_width: float | None = INTERNAL_JUNCTION_WIDTH
+) -> Path:
     """``net_file`` as the installed netconvert writes it (``netconvert -s NET -o COPY``, once
     per process, in a temp folder): the same roads, connections and light programs, each
-    junction's right-of-way derived anew. A net written by an older netconvert may carry rows
-    today's would not: in sumolib's RiLSA_example4 ``net.net.xml`` a through link yields to
-    none of the left turns green beside it, and SUMO's vehicles collide under the net's own
-    program (``tests/test_real_nets.py``); on SUMO's own ``game/DRT`` OpenStreetMap import
-    222 of 4206 rows differ, and a 30-minute road-signs episode there collided twice as
+    junction's right-of-way derived anew, and the internal junctions placed for a vehicle of
+    ``internal_junction_width`` m (users' nets: :data:`INTERNAL_JUNCTION_WIDTH`; None:
+    netconvert's 1.8 m, as before users' nets v1; at 1.8 m road signs collided on SUMO's
+    ``game/fkk_in`` Ingolstadt net, ``experiments/internal_junction_width.py --real-nets``).
+    A net written by an older netconvert may carry rows today's would not: in sumolib's
+    RiLSA_example4 ``net.net.xml`` a through link yields to none of the left turns green
+    beside it, and SUMO's vehicles collide under the net's own program
+    (``tests/test_real_nets.py``); on SUMO's own ``game/DRT`` OpenStreetMap import 222 of
+    4206 rows differ, and a 30-minute road-signs episode there collided twice as
     published, never re-processed; on ``game/bs3d`` it jammed
     (``experiments/right_of_way_drift.py --run``)."""
-    return _netconvert_copy(
-        str(net_file), "reprocessed",
-        lambda out: ["--sumo-net-file", str(net_file), "-o", str(out)], "re-process",
-    )  # fmt: skip
+    return _reprocessed_net(Path(net_file), internal_junction_width)
 
 
 @cache
-def _built_signals_net(net_file: str, agents: tuple[str, ...] | None, kind: str) -> Path:
+def _reprocessed_net(net_file: Path, internal_junction_width: float | None) -> Path:
+    """:func:`reprocessed_net`, cached on both arguments however they are passed."""
+
+    def arguments(out: Path) -> list[str]:
+        return ["--sumo-net-file", str(net_file), *width_options(internal_junction_width),
+                "-o", str(out)]  # fmt: skip
+
+    return _netconvert_copy(str(net_file), "reprocessed", arguments, "re-process")
+
+
+@cache
+def _built_signals_net(
+    net_file: str, agents: tuple[str, ...] | None, kind: str, width: float | None
+) -> Path:
     """Build (once per process) the signalized variant of a user's net in a temp folder."""
-    return _netconvert_copy(
-        net_file, kind, lambda out: signals_netconvert_args(Path(net_file), agents, out, kind),
-        f"build the {kind} variant of",
-    )  # fmt: skip
+
+    def arguments(out: Path) -> list[str]:
+        return signals_netconvert_args(Path(net_file), agents, out, kind, width)
+
+    return _netconvert_copy(net_file, kind, arguments, f"build the {kind} variant of")
 
 
 def _netconvert_copy(
@@ -339,6 +385,10 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
     )
 
 
+USERS_NET_VERSION = 1
+"""How users' nets run (``custom:NAME-v1``): v0 re-processed with netconvert's internal
+junctions for a 1.8 m vehicle, v1 (today) for :data:`INTERNAL_JUNCTION_WIDTH`, also in
+their signalized variants."""
 USERS_NET_MIN_GREEN = 5.0
 """s a green of the env's lights shows at least on a user's net (``Scenario.min_green``)."""
 LIGHT_PHASES = ("derived", "program")
@@ -403,6 +453,7 @@ def generated_scenario(seed: int, version: int = GENERATOR_VERSION) -> Scenario:
         courtesy_clearance=guarded,
         light_clearance=guarded,
         min_green=USERS_NET_MIN_GREEN if guarded else 0.0,
+        internal_junction_width=INTERNAL_JUNCTION_WIDTH if version >= 3 else None,
         notes={"held_out": str(seed >= HELD_OUT_SEEDS).lower()},
     )
 
@@ -441,7 +492,7 @@ def custom_scenario(
     """
     net_path = Path(net_file)
     try:
-        runs_on = reprocessed_net(net_path)  # what network() parses: parsed once
+        runs_on = reprocessed_net(net_path, INTERNAL_JUNCTION_WIDTH)  # what network() parses
     except CvtscError:
         _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)  # a clear error
         raise
@@ -450,7 +501,7 @@ def custom_scenario(
         network.require_agents(name=net_path.name)  # one line: nothing to control
     scenario = Scenario(
         name=f"custom:{net_stem(net_path)}",
-        version=0,
+        version=USERS_NET_VERSION,
         title=f"custom net {net_path.name}",
         net_file=net_path,
         zone_range=zone_range,
@@ -461,6 +512,7 @@ def custom_scenario(
         courtesy_clearance=True,
         light_clearance=True,
         min_green=USERS_NET_MIN_GREEN,
+        internal_junction_width=INTERNAL_JUNCTION_WIDTH,
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

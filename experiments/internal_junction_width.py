@@ -20,9 +20,9 @@ Only nets without turn pockets are played (those are the same in v1 and v2), or 
 ``--turn-pockets`` only those with (compare with v2's ``training-nets-survey-v2-pockets.json``).
 
 ``--real-nets`` plays the package's OpenStreetMap nets instead (``universal_targets.py
-real-nets``' nets, episodes and seed, in this process), re-processed with the option added
-where users' nets are re-processed without it; compare with the road-signs and rule rows
-of ``experiments/universal-targets-real-nets-s20.json``.
+real-nets``' nets, episodes and seed, in this process), re-processed for that width; users'
+nets run at ``generator.INTERNAL_JUNCTION_WIDTH`` since ``custom:NAME-v1``, at 1.8 m before
+(``experiments/universal-targets-real-nets-s20.json`` has v0's road-signs and rule rows).
 """
 
 from __future__ import annotations
@@ -47,23 +47,15 @@ def use_width(width: float, cache: Path) -> None:
 
 
 def real_nets(width: float, episodes: int = 2) -> list[dict]:
-    """Road signs and the rule on the package's OSM nets, re-processed with ``OPTION width``
-    (one process: the patched re-processing is this process's)."""
+    """Road signs and the rule on the package's OSM nets, re-processed for ``width`` m (one
+    process: the users' width is set in this process only)."""
     from universal_targets import REAL_NET_SEED, REAL_NETS
 
     from cvtsc_bench import scenario
     from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
     from cvtsc_bench.sumo_home import ensure_sumo_home
 
-    def reprocessed(net_file: Path) -> Path:
-        arguments = ["--sumo-net-file", str(net_file), OPTION, f"{width:g}"]
-
-        def command(out: Path) -> list[str]:
-            return [*arguments, "-o", str(out)]
-
-        return scenario._netconvert_copy(str(net_file), f"width{width:g}", command, "re-process")
-
-    scenario.reprocessed_net = reprocessed
+    scenario.INTERNAL_JUNCTION_WIDTH = width  # what custom_scenario gives users' nets
     home, rows = Path(ensure_sumo_home() or ""), []
     for where in REAL_NETS:
         net = scenario.custom_scenario(home / where)

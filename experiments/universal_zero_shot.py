@@ -82,16 +82,18 @@ def reusable_rows(path: Path, args: argparse.Namespace) -> dict[str, dict]:
     return {row["net"]: row for row in earlier["results"]}
 
 
-NET_NAMES = {"custom:four-way-2lane-v0": "four-way, two-lane main road",
-             "custom:pair-skewed-v0": "four-way and skewed T, 260 m apart"}  # fmt: skip
+NET_NAMES = {"custom:four-way-2lane": "four-way, two-lane main road",
+             "custom:pair-skewed": "four-way and skewed T, 260 m apart"}  # fmt: skip
+"""The hand-made nets' table names, by scenario id without its version."""
 RULE_BOUND, SIGNS_BOUND = 0.8, 0.4
 """The issue's zero-shot targets: at most this times the rule's and road signs' travel time."""
 
 
 def net_label(net_id: str) -> str:
     """A results row's net as a table names it."""
-    if net_id in NET_NAMES:
-        return NET_NAMES[net_id]
+    unversioned = net_id.rsplit("-v", 1)[0]
+    if unversioned in NET_NAMES:
+        return NET_NAMES[unversioned]
     family, _, seed = net_id.partition(":")
     return f"{family.rsplit('-v', 1)[0].replace('-', ' ')} {seed}"
 

@@ -9,10 +9,17 @@ from pathlib import Path
 
 import pytest
 
-from cvtsc_bench.scenario import get_scenario
+from cvtsc_bench.scenario import Scenario, get_scenario, with_overrides
 from cvtsc_bench.sumo_home import sumo_binary
 
 T3_NET = get_scenario("t3").net_file
+
+
+def at_netconverts_width(scenario: Scenario) -> Scenario:
+    """A user's net with its internal junctions where netconvert puts them by default (for a
+    1.8 m vehicle), as the shipped scenarios have them: the hazards some tests reproduce
+    arise there, and not at the users' 2.5 m (``Scenario.internal_junction_width``)."""
+    return with_overrides(scenario, internal_junction_width=None)
 
 
 def route_file(path: Path, vehicles: list[tuple[str, str, str, float]]) -> Path:

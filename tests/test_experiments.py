@@ -86,7 +86,7 @@ def test_a_saved_zero_shot_run_prints_as_a_table_with_the_bounds_counted(tmp_pat
     saved = tmp_path / "run.json"
     saved.write_text(json.dumps({"settings": {}, "results": [
         row("random-junction-v0:1000000", 100.0, 50.0, 30.0),  # both bounds
-        row("custom:four-way-2lane-v0", 100.0, 50.0, 60.0),  # neither
+        row("custom:four-way-2lane-v1", 100.0, 50.0, 60.0),  # neither
     ]}))  # fmt: skip
     done = subprocess.run(
         [sys.executable, str(ROOT / "experiments" / "universal_zero_shot.py"), "--table",

@@ -6,7 +6,7 @@ from itertools import takewhile
 from pathlib import Path
 
 import pytest
-from conftest import T3_NET, route_file
+from conftest import T3_NET, at_netconverts_width, route_file
 
 from cvtsc_bench import actuators
 from cvtsc_bench.actuators import ALL_RED, CLEARANCE_EXTENSION_MAX, JunctionClearance
@@ -114,7 +114,8 @@ def _impatient_left_turner(tmp_path: Path, impatience: float) -> tuple:
         '<route edges="E2C C2S"/></vehicle>',
         "</routes>",
     ]) + "\n")  # fmt: skip
-    env = CvtscParallelEnv(custom_scenario(T3_NET, routes), cav_rate=None, duration=15.0,
+    scenario = at_netconverts_width(custom_scenario(T3_NET, routes))
+    env = CvtscParallelEnv(scenario, cav_rate=None, duration=15.0,
                            seed=1, sumo_options=("--time-to-impatience", "0"))  # fmt: skip
     try:
         env.reset(seed=1)
@@ -175,7 +176,7 @@ def test_courtesy_clearance_keeps_a_resumed_cav_out_of_a_busy_junction() -> None
     CAV, resuming from its stop at the line, drive into the turner already crossing (t=339).
     With the clearance (on for users' nets) its stop holds until the junction is clear."""
     net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "four-way-2lane.net.xml"
-    safe = custom_scenario(net)
+    safe = at_netconverts_width(custom_scenario(net))
     assert safe.courtesy_clearance
     unsafe = with_overrides(safe, courtesy_clearance=False)
     assert _courteous_collisions_until(unsafe, 800000, 345.0) == 1
@@ -393,8 +394,8 @@ def _cross_collisions(until: float) -> list[tuple[float, list[str]]]:
     5``, without the junction clearance: the collision below needs no vehicle trapped inside,
     and the clearance's holds (since its chains follow a turn's every internal lane) change the
     traffic enough that this seed no longer meets it."""
-    scenario = with_overrides(custom_scenario(CROSS), light_clearance=False,
-                              light_phases="program", min_green=5.0)  # fmt: skip
+    scenario = with_overrides(custom_scenario(CROSS), light_clearance=False, min_green=5.0,
+                              light_phases="program", internal_junction_width=None)  # fmt: skip
     agent = load_controller("tl-universal", agent_file=str(LIGHT_AGENT))
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
                            seed=710001, control=control_of(agent, scenario),
@@ -445,8 +446,8 @@ def _kuehne_collisions(until: float) -> list[tuple[float, str]]:
     program's phases, a 5 s minimum green and the junction clearance, seed 710000: the first
     episode of ``experiments/lights_zero_shot.py --real kuehne --light-phases program
     --min-green 5``."""
-    scenario = with_overrides(custom_scenario(KUEHNE), light_clearance=True,
-                              light_phases="program", min_green=5.0)  # fmt: skip
+    scenario = with_overrides(custom_scenario(KUEHNE), light_clearance=True, min_green=5.0,
+                              light_phases="program", internal_junction_width=None)  # fmt: skip
     rule = load_controller("max-pressure")
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
                            seed=710000, control="signals")  # fmt: skip

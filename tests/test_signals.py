@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from conftest import at_netconverts_width
 from tests_support import strip_xml_comments
 
 from cvtsc_bench.actuators import JunctionClearance
@@ -140,7 +141,7 @@ def _skewed_pair_under_fixed_time(until: float) -> tuple[list, list]:
     from cvtsc_bench.scenario import custom_scenario, with_overrides
 
     net = Path(__file__).resolve().parents[1] / "experiments" / "nets" / "pair-skewed.net.xml"
-    scenario = with_overrides(custom_scenario(net), light_phases="program")
+    scenario = at_netconverts_width(with_overrides(custom_scenario(net), light_phases="program"))
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", duration=3600,
                            seed=710003, control="signals")  # fmt: skip
     rule = load_controller("fixed-time")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import at_netconverts_width
 
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.generator import build_net, draw_layout
@@ -33,8 +34,13 @@ def _routes(net: Path, out: Path, prefix: str = "") -> Path:
 
 
 def _episode(net: Path, routes: Path, steps: int = 150) -> list[dict]:
-    env = CvtscParallelEnv(custom_scenario(net, routes, cav_types=("cav",)), cav_rate=None,
-                           duration=steps, seed=1, observation="tokens")  # fmt: skip
+    # netconvert's default internal junctions: at the users' 2.5 m the rotated net's
+    # millimetre rounding leaves one vehicle a few mm/s faster at step 146, across the
+    # halted threshold (3 halted against 4). What this checks is the encoder, not SUMO's
+    # float noise.
+    scenario = at_netconverts_width(custom_scenario(net, routes, cav_types=("cav",)))
+    env = CvtscParallelEnv(scenario, cav_rate=None, duration=steps, seed=1,
+                           observation="tokens")  # fmt: skip
     try:
         observations, _ = env.reset()
         (agent,) = env.possible_agents
