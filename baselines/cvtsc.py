@@ -389,7 +389,7 @@ class UniversalCvtsc(Controller):
                 actions[agent] = int(best)
                 previous = self._previous.get(agent)
                 if self.switch_margin > 0 and previous is not None:
-                    kept = logits[row, previous]
+                    kept = logits[row, previous]  # a masked action's logit is -1e9
                     if kept > -1e8 and logits[row, best] - kept < self.switch_margin:
                         actions[agent] = previous
         if self.switch_margin > 0:
