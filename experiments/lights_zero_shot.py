@@ -36,7 +36,7 @@ from phase_usage import changes_per, phase_usage
 
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.generator import HELD_OUT_SEEDS
+from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import (
     LIGHT_PHASES,
@@ -79,11 +79,17 @@ def real_nets(names: str) -> list[Path]:
 
 
 def held_out_scenarios(
-    generated: int, real: str, phases: str = "derived", min_green: float = 0.0, grids: int = 0
+    generated: int,
+    real: str,
+    phases: str = "derived",
+    min_green: float = 0.0,
+    grids: int = 0,
+    family: str = HELD_OUT_FAMILY,
 ) -> list[Scenario]:
-    """The held-out nets, every one with the junction clearance of users' nets and the
-    given ``light_phases`` and ``min_green`` (users' nets have ``USERS_NET_MIN_GREEN``)."""
-    nets = [get_scenario(f"{HELD_OUT_FAMILY}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    """The held-out nets (the generated ones from ``family``), every one with the junction
+    clearance of users' nets and the given ``light_phases`` and ``min_green`` (users' nets
+    have ``USERS_NET_MIN_GREEN``)."""
+    nets = [get_scenario(f"{family}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []
@@ -103,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--agent", required=True, help="a layout-free light agent file (.pt)")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
+    parser.add_argument("--family", default=HELD_OUT_FAMILY, choices=VERSION_NAMES,
+                        help="the generated nets' version (their seeds are the same)")  # fmt: skip
     parser.add_argument(
         "--real", default="all", help="the package's lit nets: all, none, or names: cross,square"
     )
@@ -131,7 +139,9 @@ def main(argv: list[str] | None = None) -> int:
     controllers[AGENT] = (("agent_file", args.agent),)
     results = []
     real = "" if args.real == "none" else args.real
-    nets = held_out_scenarios(args.generated, real, args.light_phases, args.min_green, args.grids)
+    nets = held_out_scenarios(
+        args.generated, real, args.light_phases, args.min_green, args.grids, args.family
+    )
     for scenario in nets:
         row: dict = {"net": scenario.id}
         for name, options in controllers.items():
@@ -169,9 +179,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 SAME_SETTINGS = ("generated", "real", "light_phases", "min_green", "episodes", "duration", "demand",
-                 "grids")  # fmt: skip
+                 "grids", "family")  # fmt: skip
 """The settings a reused baseline must share with this run (the rule rows depend on them)."""
-SETTING_DEFAULTS = {"grids": 0}
+SETTING_DEFAULTS = {"grids": 0, "family": HELD_OUT_FAMILY}
 """Settings that runs before them did not write down, as those runs had them."""
 
 

@@ -148,6 +148,14 @@ def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_pat
         lights.earlier_baselines(earlier, settings | {"min_green": 5.0})
 
 
+def test_the_light_study_plays_the_generated_nets_of_the_family_asked_for() -> None:
+    lights = _experiment("lights_zero_shot")
+    default, newest = (lights.held_out_scenarios(1, "", family=f)[0] for f in
+                       (lights.HELD_OUT_FAMILY, "random-junction-v3"))  # fmt: skip
+    assert (default.id, newest.id) == ("random-junction-v1:1000000", "random-junction-v3:1000000")
+    assert newest.net_file != default.net_file and newest.light_clearance
+
+
 def test_the_board_replay_names_a_missing_entry_in_one_line() -> None:
     done = subprocess.run(
         [sys.executable, str(ROOT / "experiments" / "replay_board.py"), "--suite", "corridor-v1",
