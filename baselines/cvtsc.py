@@ -376,7 +376,7 @@ class UniversalCvtsc(Controller):
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
-        from cvtsc_bench.learn.inference import stack
+        from cvtsc_bench.learn.inference import is_allowed_logit, stack
 
         signals = self.controls == "signals"
         actions = {a: resting_action(obs, signals) for a, obs in observations.items()}
@@ -389,8 +389,8 @@ class UniversalCvtsc(Controller):
                 actions[agent] = int(best)
                 previous = self._previous.get(agent)
                 if self.switch_margin > 0 and previous is not None:
-                    kept = logits[row, previous]  # a masked action's logit is -1e9
-                    if kept > -1e8 and logits[row, best] - kept < self.switch_margin:
+                    kept = logits[row, previous]
+                    if is_allowed_logit(kept) and logits[row, best] - kept < self.switch_margin:
                         actions[agent] = previous
         if self.switch_margin > 0:
             self._previous = {a: actions[a] for a in deciding}

@@ -482,17 +482,20 @@ def custom_scenario(
     route_file: str | Path | None = None,
     cav_types: tuple[str, ...] = ("cav",),
     zone_range: float = 150.0,
+    internal_junction_width: float | None = INTERNAL_JUNCTION_WIDTH,
 ) -> Scenario:
     """A scenario for any SUMO net (and optionally its route file).
 
     Courtesy controllers act on its priority junctions; light controllers on its own traffic
     lights where it has some, else on lights added at the priority junctions (phases derived
     from the road's rules). Both clearances are on, and the env's lights hold each green at
-    least :data:`USERS_NET_MIN_GREEN` s.
+    least :data:`USERS_NET_MIN_GREEN` s. ``internal_junction_width``: see
+    :attr:`Scenario.internal_junction_width` (another width than users' nets run at is for
+    experiments on the width itself).
     """
     net_path = Path(net_file)
     try:
-        runs_on = reprocessed_net(net_path, INTERNAL_JUNCTION_WIDTH)  # what network() parses
+        runs_on = reprocessed_net(net_path, internal_junction_width)  # what network() parses
     except CvtscError:
         _cached_network(str(net_path), zone_range, VEHICLE_SPACING, None)  # a clear error
         raise
@@ -512,7 +515,7 @@ def custom_scenario(
         courtesy_clearance=True,
         light_clearance=True,
         min_green=USERS_NET_MIN_GREEN,
-        internal_junction_width=INTERNAL_JUNCTION_WIDTH,
+        internal_junction_width=internal_junction_width,
     )
     if scenario.route_file is not None:
         from cvtsc_bench.demand import read_route_file

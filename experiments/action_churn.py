@@ -27,7 +27,7 @@ from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, JunctionLayout, draw_layout
-from cvtsc_bench.learn.inference import stack
+from cvtsc_bench.learn.inference import is_allowed_logit, stack
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import get_scenario
 
@@ -56,7 +56,7 @@ def churn(
                 logits = acting.actor.logits(stack([observations[a] for a in deciding]))
                 for row, agent_id in enumerate(deciding):
                     before = last.get(agent_id, 0)
-                    if actions[agent_id] != before and logits[row, before] > -1e8:
+                    if actions[agent_id] != before and is_allowed_logit(logits[row, before]):
                         leads.append(float(logits[row, actions[agent_id]] - logits[row, before]))
             for agent_id in deciding:
                 action = actions[agent_id]

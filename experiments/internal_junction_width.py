@@ -20,7 +20,7 @@ Only nets without turn pockets are played (those are the same in v1 and v2), or 
 ``--turn-pockets`` only those with (compare with v2's ``training-nets-survey-v2-pockets.json``).
 
 ``--real-nets`` plays the package's OpenStreetMap nets instead (``universal_targets.py
-real-nets``' nets, episodes and seed, in this process), re-processed for that width; users'
+real-nets``' nets, episodes and seed), re-processed for that width; users'
 nets run at ``generator.INTERNAL_JUNCTION_WIDTH`` since ``custom:NAME-v1``, at 1.8 m before
 (``experiments/universal-targets-real-nets-s20.json`` has v0's road-signs and rule rows).
 """
@@ -47,18 +47,16 @@ def use_width(width: float, cache: Path) -> None:
 
 
 def real_nets(width: float, episodes: int = 2) -> list[dict]:
-    """Road signs and the rule on the package's OSM nets, re-processed for ``width`` m (one
-    process: the users' width is set in this process only)."""
+    """Road signs and the rule on the package's OSM nets, re-processed for ``width`` m."""
     from universal_targets import REAL_NET_SEED, REAL_NETS
 
-    from cvtsc_bench import scenario
     from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
+    from cvtsc_bench.scenario import custom_scenario
     from cvtsc_bench.sumo_home import ensure_sumo_home
 
-    scenario.INTERNAL_JUNCTION_WIDTH = width  # what custom_scenario gives users' nets
     home, rows = Path(ensure_sumo_home() or ""), []
     for where in REAL_NETS:
-        net = scenario.custom_scenario(home / where)
+        net = custom_scenario(home / where, internal_junction_width=width)
         row: dict = {"net": where}
         for controller in ("rs", "courteous"):
             config = RunConfig(scenario=net, controller=controller, cav_rate=0.5, duration=3600.0,

@@ -9,6 +9,14 @@ from typing import Any, Protocol
 
 import numpy as np
 
+MASKED_LOGIT = -1e9
+"""The logit a token policy gives an action that may not be chosen now (``action_allowed``)."""
+
+
+def is_allowed_logit(logit: float) -> bool:
+    """Whether a token policy's logit belongs to an action it may choose (not masked)."""
+    return logit > MASKED_LOGIT / 10
+
 
 class Actor(Protocol):
     """What acts in rollouts and in the shipped controllers, whatever the network."""

@@ -25,7 +25,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from cvtsc_bench.learn.inference import draw, stack
+from cvtsc_bench.learn.inference import MASKED_LOGIT, draw, stack
 from cvtsc_bench.tokens import (
     ACTION_FEATURES,
     MOVEMENT_DESCRIPTOR,
@@ -238,7 +238,7 @@ class TokenActorCritic(nn.Module):
         assert actions is not None
         context = summary[:, : self.width].unsqueeze(1).expand_as(actions)
         logits = self.pointer(torch.cat([actions, context], -1)).squeeze(-1)
-        logits = logits.masked_fill(obs["action_allowed"] <= 0, -1e9)
+        logits = logits.masked_fill(obs["action_allowed"] <= 0, MASKED_LOGIT)
         return logits, self.value_of(obs)
 
     def evaluate(
@@ -336,7 +336,7 @@ def numpy_logits(
     pointer_in = _norm(state, "pointer.0", np.concatenate([actions, context], -1))
     hidden = np.tanh(_linear(state, "pointer.1", pointer_in))
     logits = _linear(state, "pointer.3", hidden)[..., 0]
-    return np.where(obs["action_allowed"] > 0, logits, -1e9)
+    return np.where(obs["action_allowed"] > 0, logits, MASKED_LOGIT)
 
 
 def numpy_values(
