@@ -282,21 +282,22 @@ class JunctionClearance:
         all-red), or the all-red could not clear that vehicle: it would wait for their
         traffic until the hold ran out, then move off into the next phase's."""
         now, nxt = agent.green_states[agent.phase], agent.green_states[target]
-        links, movements = agent.inter.tls_links, agent.inter.movements
+        links, movements = agent.inter.link_movements, agent.inter.movements
         chains = self._chain(agent.inter.tls_id)
         count = self._api.lane.getLastStepVehicleNumber
-        trapped = [
-            links[k]
+        trapped = {
+            m
             for k, (c, n) in enumerate(zip(now, nxt, strict=True))
-            if c in "Gg" and n not in "Gg" and k < len(links) and links[k] >= 0
+            if c in "Gg" and n not in "Gg" and k < len(links)
             and any(count(lane) > 0 for lane in chains[k])
-        ]  # fmt: skip
+            for m in links[k]
+        }  # fmt: skip
         if not trapped:
             return frozenset()
         foes = set().union(*(movements[m].yields_to for m in trapped))
         return frozenset(
             k for k, (c, n) in enumerate(zip(now, nxt, strict=True))
-            if c in "Gg" and n in "Gg" and k < len(links) and links[k] in foes
+            if c in "Gg" and n in "Gg" and k < len(links) and links[k] & foes
         )  # fmt: skip
 
 

@@ -122,7 +122,12 @@ class Intersection:
     """Internal lane id -> the movement it belongs to."""
     tls_links: tuple[int, ...] = ()
     """Signalized variant only: the movement index of each traffic-light link index (-1 for a
-    link that is no movement of this table, such as a pedestrian crossing: kept red)."""
+    link that is no movement of this table, such as a pedestrian crossing: kept red). A link
+    that serves several movements (a hand-made program may give one index to a lane's left
+    turn and U-turn) names one of them here; :attr:`link_movements` has them all."""
+    link_movements: tuple[frozenset[int], ...] = ()
+    """Signalized variant only: every movement each link index lets in (a movement from a
+    road with several lanes has one link per lane, and a program may green them apart)."""
     tls_id: str = ""
     """Signalized variant only: the traffic light controlling this junction."""
     movement_by_edges: dict[tuple[str, str], int] = field(
@@ -147,17 +152,11 @@ class Intersection:
 
         No phase holds a permissive (yielding) main-road turn: in SUMO a permissive left-turner
         waiting inside the junction collided with amber runners at the next phase change.
-        A net's own light has its program's green states instead (``program_states``).
+        A net's own light has its program's green states instead (``program_states``, read
+        by :func:`program_phases`).
         """
         if self.program_states:
-            return tuple(
-                frozenset(
-                    self.tls_links[k]
-                    for k, c in enumerate(state)
-                    if c in "Gg" and k < len(self.tls_links) and self.tls_links[k] >= 0
-                )
-                for state in self.program_states
-            )
+            return program_phases(self.program_states, self.link_movements)
         main = [m for m in self.movements if m.main_road]
         main_ids = {m.index for m in main}
         phases: list[frozenset[int]] = [
@@ -458,6 +457,33 @@ def _movement_name(from_edge, to_edge, used: set[str], agent_ids: set[str]) -> s
     return name
 
 
+def program_phases(
+    states: tuple[str, ...], link_movements: tuple[frozenset[int], ...]
+) -> tuple[frozenset[int], ...]:
+    """The movements each green state of a light's own program serves: those whose every
+    link (one per entry lane) it shows green. A movement that no state shows whole belongs
+    to the states that green any of its links. So a lane's vehicles are counted on the
+    phase that lets that lane go: on Ingolstadt's main light (``game/fkk_in``) one left
+    turn has a link on one lane in five states and its other two lanes' link in one, and a
+    controller that took all five for it left those two lanes red for the whole hour."""
+    links_of: dict[int, list[int]] = {}
+    for k, movements in enumerate(link_movements):
+        for m in movements:
+            links_of.setdefault(m, []).append(k)
+
+    def green(state: str, k: int) -> bool:
+        return k < len(state) and state[k] in "Gg"
+
+    def serves(m: int, links: list[int], state: str) -> bool:
+        if any(all(green(s, k) for k in links) for s in states):
+            return all(green(state, k) for k in links)
+        return any(green(state, k) for k in links)
+
+    return tuple(
+        frozenset(m for m, links in links_of.items() if serves(m, links, state)) for state in states
+    )
+
+
 def _green_states(tls) -> tuple[str, ...]:
     """The distinct green states of a light's first program (no amber, some green)."""
     programs = tls.getPrograms()
@@ -545,10 +571,13 @@ def _build_intersection(
     internal_movement: dict[str, int] = {}
     tls_id = ""
     tls_links: dict[int, int] = {}
+    link_movements: dict[int, set[int]] = {}
     for c in conns:
         if c.getTLSID():
             tls_id = c.getTLSID()
-            tls_links[c.getTLLinkIndex()] = link_movement[conns[c]]
+            movement = link_movement[conns[c]]
+            tls_links[c.getTLLinkIndex()] = movement
+            link_movements.setdefault(c.getTLLinkIndex(), set()).add(movement)
     n_links = 0
     if tls_id:  # the light's state string covers all its links, crossings included
         links = [link for *_, link in net.getTLS(tls_id).getConnections()]
@@ -600,6 +629,7 @@ def _build_intersection(
         internal_movement=internal_movement,
         movement_by_edges={(m.from_edge, m.to_edge): m.index for m in movements},
         tls_links=tuple(tls_links.get(i, -1) for i in range(n_links)),
+        link_movements=tuple(frozenset(link_movements.get(i, ())) for i in range(n_links)),
         tls_id=tls_id,
         program_states=_green_states(net.getTLS(tls_id)) if own_programs and tls_id else (),
         lefthand=lefthand,

@@ -385,10 +385,12 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
     )
 
 
-USERS_NET_VERSION = 1
-"""How users' nets run (``custom:NAME-v1``): v0 re-processed with netconvert's internal
-junctions for a 1.8 m vehicle, v1 (today) for :data:`INTERNAL_JUNCTION_WIDTH`, also in
-their signalized variants."""
+USERS_NET_VERSION = 2
+"""How users' nets run (``custom:NAME-v2``): v0 re-processed with netconvert's internal
+junctions for a 1.8 m vehicle; v1 for :data:`INTERNAL_JUNCTION_WIDTH`, also in their
+signalized variants; v2 (today) as v1, with a light's own green states serving the
+movements whose every lane they let go (:func:`cvtsc_bench.network.program_phases`; of
+the SUMO package's lit nets only Ingolstadt's and fokr_bs's phases change)."""
 USERS_NET_MIN_GREEN = 5.0
 """s a green of the env's lights shows at least on a user's net (``Scenario.min_green``)."""
 LIGHT_PHASES = ("derived", "program")

@@ -105,7 +105,7 @@ def test_record_and_replay_in_separate_processes(tmp_path: Path) -> None:
 
 def test_custom_net_without_routes_generates_demand(capsys) -> None:
     out = _json_run(capsys, "--net", str(T3_NET), "--episodes", "1", "--duration", "200")
-    assert out["scenario"] == "custom:t3-v1" and out["vehicles"] > 10
+    assert out["scenario"] == "custom:t3-v2" and out["vehicles"] > 10
 
 
 def test_custom_net_with_routes_uses_cav_types(tmp_path: Path, capsys) -> None:

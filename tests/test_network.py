@@ -74,3 +74,15 @@ def test_net_rebuilds_from_its_sources(scenario_id: str, tmp_path: Path) -> None
     scenario = get_scenario(scenario_id)
     out = build_net(scenario, tmp_path / "rebuilt.net.xml")
     assert strip_xml_comments(out.read_text()) == strip_xml_comments(scenario.net_file.read_text())
+
+
+def test_program_phases_count_a_movement_on_the_states_that_green_all_its_lanes() -> None:
+    from cvtsc_bench.network import program_phases
+
+    # links 0, 1: movement 0's two lanes; link 1 also carries movement 1; link 2: movement 2,
+    # whose two links (2, 3) no state greens together
+    links = (frozenset({0}), frozenset({0, 1}), frozenset({2}), frozenset({2}))
+    states = ("Grrr", "GGGr", "rrrG")
+    assert program_phases(states, links) == (
+        frozenset(), frozenset({0, 1, 2}), frozenset({2}),
+    )  # fmt: skip

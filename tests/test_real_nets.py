@@ -195,6 +195,33 @@ def test_own_lights_keep_their_program_phases() -> None:
     assert program_phases(static) == program_phases(cross)
 
 
+def test_a_light_s_own_phases_count_a_movement_where_all_its_lanes_go() -> None:
+    """Ingolstadt's main light greens one left turn's first lane (link 15) in five of its
+    green states and its other two lanes (link 5, which also carries their U-turn) in one.
+    The movement belongs to that one; before, a link named one movement only, and gap-out
+    picked a state with link 15 for this turn's vehicles: its other lanes waited all hour."""
+    net = SUMO_HOME / "tools" / "game" / "fkk_in" / "ingolstadt.net.xml.gz"
+    light = next(i for i in custom_scenario(net).signals_network().intersections
+                 if i.id == "gneJ21")  # fmt: skip
+    left = light.movement_index("30399663#1", "28639688#1")
+    uturn = light.movement_index("30399663#1", "-30399663#1")
+    assert light.link_movements[5] == {left, uturn} and left in light.link_movements[15]
+    serving = [k for k, phase in enumerate(light.signal_phases) if left in phase]
+    both = [k for k, s in enumerate(light.program_states) if s[5] in "Gg" and s[15] in "Gg"]
+    assert serving == both
+    assert len(serving) == 1 and uturn in light.signal_phases[serving[0]]
+    assert sum(s[15] in "Gg" for s in light.program_states) == 5
+
+
+def test_no_lane_of_a_light_waits_the_whole_episode_under_gap_out() -> None:
+    net = SUMO_HOME / "tools" / "game" / "fkk_in" / "ingolstadt.net.xml.gz"
+    config = RunConfig(scenario=custom_scenario(net), controller="gap-out", cav_rate=0.5,
+                       episodes=1, duration=900.0, seed=0, demand="1000-2000")  # fmt: skip
+    trips = run(config, progress=False).episodes[0].trips
+    early = [t["trip_time"] for t in trips if t["scheduled"] < 300.0]
+    assert max(early) < 600.0  # 290 s; 891 s when that left turn's two lanes stayed red
+
+
 def program_phases(net: Path) -> list[tuple[str, str]]:
     """Every light's phases in a net file: (duration, state) in file order."""
     return re.findall(r'<phase duration="([\d.]+)"\s+state="([^"]+)"', net.read_text())
