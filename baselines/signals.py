@@ -21,17 +21,18 @@ class FixedTime(Controller):
     """Cycles through the green phases with fixed durations (the main-road phase longest).
 
     On a net with traffic lights of its own, fixed time is the net's own programs: they run
-    untouched (``static``) and the controller only watches."""
+    untouched (``static``) and the controller only watches; with ``own_program=0`` the env
+    cycles those lights' green states with these durations instead."""
 
     name = "fixed-time"
     controls = "signals"
     cav_blind = True
 
     def controls_on(self, scenario: Any) -> str:
-        return "static" if scenario.own_lights else self.controls
+        return "static" if scenario.own_lights and self.own_program else self.controls
 
-    def __init__(self, main: float = 30.0, other: float = 15.0) -> None:
-        self.main, self.other = main, other
+    def __init__(self, main: float = 30.0, other: float = 15.0, own_program: bool = True) -> None:
+        self.main, self.other, self.own_program = main, other, bool(own_program)
 
     def reset(self, env: Any) -> None:
         self.env = env

@@ -141,7 +141,7 @@ class Intersection:
     lefthand: bool = False
     """The net drives on the left (netconvert's ``--lefthand``)."""
 
-    @property
+    @cached_property
     def signal_phases(self) -> tuple[frozenset[int], ...]:
         """Green phases for the signalized variant, derived from the road's own rules.
 

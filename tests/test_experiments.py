@@ -291,3 +291,18 @@ def test_internal_junction_width_refuses_a_width_that_is_no_vehicle_in_one_line(
     _refuses_in_one_line("internal_junction_width.py", ["--width", "0", "--out", str(out)],
                          "a vehicle width in m")  # fmt: skip
     assert not out.exists()
+
+
+def test_the_ring_gridlock_study_finds_grid6_s_locked_block(tmp_path: Path) -> None:
+    """Under gap-out at seed 710000 (a 20-minute episode) the four links round one block of
+    SUMO's grid6 lock; SUMO's actuated program there keeps them moving."""
+    out = tmp_path / "rings.json"
+    main = _experiment("ring_gridlock").main
+    assert main(["--episodes", "1", "--duration", "1200", "--workers", "1",
+                 "--rows", "gap-out,actuated", "--out", str(out)]) == 0  # fmt: skip
+    rows = json.loads(out.read_text())["rows"]
+    assert rows["gap-out"]["episodes"][0]["locked_rings"] == [
+        ["1/0to1/1", "1/1to2/1", "2/0to1/0", "2/1to2/0"]
+    ]
+    assert rows["actuated"]["locked"] == 0
+    _refuses_in_one_line("ring_gridlock.py", ["--rows", "nothing"], "unknown row 'nothing'")

@@ -516,3 +516,13 @@ def test_a_program_leaves_its_plan_while_a_stuck_vehicle_is_in_its_next_greens_w
     assert tls not in actuator._masked
     assert api.trafficlight.getProgram(tls) == program  # back in its plan, in that green,
     assert api.trafficlight.getPhase(tls) in (green_at, green_at + 1)  # timed by it again
+
+
+def test_fixed_time_cycles_a_lit_net_s_own_greens_when_asked() -> None:
+    from cvtsc_bench.controllers import load_controller
+    from cvtsc_bench.scenario import custom_scenario
+    from cvtsc_bench.sumo_home import ensure_sumo_home
+
+    cross = custom_scenario(Path(ensure_sumo_home() or ".") / "tools/game/cross/cross.net.xml")
+    assert load_controller("fixed-time").controls_on(cross) == "static"  # its own program
+    assert load_controller("fixed-time", own_program=0).controls_on(cross) == "signals"

@@ -1,0 +1,142 @@
+"""Ring gridlock on a lit grid: which light controllers lock up SUMO's ``game/grid6``.
+
+grid6 (six lights, 66 m links, no left turns: a route that needs one goes round a block by
+three rights) jams under every controller of the env's phases and under its own static
+program, while SUMO's actuated program does not. This plays each controller on the same
+one-hour episodes (the lights studies' settings: 1000-2000 v/h, 50 % CAVs, seeds from
+710000) and counts the episodes that locked up: at the episode's end the four links round
+one block are all full (a standing vehicle per 7.5 m), each head waiting to turn into the
+next, which no controller can clear.
+
+    python experiments/ring_gridlock.py --episodes 8 --workers 2 \
+        --out experiments/ring-gridlock-grid6.json
+
+Rows: ``actuated``; ``gap-out`` with its defaults and with shorter greens; the env cycling
+the lights' own green states every 10 s and every 20 s (``fixed-time`` with
+``own_program=0``); the net's own 42 s program (``fixed-time``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
+from cvtsc_bench.runner import control_of, observation_of
+from cvtsc_bench.scenario import Scenario, custom_scenario
+from cvtsc_bench.sumo_home import ensure_sumo_home
+from cvtsc_bench.workers import process_pool
+
+ROWS: dict[str, tuple[str, dict[str, Any]]] = {
+    "actuated": ("actuated", {}),
+    "gap-out": ("gap-out", {}),
+    "gap-out max_green=20": ("gap-out", {"max_green": 20.0}),
+    "gap-out max_green=10": ("gap-out", {"max_green": 10.0}),
+    "env cycle 10 s": ("fixed-time", {"own_program": 0, "main": 10.0, "other": 10.0}),
+    "env cycle 20 s": ("fixed-time", {"own_program": 0, "main": 20.0, "other": 20.0}),
+    "own program (42 s)": ("fixed-time", {}),
+}
+GRID = Path("tools/game/grid6/grid6.net.xml")
+FULL_SPACING = 7.5
+"""m of link per standing vehicle (length and gap): a link is full with no room for one more"""
+
+
+def locked_rings(api: Any) -> list[tuple[str, ...]]:
+    """Blocks whose four links are full and whose heads each wait to enter the next link."""
+    full = set()
+    for edge in api.edge.getIDList():
+        if edge.startswith(":"):
+            continue
+        lane = f"{edge}_0"
+        room = api.lane.getLength(lane) - FULL_SPACING  # no room left for one more
+        if api.lane.getLastStepHaltingNumber(lane) * FULL_SPACING >= room:
+            full.add(edge)
+    wants: dict[str, str] = {}
+    for edge in full:
+        vehicles = api.edge.getLastStepVehicleIDs(edge)
+        head = max(vehicles, key=api.vehicle.getLanePosition)
+        route, at = api.vehicle.getRoute(head), api.vehicle.getRouteIndex(head)
+        if at + 1 < len(route) and route[at + 1] in full:
+            wants[edge] = route[at + 1]
+    rings = set()
+    for start in wants:
+        ring, edge = [start], wants[start]
+        while edge in wants and edge not in ring:
+            ring.append(edge)
+            edge = wants[edge]
+        if edge == start:
+            rings.add(tuple(sorted(ring)))
+    return sorted(rings)
+
+
+def play(task: tuple[Scenario, str, dict[str, Any], int, float]) -> dict[str, Any]:
+    """One episode: mean travel time, share released, and the rings locked at its end."""
+    scenario, name, options, seed, duration = task
+    controller = load_controller(name, **options)
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", seed=seed,
+                           duration=duration, control=control_of(controller, scenario),
+                           observation=observation_of(controller, scenario))  # fmt: skip
+    try:
+        observations, infos = env.reset(seed=seed)
+        if hasattr(controller, "reset"):
+            controller.reset(env)
+        rings: list[tuple[str, ...]] | None = None
+        while env.agents:
+            observations, _, _, _, infos = env.step(controller.act(observations, infos))
+            if rings is None and env.time >= duration - 10:  # before the env closes SUMO
+                rings = locked_rings(env.sumo)
+        record = env.episode_record()
+    finally:
+        env.close()
+    summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
+    return {"seed": seed, "travel_time_mean": summary["travel_time_mean"],
+            "throughput": summary["throughput"],
+            "locked_rings": [list(r) for r in rings or []]}  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=8)
+    parser.add_argument("--seed", type=int, default=710_000)
+    parser.add_argument("--duration", type=float, default=3600.0)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--rows", default=",".join(ROWS), help="comma-separated row names")
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args(argv)
+    names = args.rows.split(",")
+    unknown = [n for n in names if n not in ROWS]
+    if unknown:
+        print(f"ring_gridlock: unknown row {unknown[0]!r}; valid: {', '.join(ROWS)}",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    scenario = custom_scenario(Path(ensure_sumo_home() or ".") / GRID)
+    tasks = [(scenario, *ROWS[n], args.seed + k, args.duration)
+             for n in names for k in range(args.episodes)]  # fmt: skip
+    if args.workers > 1:
+        with process_pool(args.workers) as pool:
+            episodes = list(pool.map(play, tasks))
+    else:
+        episodes = [play(task) for task in tasks]
+    rows = {}
+    for i, name in enumerate(names):
+        mine = episodes[i * args.episodes : (i + 1) * args.episodes]
+        locked = sum(bool(e["locked_rings"]) for e in mine)
+        mean = sum(e["travel_time_mean"] for e in mine) / len(mine)
+        rows[name] = {"controller": ROWS[name][0], "options": ROWS[name][1],
+                      "travel_time_mean": mean, "locked": locked, "episodes": mine}  # fmt: skip
+        times = " ".join(f"{e['travel_time_mean']:.1f}" for e in mine)
+        print(f"{name:22s} {mean:7.1f} s  locked {locked}/{len(mine)}  ({times})")
+    if args.out:
+        settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
+        args.out.write_text(json.dumps({"settings": settings, "scenario": scenario.id,
+                                        "rows": rows}, indent=1))  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
