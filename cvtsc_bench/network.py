@@ -474,13 +474,13 @@ def program_phases(
     def green(state: str, k: int) -> bool:
         return k < len(state) and state[k] in "Gg"
 
-    def serves(m: int, links: list[int], state: str) -> bool:
+    def serves(links: list[int], state: str) -> bool:
         if any(all(green(s, k) for k in links) for s in states):
             return all(green(state, k) for k in links)
         return any(green(state, k) for k in links)
 
     return tuple(
-        frozenset(m for m, links in links_of.items() if serves(m, links, state)) for state in states
+        frozenset(m for m, links in links_of.items() if serves(links, state)) for state in states
     )
 
 
