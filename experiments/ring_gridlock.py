@@ -13,7 +13,8 @@ next, which no controller can clear.
 
 Rows: ``actuated``; ``gap-out`` with its defaults and with shorter greens; the env cycling
 the lights' own green states every 10 s and every 20 s (``fixed-time`` with
-``own_program=0``); the net's own 42 s program (``fixed-time``).
+``own_program=0``); the net's own 42 s program (``fixed-time``); max-pressure; and ``tl``,
+which acts with the shipped ``tl-universal`` there.
 """
 
 from __future__ import annotations
@@ -40,6 +41,8 @@ ROWS: dict[str, tuple[str, dict[str, Any]]] = {
     "env cycle 10 s": ("fixed-time", {"own_program": 0, "main": 10.0, "other": 10.0}),
     "env cycle 20 s": ("fixed-time", {"own_program": 0, "main": 20.0, "other": 20.0}),
     "own program (42 s)": ("fixed-time", {}),
+    "max-pressure": ("max-pressure", {}),
+    "tl-universal": ("tl", {}),
 }
 GRID = Path("tools/game/grid6/grid6.net.xml")
 FULL_SPACING = 7.5
