@@ -13,7 +13,8 @@ next, which no controller can clear.
 
 Rows: ``actuated``; ``gap-out`` with its defaults and with shorter greens; the env cycling
 the lights' own green states every 10 s and every 20 s (``fixed-time`` with
-``own_program=0``); the net's own 42 s program (``fixed-time``); max-pressure; and ``tl``,
+``own_program=0``), and the 10 s cycle with each light shifted by an offset of its own
+(``ShiftedCycle``); the net's own 42 s program (``fixed-time``); max-pressure; and ``tl``,
 which acts with the shipped ``tl-universal`` there.
 """
 
@@ -21,10 +22,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import random
 import sys
 from pathlib import Path
 from typing import Any
 
+from cvtsc_bench.baselines.signals import CHANGE, FixedTime
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
@@ -40,11 +43,51 @@ ROWS: dict[str, tuple[str, dict[str, Any]]] = {
     "gap-out max_green=10": ("gap-out", {"max_green": 10.0}),
     "env cycle 10 s": ("fixed-time", {"own_program": 0, "main": 10.0, "other": 10.0}),
     "env cycle 20 s": ("fixed-time", {"own_program": 0, "main": 20.0, "other": 20.0}),
+    "env cycle 10 s shifted (offsets 1)": (
+        f"{__file__}:ShiftedCycle",
+        {"main": 10.0, "other": 10.0, "offset_seed": 1},
+    ),
+    "env cycle 10 s shifted (offsets 2)": (
+        f"{__file__}:ShiftedCycle",
+        {"main": 10.0, "other": 10.0, "offset_seed": 2},
+    ),
     "own program (42 s)": ("fixed-time", {}),
     "max-pressure": ("max-pressure", {}),
     "tl-universal": ("tl", {}),
 }
 GRID = Path("tools/game/grid6/grid6.net.xml")
+
+
+class ShiftedCycle(FixedTime):
+    """The env's fixed cycle on a lit net's own greens (``fixed-time``, ``own_program=0``),
+    each light's cycle shifted by its own offset, drawn from ``offset_seed``: the same
+    timing as the 10 s row, but the lights no longer switch together."""
+
+    name = "shifted-cycle"
+
+    def __init__(self, main: float = 10.0, other: float = 10.0, offset_seed: int = 1) -> None:
+        super().__init__(main, other, own_program=False)
+        self.offset_seed = int(offset_seed)
+
+    def reset(self, env: Any) -> None:
+        super().reset(env)
+        rng = random.Random(self.offset_seed)
+        self.offsets = {agent: rng.uniform(0.0, 100.0) for agent in env.possible_agents}
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        actions = {}
+        for agent in observations:
+            durations = self.plans[agent]
+            cycle = sum(durations) + CHANGE * len(durations)
+            t = (self.env.time + self.offsets[agent]) % cycle
+            for phase, green in enumerate(durations):
+                if t < green + CHANGE:
+                    actions[agent] = phase
+                    break
+                t -= green + CHANGE
+        return actions
+
+
 FULL_SPACING = 7.5
 """m of link per standing vehicle (length and gap): a link is full with no room for one more"""
 
@@ -133,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
         rows[name] = {"controller": ROWS[name][0], "options": ROWS[name][1],
                       "travel_time_mean": mean, "locked": locked, "episodes": mine}  # fmt: skip
         times = " ".join(f"{e['travel_time_mean']:.1f}" for e in mine)
-        print(f"{name:22s} {mean:7.1f} s  locked {locked}/{len(mine)}  ({times})")
+        print(f"{name:36s} {mean:7.1f} s  locked {locked}/{len(mine)}  ({times})")
     if args.out:
         settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
         args.out.write_text(json.dumps({"settings": settings, "scenario": scenario.id,
