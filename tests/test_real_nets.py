@@ -219,7 +219,7 @@ def test_no_lane_of_a_light_waits_the_whole_episode_under_gap_out() -> None:
                        episodes=1, duration=900.0, seed=0, demand="1000-2000")  # fmt: skip
     trips = run(config, progress=False).episodes[0].trips
     early = [t["trip_time"] for t in trips if t["scheduled"] < 300.0]
-    assert max(early) < 600.0  # 290 s; 891 s when that left turn's two lanes stayed red
+    assert max(early) < 600.0  # when that left turn's two lanes stayed red: near 900 s
 
 
 def program_phases(net: Path) -> list[tuple[str, str]]:
