@@ -42,6 +42,10 @@ class FixedTime(Controller):
             durations = [self.main] + [self.other] * (n - 1)
             self.plans[agent] = durations
 
+    def clock(self, agent: str) -> float:
+        """s into its cycles a light is: the simulation time (every light in step)."""
+        return self.env.time
+
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         if self.env.control == "static":
             return dict.fromkeys(observations, 0)
@@ -49,7 +53,7 @@ class FixedTime(Controller):
         for agent in observations:
             durations = self.plans[agent]
             cycle = sum(durations) + CHANGE * len(durations)  # greens plus changes
-            t = self.env.time % cycle
+            t = self.clock(agent) % cycle
             for phase, green in enumerate(durations):
                 if t < green + CHANGE:
                     actions[agent] = phase

@@ -27,7 +27,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cvtsc_bench.baselines.signals import CHANGE, FixedTime
+from cvtsc_bench.baselines.signals import FixedTime
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
@@ -74,18 +74,8 @@ class ShiftedCycle(FixedTime):
         rng = random.Random(self.offset_seed)
         self.offsets = {agent: rng.uniform(0.0, 100.0) for agent in env.possible_agents}
 
-    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
-        actions = {}
-        for agent in observations:
-            durations = self.plans[agent]
-            cycle = sum(durations) + CHANGE * len(durations)
-            t = (self.env.time + self.offsets[agent]) % cycle
-            for phase, green in enumerate(durations):
-                if t < green + CHANGE:
-                    actions[agent] = phase
-                    break
-                t -= green + CHANGE
-        return actions
+    def clock(self, agent: str) -> float:
+        return self.env.time + self.offsets[agent]
 
 
 FULL_SPACING = 7.5
