@@ -474,14 +474,14 @@ def program_phases(
     def green(state: str, k: int) -> bool:
         return k < len(state) and state[k] in "Gg"
 
-    def serves(links: list[int], state: str) -> bool:
-        if any(all(green(s, k) for k in links) for s in states):
-            return all(green(state, k) for k in links)
-        return any(green(state, k) for k in links)
+    shown_whole = {m: any(all(green(s, k) for k in links) for s in states)
+                   for m, links in links_of.items()}  # fmt: skip
 
-    return tuple(
-        frozenset(m for m, links in links_of.items() if serves(links, state)) for state in states
-    )
+    def serves(m: int, state: str) -> bool:
+        test = all if shown_whole[m] else any
+        return test(green(state, k) for k in links_of[m])
+
+    return tuple(frozenset(m for m in links_of if serves(m, state)) for state in states)
 
 
 def _green_states(tls) -> tuple[str, ...]:

@@ -5,8 +5,8 @@ three rights) jams under every controller of the env's phases and under its own 
 program, while SUMO's actuated program does not. This plays each controller on the same
 one-hour episodes (the lights studies' settings: 1000-2000 v/h, 50 % CAVs, seeds from
 710000) and counts the episodes that locked up: at the episode's end the four links round
-one block are all full (a standing vehicle per 7.5 m), each head waiting to turn into the
-next, which no controller can clear.
+one block are all full (a standing vehicle per the scenario's vehicle spacing), each head
+waiting to turn into the next, which no controller can clear.
 
     python experiments/ring_gridlock.py --episodes 8 --workers 2 \
         --out experiments/ring-gridlock-grid6.json
@@ -30,6 +30,7 @@ from typing import Any
 from cvtsc_bench.baselines.signals import FixedTime
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import Scenario, custom_scenario
@@ -78,19 +79,16 @@ class ShiftedCycle(FixedTime):
         return self.env.time + self.offsets[agent]
 
 
-FULL_SPACING = 7.5
-"""m of link per standing vehicle (length and gap): a link is full with no room for one more"""
-
-
-def locked_rings(api: Any) -> list[tuple[str, ...]]:
-    """Blocks whose four links are full and whose heads each wait to enter the next link."""
+def locked_rings(api: Any, spacing: float) -> list[tuple[str, ...]]:
+    """Blocks whose four links are full (``spacing`` m per standing vehicle, no room left
+    for one more) and whose heads each wait to enter the next link."""
     full = set()
     for edge in api.edge.getIDList():
         if edge.startswith(":"):
             continue
         lane = f"{edge}_0"
-        room = api.lane.getLength(lane) - FULL_SPACING  # no room left for one more
-        if api.lane.getLastStepHaltingNumber(lane) * FULL_SPACING >= room:
+        room = api.lane.getLength(lane) - spacing  # no room left for one more
+        if api.lane.getLastStepHaltingNumber(lane) * spacing >= room:
             full.add(edge)
     wants: dict[str, str] = {}
     for edge in full:
@@ -117,22 +115,24 @@ def play(task: tuple[Scenario, str, dict[str, Any], int, float]) -> dict[str, An
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", seed=seed,
                            duration=duration, control=control_of(controller, scenario),
                            observation=observation_of(controller, scenario))  # fmt: skip
+    rings: list[tuple[str, ...]] = []
+    checked = False
+
+    def look(_rewards: dict[str, float]) -> None:
+        nonlocal rings, checked
+        if not checked and env.time >= duration - 10:  # before the env closes SUMO
+            rings, checked = locked_rings(env.sumo, scenario.vehicle_spacing), True
+
     try:
-        observations, infos = env.reset(seed=seed)
-        if hasattr(controller, "reset"):
-            controller.reset(env)
-        rings: list[tuple[str, ...]] | None = None
-        while env.agents:
-            observations, _, _, _, infos = env.step(controller.act(observations, infos))
-            if rings is None and env.time >= duration - 10:  # before the env closes SUMO
-                rings = locked_rings(env.sumo)
+        play_episode(env, seed, controller.act, on_reset=lambda: controller.reset(env),
+                     on_step=look)  # fmt: skip
         record = env.episode_record()
     finally:
         env.close()
     summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
     return {"seed": seed, "travel_time_mean": summary["travel_time_mean"],
             "throughput": summary["throughput"],
-            "locked_rings": [list(r) for r in rings or []]}  # fmt: skip
+            "locked_rings": [list(r) for r in rings]}  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:
