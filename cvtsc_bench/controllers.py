@@ -35,6 +35,7 @@ BUILTIN: dict[str, str] = {
     "gap-out": "cvtsc_bench.baselines.signals:GapOut",
     "courteous": "cvtsc_bench.baselines.courteous:RuleCourteous",
     "actuated": "cvtsc_bench.baselines.signals:SumoActuated",
+    "lookahead": "cvtsc_bench.baselines.lookahead:Lookahead",
 }
 """Registered names of the shipped controllers -> ``module:Class``."""
 

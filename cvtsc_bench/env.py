@@ -368,14 +368,14 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._episode.start(self.seed)
         self._actuator = make_actuator(self.control, self._api, self.scenario.courtesy_clearance,
                                        self.scenario.light_clearance)  # fmt: skip
-        self._zone_reader = make_zone_reader(
-            self._api,
-            self._session.backend,
-            self._outputs.zones.lanes,
-            list(self._agents),
-            self.scenario.zone_range + 1.0,
-        )
+        self._connect_zone_reader()
         self._exit_queues.start(self._api)
+
+    def _connect_zone_reader(self) -> None:
+        """The zone reader of the running simulation (a new one per SUMO start)."""
+        self._zone_reader = make_zone_reader(self._api, self._session.backend,
+                                             self._outputs.zones.lanes, list(self._agents),
+                                             self.scenario.zone_range + 1.0)  # fmt: skip
 
 
 def _check_arguments(

@@ -34,7 +34,10 @@ EPISODE_SEED = 760_000
 """Each net's episode seed is this plus the net's seed (off every other study's seeds)."""
 FAMILY = "random-junction-v1"
 """The version surveyed by default, the one the training mixtures have played."""
-CONTROLLERS = ("rs", "courteous", "cvtsc-universal")
+CONTROLLERS = ("rs", "courteous", "cvtsc-universal", "lookahead")
+"""What a survey may play: ``--agent`` is the universal agent's file and lookahead's base
+(``--agent-option`` the universal agent's options alone)."""
+DEFAULT_CONTROLLERS = CONTROLLERS[:3]
 
 
 def seed_range(text: str) -> range:
@@ -56,15 +59,18 @@ def survey_net(
     demand: str,
     duration: float,
     family: str = FAMILY,
-    controllers: tuple[str, ...] = CONTROLLERS,
+    controllers: tuple[str, ...] = DEFAULT_CONTROLLERS,
     agent_options: tuple[tuple[str, object], ...] = (),
 ) -> dict:
     """One net's row: each controller's mean travel time and collisions, and the agent's
     travel time over the rule's where both ran."""
     row: dict = {"net": f"{family}:{seed}"}
     for name in controllers:
-        options = ((("agent_file", str(agent)), *agent_options)
-                   if name == "cvtsc-universal" else ())  # fmt: skip
+        options: tuple[tuple[str, object], ...] = ()
+        if name == "cvtsc-universal":
+            options = (("agent_file", str(agent)), *agent_options)
+        elif name == "lookahead" and agent is not None:
+            options = (("agent_file", str(agent)),)
         config = RunConfig(scenario=get_scenario(row["net"]), controller=name, cav_rate=cav_rate,
                            demand=demand, episodes=1, duration=duration,
                            seed=EPISODE_SEED + seed, workers=1,
@@ -80,7 +86,7 @@ def survey_net(
 
 def survey(agent: Path | None, seeds: list[int], cav_rate: float, demand: str, duration: float,
            workers: int, family: str = FAMILY,
-           controllers: tuple[str, ...] = CONTROLLERS,
+           controllers: tuple[str, ...] = DEFAULT_CONTROLLERS,
            agent_options: tuple[tuple[str, object], ...] = (),
            initializer: Callable[..., None] | None = None,
            initargs: tuple = ()) -> list[dict]:  # fmt: skip
@@ -136,8 +142,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", type=Path, help="a token agent file (.pt)")
     parser.add_argument("--seeds", type=seed_range, default=seed_range("0-39"))
-    parser.add_argument("--controllers", type=controller_list, default=CONTROLLERS,
-                        help=f"some of {','.join(CONTROLLERS)} (default: all)")  # fmt: skip
+    parser.add_argument("--controllers", type=controller_list, default=DEFAULT_CONTROLLERS,
+                        help=f"some of {','.join(CONTROLLERS)} (default: "
+                        f"{','.join(DEFAULT_CONTROLLERS)})")  # fmt: skip
     parser.add_argument("--family", type=family_name, default=FAMILY)
     pockets = parser.add_mutually_exclusive_group()
     pockets.add_argument("--turn-pockets", action="store_true",
@@ -154,9 +161,9 @@ def main() -> None:
     if "cvtsc-universal" in args.controllers:
         if args.agent is None or not args.agent.is_file():
             parser.error(f"cvtsc-universal needs --agent FILE (no such file: {args.agent})")
-    elif args.agent is not None or args.agent_option:
-        parser.error("--agent and --agent-option are for cvtsc-universal, which --controllers "
-                     "leaves out")  # fmt: skip
+    elif args.agent_option or (args.agent is not None and "lookahead" not in args.controllers):
+        parser.error("--agent and --agent-option are for cvtsc-universal (--agent also for "
+                     "lookahead), which --controllers leaves out")  # fmt: skip
     pockets = True if args.turn_pockets else False if args.without_turn_pockets else None
     seeds = select_nets(args.seeds, pockets)
     rows = survey(args.agent, seeds, args.cav_rate, args.demand, args.duration, args.workers,
@@ -164,9 +171,10 @@ def main() -> None:
     ranked = sorted((r for r in rows if r.get("vs_courteous") is not None),
                     key=lambda r: -r["vs_courteous"])  # fmt: skip
     if ranked:
-        print("\n| net | rs | courteous | agent | / courteous |\n|---|---|---|---|---|")
+        print(f"\n| net | {' | '.join(args.controllers)} | agent / courteous |")
+        print(f"|---|{'---|' * len(args.controllers)}---|")
         for r in ranked:
-            times = " | ".join(f"{r[n]['travel_time_mean']:.1f}" for n in CONTROLLERS)
+            times = " | ".join(f"{r[n]['travel_time_mean']:.1f}" for n in args.controllers)
             print(f"| {r['net']} | {times} | {r['vs_courteous']:.2f} |")
         losing = sum(r["vs_courteous"] > 1 for r in ranked)
         print(f"\nthe agent is above the rule on {losing} of {len(ranked)} nets")

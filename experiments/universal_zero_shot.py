@@ -40,11 +40,19 @@ HERE = Path(__file__).resolve().parent
 HAND_MADE = ("four-way-2lane", "pair-skewed")
 SEED = 700_000
 AGENT = "cvtsc-universal"
+"""The controller under test by default (``--controller``); rows name it by its name."""
+BASELINES = ("rs", "courteous")
+
+
+def agent_of(row: dict) -> str:
+    """The name of the controller under test in a results row."""
+    (name,) = (k for k, v in row.items() if isinstance(v, dict) and k not in BASELINES)
+    return name
 
 
 def ratios(row: dict) -> dict[str, float]:
     """The agent's mean travel time over the rule's and over road signs' (by name)."""
-    agent = row[AGENT]["travel_time_mean"]
+    agent = row[agent_of(row)]["travel_time_mean"]
     return {"vs_courteous": agent / row["courteous"]["travel_time_mean"],
             "vs_rs": agent / row["rs"]["travel_time_mean"]}  # fmt: skip
 
@@ -108,8 +116,9 @@ def print_table(path: Path) -> None:
           "| collisions rs / rule / agent |")  # fmt: skip
     print("|---|---|---|---|---|---|---|")
     for row in results:
-        times = [row[c]["travel_time_mean"] for c in ("rs", "courteous", AGENT)]
-        crashes = " / ".join(str(row[c]["collisions"]) for c in ("rs", "courteous", AGENT))
+        names = (*BASELINES, agent_of(row))
+        times = [row[c]["travel_time_mean"] for c in names]
+        crashes = " / ".join(str(row[c]["collisions"]) for c in names)
         rule, signs = row["vs_courteous"], row["vs_rs"]
         print(f"| {net_label(row['net'])} | {times[0]:.1f} | {times[1]:.1f} | {times[2]:.1f} | "
               f"{_bold(rule, RULE_BOUND)} | {_bold(signs, SIGNS_BOUND)} | {crashes} |")  # fmt: skip
@@ -118,7 +127,7 @@ def print_table(path: Path) -> None:
     signs_ok = sum(r["vs_rs"] <= SIGNS_BOUND for r in results)
     both = sum(r["vs_courteous"] <= RULE_BOUND and r["vs_rs"] <= SIGNS_BOUND for r in results)
     geo = float(np.exp(np.mean([np.log(r["vs_courteous"]) for r in results])))
-    crashes = sum(r[AGENT]["collisions"] for r in results)
+    crashes = sum(r[agent_of(r)]["collisions"] for r in results)
     print(f"\n{n} nets: at most {RULE_BOUND}x the rule on {rule_ok}, at most {SIGNS_BOUND}x road "
           f"signs on {signs_ok}, both on {both}; geometric mean of the ratios to the rule "
           f"{geo:.2f}; agent collisions {crashes}")  # fmt: skip
@@ -131,6 +140,9 @@ def _bold(ratio: float, bound: float) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", help="a layout-free agent file (.pt)")
+    parser.add_argument("--controller", default=AGENT,
+                        help="the controller under test, given --agent as its agent_file "
+                        "(default cvtsc-universal; lookahead plans on top of it)")  # fmt: skip
     parser.add_argument("--table", type=Path, help="print a saved run's results; simulate nothing")
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
@@ -154,17 +166,18 @@ def main() -> None:
         return
     if args.agent is None:
         parser.error("give --agent FILE (or --table FILE to print a saved run)")
+    agent = args.controller
     controllers = {
         "rs": (),
         "courteous": (),
-        AGENT: (("agent_file", args.agent), *args.agent_option),
+        agent: (("agent_file", args.agent), *args.agent_option),
     }
     reused = reusable_rows(args.baselines, args) if args.baselines else {}
     results = []
     for scenario in held_out_scenarios(args.generated, args.grids, args.family):
         row = {"net": scenario.id}
         for name, options in controllers.items():
-            if name != AGENT and scenario.id in reused:
+            if name != agent and scenario.id in reused:
                 row[name] = reused[scenario.id][name]
                 continue
             config = RunConfig(scenario=scenario, controller=name, cav_rate=args.cav_rate,
@@ -174,11 +187,11 @@ def main() -> None:
             summary = run(config, progress=False).summary
             row[name] = {k: summary[k] for k in ("travel_time_mean", "throughput", "collisions")}
         row.update(ratios(row))
-        signs, rule, agent = (row[c]["travel_time_mean"] for c in ("rs", "courteous", AGENT))
+        signs, rule, tested = (row[c]["travel_time_mean"] for c in (*BASELINES, agent))
         results.append(row)
-        print(f"{scenario.id:28s} rs {signs:7.1f}  courteous {rule:7.1f}  agent {agent:7.1f}  "
+        print(f"{scenario.id:28s} rs {signs:7.1f}  courteous {rule:7.1f}  agent {tested:7.1f}  "
               f"x{row['vs_courteous']:.2f} of the rule, x{row['vs_rs']:.2f} of road signs  "
-              f"collisions {row[AGENT]['collisions']}", flush=True)  # fmt: skip
+              f"collisions {row[agent]['collisions']}", flush=True)  # fmt: skip
     payload = {"settings": {k: str(v) for k, v in vars(args).items()}, "results": results}
     args.out.write_text(json.dumps(payload, indent=2) + "\n")
 

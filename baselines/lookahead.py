@@ -1,0 +1,228 @@
+"""lookahead: planning by simulation on top of a courtesy policy (an upper reference, and a
+candidate teacher for the layout-free policy).
+
+Every ``every`` s, an agent with a CAV near and more than one allowed action tries each of
+them in copies of the running episode (``cvtsc_bench/branching.py``): the action held for
+``hold`` s, then the base policy (``cvtsc-universal`` by default) for the rest of a
+``horizon``, every other agent following the base policy throughout; one more copy follows
+the base policy alone. The copy with the fewest vehicle-seconds in the net (vehicles
+driving plus those waiting to be inserted, summed over the horizon's seconds) wins: its
+action is held for ``hold`` s, or the base policy acts if that copy won. The copies run in
+a helper process of their own (libsumo is one simulation per process) and all see the
+same random draws, so they differ only by the action tried. It costs the copies' seconds
+of simulation: about ``(candidates + 1) * horizon`` simulated s per choice.
+
+The copies see what no junction could: the episode's next ``horizon`` seconds of demand and
+every driver's random draws. So ``lookahead`` is a planning reference (and a candidate
+teacher whose pupil learns from observations alone), not a controller to field.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import shutil
+import tempfile
+import weakref
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cvtsc_bench.branching import branch_arguments, resume_point, save_point
+from cvtsc_bench.controllers import Controller, load_controller
+from cvtsc_bench.errors import CvtscError
+
+FOLLOW_BASE = -1
+"""The candidate that takes no action of its own: the base policy throughout."""
+
+
+def vehicle_seconds_now(api: Any) -> int:
+    """Vehicles in the net plus those waiting to be inserted, after a step."""
+    return int(api.vehicle.getIDCount()) + len(api.simulation.getPendingVehicles())
+
+
+def allowed_actions(observation: dict[str, np.ndarray]) -> list[int]:
+    """Road signs (0) and every halt a token observation allows now."""
+    allowed = np.flatnonzero(observation["action_allowed"]).tolist()
+    return sorted({0, *allowed})
+
+
+class BranchRunner:
+    """Plays the copies of one branch point (in the helper process)."""
+
+    def __init__(self, scenario: Any, control: str, base: str, base_options: dict) -> None:
+        from cvtsc_bench.env import CvtscParallelEnv
+
+        self.env = CvtscParallelEnv(scenario, control=control, observation="tokens")
+        self.base = load_controller(base, **base_options)
+        self.outputs = Path(tempfile.mkdtemp(prefix="cvtsc-branch-"))
+
+    def costs(self, request: dict[str, Any]) -> list[float]:
+        """Vehicle-seconds over the horizon of each candidate of ``request``'s agent."""
+        args = branch_arguments(request["sumo_arguments"], Path(request["state_file"]),
+                                self.outputs)  # fmt: skip
+        return [self._play(request, args, k) for k in request["candidates"]]
+
+    def _play(self, request: dict[str, Any], args: list[str], candidate: int) -> float:
+        env, agent = self.env, request["agent"]
+        resume_point(env, Path(request["state_file"]), request["saved"], args)
+        self.base.reset(env)
+        actions = dict(request["actions"])
+        held = candidate != FOLLOW_BASE
+        if held:
+            actions[agent] = candidate
+        steps = int(min(request["horizon"], env.duration - env.time - 1.0))
+        until = env.time + request["hold"]
+        total = 0.0
+        for _ in range(max(steps, 0)):
+            observations, _, _, _, infos = env.step(actions)
+            total += vehicle_seconds_now(env.sumo)
+            actions = self.base.act(observations, infos)
+            if held and env.time < until and agent in observations:
+                if candidate in allowed_actions(observations[agent]):
+                    actions[agent] = candidate
+                else:
+                    held = False
+        return total
+
+    def close(self) -> None:
+        self.env.close()
+        shutil.rmtree(self.outputs, ignore_errors=True)
+
+
+def _serve(connection: Any, scenario: Any, control: str, base: str, options: dict) -> None:
+    """The helper process: answer cost requests until told to stop (None)."""
+    runner = BranchRunner(scenario, control, base, options)
+    try:
+        while (request := connection.recv()) is not None:
+            try:
+                connection.send(("ok", runner.costs(request)))
+            except Exception as exc:  # report it to the controller, which raises it
+                connection.send(("error", f"{type(exc).__name__}: {exc}"))
+    finally:
+        runner.close()
+
+
+class BranchHelper:
+    """A helper process holding an env of one scenario, for the copies."""
+
+    def __init__(self, scenario: Any, control: str, base: str, options: dict) -> None:
+        context = multiprocessing.get_context("spawn")
+        self.connection, theirs = context.Pipe()
+        self.process = context.Process(target=_serve, args=(theirs, scenario, control, base,
+                                                            options), daemon=True)  # fmt: skip
+        self.process.start()
+        self.key = (scenario.id, control)
+        self._finalizer = weakref.finalize(self, BranchHelper._stop, self.connection,
+                                           self.process)  # fmt: skip
+
+    def costs(self, request: dict[str, Any]) -> list[float]:
+        self.connection.send(request)
+        status, answer = self.connection.recv()
+        if status != "ok":
+            raise CvtscError(f"lookahead: a copy of the episode failed: {answer}")
+        return answer
+
+    def close(self) -> None:
+        self._finalizer()
+
+    @staticmethod
+    def _stop(connection: Any, process: Any) -> None:
+        with contextlib.suppress(OSError):
+            connection.send(None)
+        process.join(timeout=10)
+        if process.is_alive():
+            process.kill()
+
+
+class Lookahead(Controller):
+    """Courtesy by trying the candidates in copies of the episode; see the module's text.
+    ``base``: a token controller's name (``cvtsc-universal``); ``agent_file``: its weights."""
+
+    name = "lookahead"
+    controls = "cav"
+    observation = "tokens"
+
+    def __init__(
+        self,
+        base: str = "cvtsc-universal",
+        agent_file: str | None = None,
+        every: float = 15.0,
+        hold: float = 10.0,
+        horizon: float = 40.0,
+    ) -> None:
+        if not 0 < hold <= horizon:
+            raise CvtscError(f"lookahead: hold must be in (0, horizon], got {hold} and {horizon}")
+        if every <= 0:
+            raise CvtscError(f"lookahead: every must be positive, got {every}")
+        self.base_name = base
+        self.base_options = {} if agent_file is None else {"agent_file": agent_file}
+        self.base = load_controller(base, **self.base_options)
+        if getattr(self.base, "observation", "slots") != "tokens":
+            raise CvtscError(f"lookahead: its base must read tokens; {base!r} does not")
+        self.every, self.hold, self.horizon = float(every), float(hold), float(horizon)
+        self.helper: BranchHelper | None = None
+        self.folder = Path(tempfile.mkdtemp(prefix="cvtsc-lookahead-"))
+        weakref.finalize(self, shutil.rmtree, self.folder, ignore_errors=True)
+        self.choices = 0
+        """choices made by the copies so far (this controller's lifetime)"""
+
+    def fingerprint_files(self, scenario_name: str) -> list[Path]:
+        files = getattr(self.base, "fingerprint_files", None)
+        return files(scenario_name) if files is not None else []
+
+    def reset(self, env: Any) -> None:
+        self.env = env
+        self.base.reset(env)
+        key = (env.scenario.id, env.control)
+        if self.helper is None or self.helper.key != key:
+            if self.helper is not None:
+                self.helper.close()
+            self.helper = BranchHelper(env.scenario, env.control, self.base_name,
+                                       self.base_options)  # fmt: skip
+        self.next_choice: dict[str, float] = {}
+        self.holding: dict[str, tuple[int, float]] = {}
+
+    def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
+        actions = self.base.act(observations, infos)
+        now = self.env.time
+        for agent, (action, until) in list(self.holding.items()):
+            if (
+                now < until
+                and agent in observations
+                and action in allowed_actions(observations[agent])
+            ):
+                actions[agent] = action
+            else:
+                del self.holding[agent]
+        due = {}
+        for agent, info in infos.items():
+            if agent in self.holding or not info["needs_action"]:
+                continue
+            if now < self.next_choice.get(agent, 0.0):
+                continue
+            candidates = allowed_actions(observations[agent])
+            if len(candidates) > 1:
+                due[agent] = candidates
+        if due:
+            self._choose(due, actions, now)
+        return actions
+
+    def _choose(self, due: dict[str, list[int]], actions: dict[str, int], now: float) -> None:
+        """Try each due agent's candidates in copies; take the cheapest."""
+        assert self.helper is not None
+        state_file = self.folder / "branch-point.xml"
+        saved = save_point(self.env, state_file)
+        common = {"state_file": str(state_file), "saved": saved, "actions": dict(actions),
+                  "sumo_arguments": self.env.sumo_arguments(), "hold": self.hold,
+                  "horizon": self.horizon}  # fmt: skip
+        for agent, candidates in due.items():
+            tried = [FOLLOW_BASE, *candidates]
+            costs = self.helper.costs({**common, "agent": agent, "candidates": tried})
+            best = tried[int(np.argmin(costs))]
+            self.next_choice[agent] = now + self.every
+            self.choices += 1
+            if best != FOLLOW_BASE:
+                actions[agent] = best
+                self.holding[agent] = (best, now + self.hold)

@@ -1,0 +1,111 @@
+"""Copies of a running episode (``cvtsc_bench/branching.py``) and the ``lookahead`` controller
+that plans with them, on real SUMO."""
+
+from __future__ import annotations
+
+import pytest
+
+from cvtsc_bench.baselines.lookahead import (
+    FOLLOW_BASE,
+    BranchHelper,
+    Lookahead,
+    allowed_actions,
+    vehicle_seconds_now,
+)
+from cvtsc_bench.branching import EXACT_OPTIONS, save_point
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
+
+
+def _busy_t3(tmp_path, **options):
+    """t3 in heavy traffic, stepped under road signs until an agent may halt someone."""
+    env = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=600, seed=5,
+                           observation="tokens", **options)  # fmt: skip
+    observations, _ = env.reset(seed=5)
+    (agent,) = env.possible_agents
+    while len(allowed_actions(observations[agent])) < 2 or env.time < 120:
+        observations, *_ = env.step({agent: 0})
+    return env, agent, observations
+
+
+def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
+    """With EXACT_OPTIONS a copy resumed in the helper process goes on as the episode itself
+    does under the same actions: the same vehicle-seconds to the last digit, for a halt held
+    10 s and for road signs throughout. The halt changes them, and the copies never touch
+    the episode's own folder."""
+    env, agent, observations = _busy_t3(tmp_path, sumo_options=EXACT_OPTIONS)
+    halt = allowed_actions(observations[agent])[1]
+    helper = BranchHelper(env.scenario, env.control, "rs", {})
+    try:
+        saved = save_point(env, tmp_path / "point.xml")
+        request = {"state_file": str(tmp_path / "point.xml"), "saved": saved,
+                   "actions": {agent: 0}, "sumo_arguments": env.sumo_arguments(),
+                   "hold": 10.0, "horizon": 40.0, "agent": agent,
+                   "candidates": [FOLLOW_BASE, halt]}  # fmt: skip
+        copies = helper.costs(request)
+    finally:
+        helper.close()
+    assert env.route_file is not None and env.route_file.is_file()
+    own = 0.0
+    for second in range(40):
+        observations, *_ = env.step({agent: halt if second < 10 else 0})
+        own += vehicle_seconds_now(env.sumo)
+    env.close()
+    replay = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=600, seed=5,
+                              observation="tokens", sumo_options=EXACT_OPTIONS)  # fmt: skip
+    replay.reset(seed=5)
+    while replay.time < env.time - 40:
+        replay.step({agent: 0})
+    signs = 0.0
+    for _ in range(40):
+        replay.step({agent: 0})
+        signs += vehicle_seconds_now(replay.sumo)
+    replay.close()
+    assert copies == [signs, own]
+    assert signs != own
+
+
+def test_lookahead_acts_on_the_cheapest_copy(tmp_path):
+    """Each choice takes the copy with the fewest vehicle-seconds (the base policy on a tie),
+    and a halt it chose is held until ``hold`` s have passed."""
+    env = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=300, seed=5,
+                           observation="tokens")  # fmt: skip
+    controller = Lookahead(every=20.0, hold=5.0, horizon=20.0)
+    observations, infos = env.reset(seed=5)
+    controller.reset(env)
+    asked = []
+    real_costs = controller.helper.costs
+
+    def spy(request):
+        costs = real_costs(request)
+        asked.append((env.time, request["candidates"], costs))
+        return costs
+
+    controller.helper.costs = spy
+    taken = []
+    try:
+        while env.agents:
+            actions = controller.act(observations, infos)
+            if asked and asked[-1][0] == env.time:
+                _, tried, costs = asked[-1]
+                best = tried[costs.index(min(costs))]
+                assert actions["C"] == best or best == FOLLOW_BASE
+            taken.append((env.time, actions["C"]))
+            observations, _, _, _, infos = env.step(actions)
+    finally:
+        controller.helper.close()
+        env.close()
+    assert len(asked) >= 5 and controller.choices == len(asked)
+    chosen = [(t, tried[costs.index(min(costs))]) for t, tried, costs in asked]
+    assert any(action != FOLLOW_BASE for _, action in chosen)
+    for when, action in chosen:
+        if action != FOLLOW_BASE:  # taken, and held while allowed for hold s
+            held = [a for t, a in taken if when <= t < when + 5.0]
+            assert held[0] == action and set(held) <= {action, 0}
+
+
+def test_lookahead_says_what_is_wrong_with_its_options():
+    with pytest.raises(CvtscError, match="hold must be"):
+        Lookahead(hold=90.0, horizon=60.0)
+    with pytest.raises(CvtscError, match="must read tokens"):
+        Lookahead(base="courteous")
