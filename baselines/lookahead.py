@@ -4,17 +4,21 @@ candidate teacher for the layout-free policy).
 Every ``every`` s, an agent with a CAV near and more than one allowed action tries each of
 them in copies of the running episode (``cvtsc_bench/branching.py``): the action held for
 ``hold`` s, then the base policy (``cvtsc-universal`` by default) for the rest of a
-``horizon``, every other agent following the base policy throughout; one more copy follows
-the base policy alone. The copy with the fewest vehicle-seconds in the net (vehicles
-driving plus those waiting to be inserted, summed over the horizon's seconds) wins: its
-action is held for ``hold`` s, or the base policy acts if that copy won. The copies run in
-a helper process of their own (libsumo is one simulation per process) and all see the
-same random draws, so they differ only by the action tried. It costs the copies' seconds
-of simulation: about ``(candidates + 1) * horizon`` simulated s per choice.
+``horizon``, while every other agent keeps what it holds now (agents choosing in the same
+second go one after another, each knowing the choices before it) and then follows the base
+policy; one more copy has the agent follow the base policy alone. The copy with the least
+estimated travel time wins: its vehicle-seconds (vehicles driving plus those waiting to be
+inserted, summed over the horizon's seconds) plus the free-flow seconds its vehicles still
+need at the horizon's end (:class:`FreeFlowTime`; without them a vehicle sent on would count
+only once it left the net, and the copies favoured the main road). Its action is held for
+``hold`` s, or the base policy acts if that copy won. The copies run in a helper process of
+their own (libsumo is one simulation per process) and all see the same random draws, so they
+differ only by the action tried. It costs the copies' seconds of simulation: about
+``(candidates + 1) * horizon`` simulated s per choice.
 
 The copies see what no junction could: the episode's next ``horizon`` seconds of demand and
-every driver's random draws. So ``lookahead`` is a planning reference (and a candidate
-teacher whose pupil learns from observations alone), not a controller to field.
+every driver's random draws. So ``lookahead`` is a planning reference and a teacher whose
+pupil learns from observations alone (``SpecialistOrLookahead``), not a controller to field.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from cvtsc_bench.baselines.cvtsc import SpecialistOrUniversal
 from cvtsc_bench.branching import branch_arguments, resume_point, save_point
 from cvtsc_bench.controllers import Controller, load_controller
 from cvtsc_bench.errors import CvtscError
@@ -42,10 +47,58 @@ def vehicle_seconds_now(api: Any) -> int:
     return int(api.vehicle.getIDCount()) + len(api.simulation.getPendingVehicles())
 
 
+class FreeFlowTime:
+    """Seconds each vehicle in the net still needs at its edges' speed limits to the end of
+    its route: what a copy's vehicles are owed at the end of its horizon, so that a vehicle
+    sent on counts at once and not only once it leaves the net."""
+
+    def __init__(self) -> None:
+        self._edges: dict[str, float] = {}
+        """edge -> its free-flow seconds (length over speed limit of its first lane)"""
+
+    def _seconds(self, api: Any, edge: str) -> float:
+        found = self._edges.get(edge)
+        if found is None:
+            lane = f"{edge}_0"
+            found = self._edges[edge] = api.lane.getLength(lane) / api.lane.getMaxSpeed(lane)
+        return found
+
+    def owed(self, api: Any) -> float:
+        """The remaining free-flow seconds of the vehicles in the net and of those waiting to
+        be inserted, summed."""
+        total = 0.0
+        for vid in api.vehicle.getIDList():
+            route, at = api.vehicle.getRoute(vid), api.vehicle.getRouteIndex(vid)
+            road = api.vehicle.getRoadID(vid)
+            if road == route[at]:  # on an edge of its route (not inside a junction)
+                seconds = self._seconds(api, road)
+                length = api.lane.getLength(api.vehicle.getLaneID(vid))
+                total += seconds * max(1.0 - api.vehicle.getLanePosition(vid) / length, 0.0)
+            total += sum(self._seconds(api, edge) for edge in route[at + 1 :])
+        for vid in api.simulation.getPendingVehicles():  # not inserted yet: the whole route
+            total += sum(self._seconds(api, edge) for edge in api.vehicle.getRoute(vid))
+        return total
+
+
 def allowed_actions(observation: dict[str, np.ndarray]) -> list[int]:
     """Road signs (0) and every halt a token observation allows now."""
     allowed = np.flatnonzero(observation["action_allowed"]).tolist()
     return sorted({0, *allowed})
+
+
+def keep_holds(
+    holds: dict[str, tuple[int, float]],
+    actions: dict[str, int],
+    observations: dict[str, Any],
+    now: float,
+) -> None:
+    """Put each agent's held action (action, until when) into ``actions`` while it lasts
+    and is allowed; forget the others."""
+    for agent, (action, until) in list(holds.items()):
+        if now < until and agent in observations and action in allowed_actions(observations[agent]):
+            actions[agent] = action
+        else:
+            del holds[agent]
 
 
 class BranchRunner:
@@ -57,6 +110,7 @@ class BranchRunner:
         self.env = CvtscParallelEnv(scenario, control=control, observation="tokens")
         self.base = load_controller(base, **base_options)
         self.outputs = Path(tempfile.mkdtemp(prefix="cvtsc-branch-"))
+        self.free_flow = FreeFlowTime()
 
     def costs(self, request: dict[str, Any]) -> list[float]:
         """Vehicle-seconds over the horizon of each candidate of ``request``'s agent."""
@@ -68,23 +122,20 @@ class BranchRunner:
         env, agent = self.env, request["agent"]
         resume_point(env, Path(request["state_file"]), request["saved"], args)
         self.base.reset(env)
+        holds = {a: tuple(h) for a, h in request["holds"].items() if a != agent}
+        if candidate != FOLLOW_BASE:
+            holds[agent] = (candidate, env.time + request["hold"])
         actions = dict(request["actions"])
-        held = candidate != FOLLOW_BASE
-        if held:
-            actions[agent] = candidate
+        for other, (action, _) in holds.items():
+            actions[other] = action
         steps = int(min(request["horizon"], env.duration - env.time - 1.0))
-        until = env.time + request["hold"]
         total = 0.0
         for _ in range(max(steps, 0)):
             observations, _, _, _, infos = env.step(actions)
             total += vehicle_seconds_now(env.sumo)
             actions = self.base.act(observations, infos)
-            if held and env.time < until and agent in observations:
-                if candidate in allowed_actions(observations[agent]):
-                    actions[agent] = candidate
-                else:
-                    held = False
-        return total
+            keep_holds(holds, actions, observations, env.time)
+        return total + self.free_flow.owed(env.sumo)
 
     def close(self) -> None:
         self.env.close()
@@ -187,15 +238,7 @@ class Lookahead(Controller):
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         actions = self.base.act(observations, infos)
         now = self.env.time
-        for agent, (action, until) in list(self.holding.items()):
-            if (
-                now < until
-                and agent in observations
-                and action in allowed_actions(observations[agent])
-            ):
-                actions[agent] = action
-            else:
-                del self.holding[agent]
+        keep_holds(self.holding, actions, observations, now)
         due = {}
         for agent, info in infos.items():
             if agent in self.holding or not info["needs_action"]:
@@ -214,15 +257,29 @@ class Lookahead(Controller):
         assert self.helper is not None
         state_file = self.folder / "branch-point.xml"
         saved = save_point(self.env, state_file)
-        common = {"state_file": str(state_file), "saved": saved, "actions": dict(actions),
+        common = {"state_file": str(state_file), "saved": saved,
                   "sumo_arguments": self.env.sumo_arguments(), "hold": self.hold,
                   "horizon": self.horizon}  # fmt: skip
-        for agent, candidates in due.items():
+        for agent, candidates in due.items():  # each knows what those before it chose
             tried = [FOLLOW_BASE, *candidates]
-            costs = self.helper.costs({**common, "agent": agent, "candidates": tried})
+            request = {**common, "agent": agent, "candidates": tried, "holds": self.holding,
+                       "actions": dict(actions)}  # fmt: skip
+            costs = self.helper.costs(request)
             best = tried[int(np.argmin(costs))]
             self.next_choice[agent] = now + self.every
             self.choices += 1
             if best != FOLLOW_BASE:
                 actions[agent] = best
                 self.holding[agent] = (best, now + self.hold)
+
+
+class SpecialistOrLookahead(SpecialistOrUniversal):
+    """A DAgger teacher (``teacher = "cvtsc_bench.baselines.lookahead:SpecialistOrLookahead"``):
+    the specialists on t3 and Tullastraße, as :class:`SpecialistOrUniversal` has them, and
+    elsewhere ``lookahead`` on the shipped ``cvtsc-universal``, so that the policy learns
+    what planning on top of itself finds."""
+
+    name = "specialist-or-lookahead"
+
+    def make_fallback(self) -> Controller:
+        return Lookahead()

@@ -8,6 +8,7 @@ import pytest
 from cvtsc_bench.baselines.lookahead import (
     FOLLOW_BASE,
     BranchHelper,
+    FreeFlowTime,
     Lookahead,
     allowed_actions,
     vehicle_seconds_now,
@@ -30,8 +31,8 @@ def _busy_t3(tmp_path, **options):
 
 def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
     """With EXACT_OPTIONS a copy resumed in the helper process goes on as the episode itself
-    does under the same actions: the same vehicle-seconds to the last digit, for a halt held
-    10 s and for road signs throughout. The halt changes them, and the copies never touch
+    does under the same actions: the same estimated travel time to the last digit, for a
+    halt held 10 s and for road signs throughout. The halt changes them, and the copies never touch
     the episode's own folder."""
     env, agent, observations = _busy_t3(tmp_path, sumo_options=EXACT_OPTIONS)
     halt = allowed_actions(observations[agent])[1]
@@ -41,7 +42,7 @@ def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
         request = {"state_file": str(tmp_path / "point.xml"), "saved": saved,
                    "actions": {agent: 0}, "sumo_arguments": env.sumo_arguments(),
                    "hold": 10.0, "horizon": 40.0, "agent": agent,
-                   "candidates": [FOLLOW_BASE, halt]}  # fmt: skip
+                   "candidates": [FOLLOW_BASE, halt], "holds": {}}  # fmt: skip
         copies = helper.costs(request)
     finally:
         helper.close()
@@ -50,6 +51,7 @@ def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
     for second in range(40):
         observations, *_ = env.step({agent: halt if second < 10 else 0})
         own += vehicle_seconds_now(env.sumo)
+    own += FreeFlowTime().owed(env.sumo)
     env.close()
     replay = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=600, seed=5,
                               observation="tokens", sumo_options=EXACT_OPTIONS)  # fmt: skip
@@ -60,6 +62,7 @@ def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
     for _ in range(40):
         replay.step({agent: 0})
         signs += vehicle_seconds_now(replay.sumo)
+    signs += FreeFlowTime().owed(replay.sumo)
     replay.close()
     assert copies == [signs, own]
     assert signs != own
@@ -109,3 +112,34 @@ def test_lookahead_says_what_is_wrong_with_its_options():
         Lookahead(hold=90.0, horizon=60.0)
     with pytest.raises(CvtscError, match="must read tokens"):
         Lookahead(base="courteous")
+
+
+def test_the_free_flow_time_owed_falls_as_vehicles_drive_on():
+    """A net's owed free-flow seconds: every vehicle's remaining route at its edges' limits;
+    in light traffic they fall by about one second per vehicle and second."""
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="0-1000", duration=200, seed=3,
+                           observation="tokens")  # fmt: skip
+    env.reset(seed=3)
+    owed = FreeFlowTime()
+    while env.sumo.vehicle.getIDCount() < 3:
+        env.step({"C": 0})
+    falls = None
+    for _ in range(100):  # a second in which no one enters or leaves
+        vehicles, before = set(env.sumo.vehicle.getIDList()), owed.owed(env.sumo)
+        env.step({"C": 0})
+        if vehicles == set(env.sumo.vehicle.getIDList()):
+            falls = (len(vehicles), before, before - owed.owed(env.sumo))
+            break
+    env.close()
+    assert falls is not None
+    count, before, fall = falls
+    assert before > 0 and count * 0.5 < fall < count * 1.2
+
+
+def test_the_planning_teacher_asks_the_specialists_on_t3_and_lookahead_elsewhere():
+    from cvtsc_bench.baselines.cvtsc import CvtscAgent
+    from cvtsc_bench.baselines.lookahead import SpecialistOrLookahead
+
+    teacher = SpecialistOrLookahead()
+    assert isinstance(teacher.fallback, Lookahead) and isinstance(teacher.specialist, CvtscAgent)
+    assert teacher.teaches("t3") and not teacher.teaches("random-junction")
