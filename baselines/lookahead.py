@@ -169,8 +169,12 @@ class BranchHelper:
                                            self.process)  # fmt: skip
 
     def costs(self, request: dict[str, Any]) -> list[float]:
-        self.connection.send(request)
-        status, answer = self.connection.recv()
+        try:
+            self.connection.send(request)
+            status, answer = self.connection.recv()
+        except (EOFError, OSError):
+            code = self.process.exitcode
+            raise CvtscError(f"lookahead: its helper process ended (exit code {code})") from None
         if status != "ok":
             raise CvtscError(f"lookahead: a copy of the episode failed: {answer}")
         return answer

@@ -143,3 +143,20 @@ def test_the_planning_teacher_asks_the_specialists_on_t3_and_lookahead_elsewhere
     teacher = SpecialistOrLookahead()
     assert isinstance(teacher.fallback, Lookahead) and isinstance(teacher.specialist, CvtscAgent)
     assert teacher.teaches("t3") and not teacher.teaches("random-junction")
+
+
+def test_a_lost_helper_process_is_one_clear_error(tmp_path):
+    env, agent, _ = _busy_t3(tmp_path)
+    helper = BranchHelper(env.scenario, env.control, "rs", {})
+    helper.process.kill()
+    helper.process.join()
+    point = tmp_path / "point.xml"
+    request = {"state_file": str(point), "saved": save_point(env, point), "holds": {},
+               "actions": {agent: 0}, "sumo_arguments": env.sumo_arguments(), "hold": 10.0,
+               "horizon": 40.0, "agent": agent, "candidates": [FOLLOW_BASE]}  # fmt: skip
+    try:
+        with pytest.raises(CvtscError, match="helper process ended"):
+            helper.costs(request)
+    finally:
+        helper.close()
+        env.close()
