@@ -221,7 +221,7 @@ def test_unknown_controller_lists_valid_ones(capsys) -> None:
         capsys,
         ["run", "--scenario", "t3", "--controller", "magic"],
         "valid names: actuated, courteous, cvtsc, cvtsc-universal, fixed-time, gap-out, "
-        "max-pressure, rs, tl",
+        "lookahead, max-pressure, rs, tl",
     )
     # NAME-VARIANT only for a controller that takes a variant (rs has none)
     _bad(capsys, ["run", "--scenario", "t3", "--controller", "rs-x"], "unknown controller 'rs-x'")
