@@ -113,7 +113,8 @@ class BranchRunner:
         self.free_flow = FreeFlowTime()
 
     def costs(self, request: dict[str, Any]) -> list[float]:
-        """Vehicle-seconds over the horizon of each candidate of ``request``'s agent."""
+        """The estimated travel time of each candidate of ``request``'s agent: its copy's
+        vehicle-seconds over the horizon plus the free-flow seconds owed at its end."""
         args = branch_arguments(request["sumo_arguments"], Path(request["state_file"]),
                                 self.outputs)  # fmt: skip
         return [self._play(request, args, k) for k in request["candidates"]]
@@ -164,7 +165,7 @@ class BranchHelper:
         self.process = context.Process(target=_serve, args=(theirs, scenario, control, base,
                                                             options), daemon=True)  # fmt: skip
         self.process.start()
-        self.key = (scenario.id, control)
+        self.scenario, self.control = scenario, control
         self._finalizer = weakref.finalize(self, BranchHelper._stop, self.connection,
                                            self.process)  # fmt: skip
 
@@ -230,10 +231,10 @@ class Lookahead(Controller):
     def reset(self, env: Any) -> None:
         self.env = env
         self.base.reset(env)
-        key = (env.scenario.id, env.control)
-        if self.helper is None or self.helper.key != key:
-            if self.helper is not None:
-                self.helper.close()
+        helper = self.helper
+        if helper is None or (helper.scenario, helper.control) != (env.scenario, env.control):
+            if helper is not None:  # its env holds another scenario (an override counts)
+                helper.close()
             self.helper = BranchHelper(env.scenario, env.control, self.base_name,
                                        self.base_options)  # fmt: skip
         self.next_choice: dict[str, float] = {}
