@@ -38,6 +38,8 @@ from cvtsc_bench.scenario import Scenario, get_scenario
 from cvtsc_bench.sumo_home import sumo_binary, sumo_version
 
 HERE = Path(__file__).resolve().parent
+CALIBRATION_PAGE = HERE.parent / "docs" / "calibration.md"
+"""Where the table lives (the README links to it)."""
 LEVELS = ("0-1000", "500-1500", "1000-2000", "1500-2500", "2000-3000")
 SEED = 500_000
 BEGIN = "<!-- calibration:begin (python experiments/calibrate_t3.py --readme) -->"
@@ -210,8 +212,9 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--out", type=Path, default=HERE / "calibrate-t3.json")
     parser.add_argument("--table", action="store_true", help="print the stored table only")
-    parser.add_argument("--readme", action="store_true", help="write the table into README.md")
-    parser.add_argument("--check", action="store_true", help="exit 1 if README's is stale")
+    parser.add_argument("--readme", action="store_true",
+                        help="write the table into docs/calibration.md")  # fmt: skip
+    parser.add_argument("--check", action="store_true", help="exit 1 if that table is stale")
     args = parser.parse_args()
     results = json.loads(args.out.read_text()) if args.out.is_file() else {"candidates": {}}
     if args.readme or args.check:
@@ -224,6 +227,7 @@ def main() -> None:
                 args.check,
                 "calibrate_t3",
                 "python experiments/calibrate_t3.py --readme",
+                CALIBRATION_PAGE,
             )
         )
     if not args.table:

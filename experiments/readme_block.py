@@ -1,22 +1,31 @@
-"""Regenerate one marked block of README.md (shared by the experiments/ scripts that write one)."""
+"""Regenerate one marked block of README.md or of a page under docs/ (shared by the
+experiments/ scripts that write one)."""
 
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
 
 
 def update_block(
-    begin: str, end: str, content: str, check: bool, script: str, command: str = ""
+    begin: str,
+    end: str,
+    content: str,
+    check: bool,
+    script: str,
+    command: str = "",
+    document: Path = README,
 ) -> int:
     """Put ``content`` (which starts with ``begin`` and ends with ``end``) in place of the
-    README's block; with ``check``, only say whether it is stale (and that ``command``, by
+    ``document``'s block; with ``check``, only say whether it is stale (and that ``command``, by
     default ``python experiments/SCRIPT.py``, rewrites it). The exit status."""
-    text = README.read_text()
+    name = document.relative_to(ROOT)
+    text = document.read_text()
     if begin not in text or end not in text:
-        print(f"{script}: README has no {begin} ... {end} block", file=sys.stderr)
+        print(f"{script}: {name} has no {begin} ... {end} block", file=sys.stderr)
         return 2
     head, rest = text.split(begin, 1)
     _, tail = rest.split(end, 1)
@@ -24,9 +33,8 @@ def update_block(
     if check:
         if new != text:
             cure = command or f"python experiments/{script}.py"
-            stale = f"{script}: README block is stale; run {cure}"
-            print(stale, file=sys.stderr)
+            print(f"{script}: the block in {name} is stale; run {cure}", file=sys.stderr)
             return 1
         return 0
-    README.write_text(new)
+    document.write_text(new)
     return 0

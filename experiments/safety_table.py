@@ -1,11 +1,12 @@
-"""The README's safety blocks: collisions, teleports and emergency brakes of every leaderboard
-controller on every suite, summed from the committed rows, and every episode with a collision
-read from the committed evidence (never written by hand). The second block does the same for
-the suites a new scenario version retired (``leaderboard/retired/``, kept as they were) and
-sets each beside its successor on the board, controller by controller.
+"""The safety blocks of the README and of docs/safety.md: collisions, teleports and
+emergency brakes of every leaderboard controller on every suite, summed from the committed
+rows, and every episode with a collision read from the committed evidence (never written by
+hand). The second block (docs/safety.md) does the same for the suites a new scenario version
+retired (``leaderboard/retired/``, kept as they were) and sets each beside its successor on
+the board, controller by controller.
 
-    python experiments/safety_table.py            # rewrite the block in README.md
-    python experiments/safety_table.py --check    # exit 1 if the README block is stale
+    python experiments/safety_table.py            # rewrite the blocks (README, docs/safety.md)
+    python experiments/safety_table.py --check    # exit 1 if either block is stale
 
 A ``cav_blind`` controller's rows at the suite's CAV rates are one simulation relabelled, so
 its counts are taken at one rate (the lowest) rather than summed once per rate.
@@ -149,7 +150,7 @@ def read_rows(path: Path) -> list[dict[str, str]]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="fail if the README is stale")
+    parser.add_argument("--check", action="store_true", help="fail if a block is stale")
     args = parser.parse_args(argv)
     rows = read_rows(CSV)
     board = "\n".join([BEGIN, *block(rows, ROOT / "leaderboard" / "results"), "", END])
@@ -157,7 +158,8 @@ def main(argv: list[str] | None = None) -> int:
     retired = read_rows(RETIRED / "leaderboard.csv")
     lines = [*block(retired, RETIRED / "results"), *beside_successors(retired, rows)]
     old = "\n".join([RETIRED_BEGIN, *lines, "", RETIRED_END])
-    return max(status, update_block(RETIRED_BEGIN, RETIRED_END, old, args.check, "safety_table"))
+    return max(status, update_block(RETIRED_BEGIN, RETIRED_END, old, args.check, "safety_table",
+                                    document=ROOT / "docs" / "safety.md"))  # fmt: skip
 
 
 if __name__ == "__main__":

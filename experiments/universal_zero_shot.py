@@ -17,7 +17,9 @@ to the rule and to road signs (the issue's targets: <= 0.8x and <= 0.4x).
 ``--baselines FILE`` takes road signs' and the rule's rows from an earlier run of the same
 settings (episodes, duration, demand, CAV rate) instead of simulating them again.
 ``--table FILE`` simulates nothing: it prints a saved run's results as a Markdown table with
-the counts the targets ask for (the README's tables come from it).
+the counts the targets ask for (the README's tables come from it); with ``--readme`` it
+writes that table into the README's held-out block, and ``--check`` fails when the block is
+stale (a test runs it on the shipped policy's study).
 
 Results go to ``experiments/universal-zero-shot.json`` (``--out``), one entry per net and
 controller, with the command's settings.
@@ -30,6 +32,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from readme_block import update_block
 
 from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES
@@ -37,6 +40,9 @@ from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+README_BEGIN = "<!-- held-out:begin"
+README_END = "<!-- held-out:end -->"
 HAND_MADE = ("four-way-2lane", "pair-skewed")
 SEED = 700_000
 AGENT = "cvtsc-universal"
@@ -106,31 +112,43 @@ def net_label(net_id: str) -> str:
     return f"{family.rsplit('-v', 1)[0].replace('-', ' ')} {seed}"
 
 
-def print_table(path: Path) -> None:
+def table_text(path: Path) -> str:
     """A saved run's rows as Markdown, then the counts of nets meeting each bound."""
     try:
         results = json.loads(path.read_text())["results"]
     except (OSError, ValueError, KeyError) as exc:
         raise SystemExit(f"--table {path}: cannot read its results ({exc})") from None
-    print("| net | rs s | courteous s | agent s | / courteous | / rs "
-          "| collisions rs / rule / agent |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|")
+    lines = ["| net | rs s | courteous s | agent s | / courteous | / rs "
+             "| collisions rs / rule / agent |", "|---|---|---|---|---|---|---|"]  # fmt: skip
     for row in results:
         names = (*BASELINES, agent_of(row))
         times = [row[c]["travel_time_mean"] for c in names]
         crashes = " / ".join(str(row[c]["collisions"]) for c in names)
         rule, signs = row["vs_courteous"], row["vs_rs"]
-        print(f"| {net_label(row['net'])} | {times[0]:.1f} | {times[1]:.1f} | {times[2]:.1f} | "
-              f"{_bold(rule, RULE_BOUND)} | {_bold(signs, SIGNS_BOUND)} | {crashes} |")  # fmt: skip
+        lines.append(f"| {net_label(row['net'])} | {times[0]:.1f} | {times[1]:.1f} | "
+                     f"{times[2]:.1f} | {_bold(rule, RULE_BOUND)} | {_bold(signs, SIGNS_BOUND)} "
+                     f"| {crashes} |")  # fmt: skip
     n = len(results)
     rule_ok = sum(r["vs_courteous"] <= RULE_BOUND for r in results)
     signs_ok = sum(r["vs_rs"] <= SIGNS_BOUND for r in results)
     both = sum(r["vs_courteous"] <= RULE_BOUND and r["vs_rs"] <= SIGNS_BOUND for r in results)
     geo = float(np.exp(np.mean([np.log(r["vs_courteous"]) for r in results])))
     crashes = sum(r[agent_of(r)]["collisions"] for r in results)
-    print(f"\n{n} nets: at most {RULE_BOUND}x the rule on {rule_ok}, at most {SIGNS_BOUND}x road "
-          f"signs on {signs_ok}, both on {both}; geometric mean of the ratios to the rule "
-          f"{geo:.2f}; agent collisions {crashes}")  # fmt: skip
+    lines.append(f"\n{n} nets: at most {RULE_BOUND}x the rule on {rule_ok}, at most "
+                 f"{SIGNS_BOUND}x road signs on {signs_ok}, both on {both}; geometric mean of "
+                 f"the ratios to the rule {geo:.2f}; agent collisions {crashes}")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def readme_table(path: Path, check: bool) -> int:
+    """Write (or with ``check``, verify) the README's held-out block from a saved run."""
+    try:
+        shown = path.resolve().relative_to(ROOT)
+    except ValueError:
+        shown = path
+    command = f"python experiments/universal_zero_shot.py --table {shown} --readme"
+    content = f"{README_BEGIN} ({command}) -->\n\n{table_text(path)}\n{README_END}"
+    return update_block(README_BEGIN, README_END, content, check, "universal_zero_shot", command)
 
 
 def _bold(ratio: float, bound: float) -> str:
@@ -144,6 +162,10 @@ def main() -> None:
                         help="the controller under test, given --agent as its agent_file "
                         "(default cvtsc-universal; lookahead plans on top of it)")  # fmt: skip
     parser.add_argument("--table", type=Path, help="print a saved run's results; simulate nothing")
+    parser.add_argument("--readme", action="store_true",
+                        help="with --table: write it into the README's held-out block")  # fmt: skip
+    parser.add_argument("--check", action="store_true",
+                        help="with --table: exit 1 if the README's block is stale")  # fmt: skip
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
     parser.add_argument("--family", default=HELD_OUT_FAMILY, choices=VERSION_NAMES,
@@ -161,8 +183,12 @@ def main() -> None:
         help="a JSON of an earlier run: its rs and courteous rows are reused",
     )
     args = parser.parse_args()
+    if args.readme or args.check:
+        if args.table is None:
+            parser.error("--readme and --check need --table FILE")
+        raise SystemExit(readme_table(args.table, args.check))
     if args.table is not None:
-        print_table(args.table)
+        print(table_text(args.table), end="")
         return
     if args.agent is None:
         parser.error("give --agent FILE (or --table FILE to print a saved run)")

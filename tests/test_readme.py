@@ -1,4 +1,5 @@
-"""The README's one-file controller works as printed."""
+"""The README works as printed: its one-file controller runs, its generated blocks match
+their sources, its Layout names every module and its links lead somewhere."""
 
 from __future__ import annotations
 
@@ -62,3 +63,22 @@ def test_readme_calibration_table_matches_its_results() -> None:
     script = README.parent / "experiments" / "calibrate_t3.py"
     done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_readme_held_out_table_matches_the_shipped_policys_run() -> None:
+    import subprocess
+    import sys
+
+    script = README.parent / "experiments" / "universal_zero_shot.py"
+    run = README.parent / "experiments" / "universal-zero-shot-s20-users-v1.json"
+    done = subprocess.run([sys.executable, str(script), "--table", str(run), "--check"],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+
+
+def test_readme_links_to_pages_that_exist() -> None:
+    text = README.read_text()
+    links = set(re.findall(r"\]\(((?:docs|leaderboard)/[^)#]+)", text))
+    assert links, "README lost its links to docs/"
+    missing = sorted(p for p in links if not (README.parent / p).is_file())
+    assert not missing, f"README links to missing files {missing}"
