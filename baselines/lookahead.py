@@ -194,7 +194,9 @@ class BranchHelper:
 
 class Lookahead(Controller):
     """Courtesy by trying the candidates in copies of the episode; see the module's text.
-    ``base``: a token controller's name (``cvtsc-universal``); ``agent_file``: its weights."""
+    ``base``: a token controller's name (``cvtsc-universal``); ``agent_file``: its weights;
+    ``margin``: estimated seconds of travel time a candidate must save on the base policy's
+    own copy to be taken (0: any saving)."""
 
     name = "lookahead"
     controls = "cav"
@@ -207,22 +209,28 @@ class Lookahead(Controller):
         every: float = 15.0,
         hold: float = 10.0,
         horizon: float = 40.0,
+        margin: float = 0.0,
     ) -> None:
         if not 0 < hold <= horizon:
             raise CvtscError(f"lookahead: hold must be in (0, horizon], got {hold} and {horizon}")
         if every <= 0:
             raise CvtscError(f"lookahead: every must be positive, got {every}")
+        if margin < 0:
+            raise CvtscError(f"lookahead: margin must be at least 0, got {margin}")
         self.base_name = base
         self.base_options = {} if agent_file is None else {"agent_file": agent_file}
         self.base = load_controller(base, **self.base_options)
         if getattr(self.base, "observation", "slots") != "tokens":
             raise CvtscError(f"lookahead: its base must read tokens; {base!r} does not")
         self.every, self.hold, self.horizon = float(every), float(hold), float(horizon)
+        self.margin = float(margin)
         self.helper: BranchHelper | None = None
         self.folder = Path(tempfile.mkdtemp(prefix="cvtsc-lookahead-"))
         weakref.finalize(self, shutil.rmtree, self.folder, ignore_errors=True)
         self.choices = 0
         """choices made by the copies so far (this controller's lifetime)"""
+        self.gains: list[tuple[float, float]] = []
+        """per choice: (the base policy's copy's cost, what the cheapest copy saves on it)"""
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
         files = getattr(self.base, "fingerprint_files", None)
@@ -270,7 +278,10 @@ class Lookahead(Controller):
             request = {**common, "agent": agent, "candidates": tried, "holds": self.holding,
                        "actions": dict(actions)}  # fmt: skip
             costs = self.helper.costs(request)
-            best = tried[int(np.argmin(costs))]
+            cheapest = int(np.argmin(costs))
+            gain = costs[0] - costs[cheapest]  # costs[0]: FOLLOW_BASE's copy
+            best = tried[cheapest] if gain > self.margin else FOLLOW_BASE
+            self.gains.append((costs[0], gain))
             self.next_choice[agent] = now + self.every
             self.choices += 1
             if best != FOLLOW_BASE:
@@ -288,3 +299,20 @@ class SpecialistOrLookahead(SpecialistOrUniversal):
 
     def make_fallback(self) -> Controller:
         return Lookahead()
+
+
+class SpecialistOrConfidentLookahead(SpecialistOrLookahead):
+    """:class:`SpecialistOrLookahead` whose ``lookahead`` departs from the base policy only
+    where the cheapest copy saves more than :attr:`MARGIN` estimated seconds on the base
+    policy's own copy, so that its labels elsewhere are the base policy's own choices. The
+    copies see the next seconds of demand and every driver's draws; a small saving there
+    says little about what an observation alone could tell."""
+
+    name = "specialist-or-confident-lookahead"
+
+    MARGIN = 30.0
+    """Seconds: on a v3 training net (random-junction-v3:5, 1200 s, 50 % CAVs, 1000-2000 v/h)
+    about a quarter of the choices save more (``Lookahead.gains``)."""
+
+    def make_fallback(self) -> Controller:
+        return Lookahead(margin=self.MARGIN)

@@ -107,9 +107,32 @@ def test_lookahead_acts_on_the_cheapest_copy(tmp_path):
             assert held[0] == action and set(held) <= {action, 0}
 
 
+def test_a_margin_leaves_the_base_policy_in_charge_unless_a_copy_saves_more():
+    """With a margin no copy's saving reaches, lookahead still tries the candidates (and
+    records what the cheapest would have saved) but never holds one: the base policy acts."""
+    env = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=240, seed=5,
+                           observation="tokens")  # fmt: skip
+    controller = Lookahead(every=20.0, hold=5.0, horizon=20.0, margin=1e9)
+    observations, infos = env.reset(seed=5)
+    controller.reset(env)
+    try:
+        while env.agents:
+            actions = controller.act(observations, infos)
+            assert not controller.holding
+            observations, _, _, _, infos = env.step(actions)
+    finally:
+        controller.helper.close()
+        env.close()
+    assert controller.choices == len(controller.gains) >= 3
+    assert any(gain > 0 for _, gain in controller.gains)
+    assert all(gain >= 0 and cost > 0 for cost, gain in controller.gains)
+
+
 def test_lookahead_says_what_is_wrong_with_its_options():
     with pytest.raises(CvtscError, match="hold must be"):
         Lookahead(hold=90.0, horizon=60.0)
+    with pytest.raises(CvtscError, match="margin must be"):
+        Lookahead(margin=-1.0)
     with pytest.raises(CvtscError, match="must read tokens"):
         Lookahead(base="courteous")
 
@@ -143,6 +166,14 @@ def test_the_planning_teacher_asks_the_specialists_on_t3_and_lookahead_elsewhere
     teacher = SpecialistOrLookahead()
     assert isinstance(teacher.fallback, Lookahead) and isinstance(teacher.specialist, CvtscAgent)
     assert teacher.teaches("t3") and not teacher.teaches("random-junction")
+
+
+def test_the_confident_teacher_departs_from_its_base_only_past_its_margin():
+    from cvtsc_bench.baselines.lookahead import SpecialistOrConfidentLookahead
+
+    teacher = SpecialistOrConfidentLookahead()
+    assert teacher.fallback.margin == SpecialistOrConfidentLookahead.MARGIN > 0
+    assert teacher.teaches("tulla") and not teacher.teaches("random-junction")
 
 
 def test_a_lost_helper_process_is_one_clear_error(tmp_path):
