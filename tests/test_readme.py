@@ -76,9 +76,23 @@ def test_readme_held_out_table_matches_the_shipped_policys_run() -> None:
     assert done.returncode == 0, done.stderr
 
 
-def test_readme_links_to_pages_that_exist() -> None:
+def _anchors(markdown: str) -> set[str]:
+    """The anchors GitHub gives a page's headings (lower case, punctuation dropped, spaces as
+    hyphens); headings inside code blocks do not count."""
+    prose = re.sub(r"```.*?```", "", markdown, flags=re.S)
+    headings = re.findall(r"^#+ (.+)$", prose, flags=re.M)
+    return {re.sub(r"[^\w\- ]", "", h.strip().lower()).replace(" ", "-") for h in headings}
+
+
+def test_readme_links_lead_to_pages_and_headings_that_exist() -> None:
     text = README.read_text()
-    links = set(re.findall(r"\]\(((?:docs|leaderboard)/[^)#]+)", text))
-    assert links, "README lost its links to docs/"
-    missing = sorted(p for p in links if not (README.parent / p).is_file())
-    assert not missing, f"README links to missing files {missing}"
+    links = re.findall(r"\]\(((?:docs|leaderboard)/[^)#]+)?(?:#([^)]+))?\)", text)
+    assert any(page for page, _ in links), "README lost its links to docs/"
+    broken = []
+    for page, anchor in links:
+        target = README.parent / page if page else README
+        if not target.is_file():
+            broken.append(page)
+        elif anchor and target.suffix == ".md" and anchor not in _anchors(target.read_text()):
+            broken.append(f"{page}#{anchor}")
+    assert not broken, f"README links lead nowhere: {broken}"
