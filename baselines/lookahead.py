@@ -311,8 +311,8 @@ class SpecialistOrConfidentLookahead(SpecialistOrLookahead):
     name = "specialist-or-confident-lookahead"
 
     MARGIN = 30.0
-    """Seconds: on a v3 training net (random-junction-v3:5, 1200 s, 50 % CAVs, 1000-2000 v/h)
-    about a quarter of the choices save more (``Lookahead.gains``)."""
+    """Seconds: on a v3 training net 22 of 79 choices save more (``python
+    experiments/lookahead_gains.py --net random-junction-v3:5 --duration 1200 --seed 0``)."""
 
     def make_fallback(self) -> Controller:
         return Lookahead(margin=self.MARGIN)
