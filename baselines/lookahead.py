@@ -227,10 +227,14 @@ class Lookahead(Controller):
         self.helper: BranchHelper | None = None
         self.folder = Path(tempfile.mkdtemp(prefix="cvtsc-lookahead-"))
         weakref.finalize(self, shutil.rmtree, self.folder, ignore_errors=True)
-        self.choices = 0
-        """choices made by the copies so far (this controller's lifetime)"""
         self.gains: list[tuple[float, float]] = []
-        """per choice: (the base policy's copy's cost, what the cheapest copy saves on it)"""
+        """per choice made by the copies (this controller's lifetime): (the base policy's
+        copy's cost, what the cheapest copy saves on it)"""
+
+    @property
+    def choices(self) -> int:
+        """Choices made by the copies so far (this controller's lifetime)."""
+        return len(self.gains)
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
         files = getattr(self.base, "fingerprint_files", None)
@@ -283,7 +287,6 @@ class Lookahead(Controller):
             best = tried[cheapest] if gain > self.margin else FOLLOW_BASE
             self.gains.append((costs[0], gain))
             self.next_choice[agent] = now + self.every
-            self.choices += 1
             if best != FOLLOW_BASE:
                 actions[agent] = best
                 self.holding[agent] = (best, now + self.hold)

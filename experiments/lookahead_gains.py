@@ -16,6 +16,7 @@ import numpy as np
 from cvtsc_bench.baselines.lookahead import Lookahead
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.loop import play_episode
 from cvtsc_bench.scenario import get_scenario
 
 
@@ -25,10 +26,7 @@ def gains(net: str, duration: float, seed: int, cav_rate: float, demand: str) ->
                            duration=duration, seed=seed, observation="tokens")  # fmt: skip
     controller = Lookahead()
     try:
-        observations, infos = env.reset(seed=seed)
-        controller.reset(env)
-        while env.agents:
-            observations, _, _, _, infos = env.step(controller.act(observations, infos))
+        play_episode(env, seed, controller.act, on_reset=lambda: controller.reset(env))
     finally:
         env.close()
         if controller.helper is not None:

@@ -5,11 +5,21 @@ from __future__ import annotations
 
 import json
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 from conftest import run_cli
 
 README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _block_check(script: str, *arguments: str) -> subprocess.CompletedProcess:
+    """``experiments/SCRIPT --check`` (with ``arguments`` before it): whether the block it
+    writes is as the script would write it now."""
+    path = README.parent / "experiments" / script
+    return subprocess.run([sys.executable, str(path), *arguments, "--check"],
+                          capture_output=True, text=True)  # fmt: skip
 
 
 def test_readme_controller_runs(tmp_path: Path) -> None:
@@ -29,20 +39,12 @@ def test_readme_controller_runs(tmp_path: Path) -> None:
 
 
 def test_readme_paper_comparison_matches_the_leaderboard() -> None:
-    import subprocess
-    import sys
-
-    script = README.parent / "experiments" / "paper_comparison.py"
-    done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
+    done = _block_check("paper_comparison.py")
     assert done.returncode == 0, done.stderr
 
 
 def test_readme_safety_block_matches_the_leaderboard() -> None:
-    import subprocess
-    import sys
-
-    script = README.parent / "experiments" / "safety_table.py"
-    done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
+    done = _block_check("safety_table.py")
     assert done.returncode == 0, done.stderr
 
 
@@ -57,22 +59,13 @@ def test_readme_layout_names_every_module() -> None:
 
 
 def test_readme_calibration_table_matches_its_results() -> None:
-    import subprocess
-    import sys
-
-    script = README.parent / "experiments" / "calibrate_t3.py"
-    done = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True)
+    done = _block_check("calibrate_t3.py")
     assert done.returncode == 0, done.stderr
 
 
 def test_readme_held_out_table_matches_the_shipped_policys_run() -> None:
-    import subprocess
-    import sys
-
-    script = README.parent / "experiments" / "universal_zero_shot.py"
     run = README.parent / "experiments" / "universal-zero-shot-s20-users-v1.json"
-    done = subprocess.run([sys.executable, str(script), "--table", str(run), "--check"],
-                          capture_output=True, text=True)  # fmt: skip
+    done = _block_check("universal_zero_shot.py", "--table", str(run))
     assert done.returncode == 0, done.stderr
 
 
