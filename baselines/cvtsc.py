@@ -301,7 +301,9 @@ class LearnedTrafficLights(CvtscAgent):
 class UniversalCvtsc(Controller):
     """cvtsc-universal: one layout-free PPO policy (token observation, attention over
     movements, a pointer over actions) for any junction and any CAV rate, zero-shot.
-    ``agent_file=PATH`` loads another token agent, e.g. a training run's ``best.pt``.
+    ``agent_file=PATH`` loads another token agent, e.g. a training run's ``best.pt``;
+    ``agent_file=A.pt+B.pt+...`` (an experiment) acts with their ensemble (the mean of
+    their log-probabilities, ``EnsembleActor``).
     ``max_hold=S`` (an experiment; off by default): an action chosen for S s in a row is
     barred for ``HOLD_COOLDOWN`` s, so no halt lasts longer than S s at a stretch.
     ``serve_after=S`` (an experiment; off by default): a wait guard. Where the ``courteous``
@@ -327,7 +329,10 @@ class UniversalCvtsc(Controller):
         serve_after: float = 0.0,
         switch_margin: float = 0.0,
     ) -> None:
-        self.agent_file = Path(agent_file) if agent_file is not None else None
+        self.agent_files = (
+            [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
+        )
+        self.agent_file = self.agent_files[0] if self.agent_files else None
         self.switch_margin = float(switch_margin)
         if self.switch_margin < 0:
             raise CvtscError(f"switch_margin is a logit margin (0: off), got {switch_margin}")
@@ -345,35 +350,47 @@ class UniversalCvtsc(Controller):
         """agent -> (an action it may not choose, until when)"""
 
     def weights(self) -> Path:
-        if self.agent_file is not None:
-            return resolve_agent_path(str(self.agent_file))
+        """The (first) agent file it acts with."""
+        return self.weight_files()[0]
+
+    def weight_files(self) -> list[Path]:
+        """Every agent file it acts with (several: an ensemble)."""
+        if self.agent_files:
+            return [resolve_agent_path(str(f)) for f in self.agent_files]
         path = universal_weights(self.name)
         if path is None:
             raise CvtscError(
                 f"no trained {self.name} ships yet: train one with `cvtsc-bench train "
                 f"{self.train_hint}`, then pass --controller-option agent_file=PATH"
             )
-        return path
+        return [path]
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
-        return [self.weights()]
+        return self.weight_files()
 
     def reset(self, env: Any) -> None:
         if self.actor is None:
-            from cvtsc_bench.learn.token_policy import TokenActorCritic
+            from cvtsc_bench.learn.token_policy import EnsembleActor
 
-            policy = AgentFile.load(self.weights()).policy
-            if not isinstance(policy, TokenActorCritic):
-                raise CvtscError(f"{self.weights()} is not a layout-free (token) agent")
-            want = len(action_features(self.controls == "signals"))
-            if policy.action_features != want:
-                kind = "light (phase)" if want == len(PHASE_FEATURES) else "courtesy"
-                raise CvtscError(f"{self.weights()} is not a layout-free {kind} agent")
-            self.actor = policy.frozen()
+            actors = [self._load_actor(path) for path in self.weight_files()]
+            self.actor = actors[0] if len(actors) == 1 else EnsembleActor(actors)
         self.env, self._held, self._barred, self._previous = env, {}, {}, {}
         if self.guard is not None:
             self.guard.reset(env)
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
+
+    def _load_actor(self, path: Path) -> Any:
+        """A token agent file's numpy actor, checked to be of this controller's kind."""
+        from cvtsc_bench.learn.token_policy import TokenActorCritic
+
+        policy = AgentFile.load(path).policy
+        if not isinstance(policy, TokenActorCritic):
+            raise CvtscError(f"{path} is not a layout-free (token) agent")
+        want = len(action_features(self.controls == "signals"))
+        if policy.action_features != want:
+            kind = "light (phase)" if want == len(PHASE_FEATURES) else "courtesy"
+            raise CvtscError(f"{path} is not a layout-free {kind} agent")
+        return policy.frozen()
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         from cvtsc_bench.learn.inference import is_allowed_logit, stack

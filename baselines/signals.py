@@ -12,6 +12,8 @@ from typing import Any
 
 from cvtsc_bench.controllers import Controller
 from cvtsc_bench.env import ALL_RED, AMBER
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.zones import ExitQueues
 
 CHANGE = AMBER + ALL_RED
 """s from asking for another phase to its green (amber, then all-red)."""
@@ -115,7 +117,7 @@ class GapOut(Controller):
 
     def __init__(
         self, min_green: float = 5.0, max_green: float = 90.0, gap: float = 5.0,
-        crawl_speed: float = 3.0, moving_speed: float = 0.5,
+        crawl_speed: float = 3.0, moving_speed: float = 0.5, spillback: float = 0.0,
     ) -> None:  # fmt: skip
         """``gap``: s within which the next moving vehicle must reach the line to extend
         the green; a vehicle's time to the line is its distance over its speed, at least
@@ -127,15 +129,32 @@ class GapOut(Controller):
         near them) 95.3 s, 2 s 170 s; SUMO's actuated program 91.9 s and max-pressure
         132.9 s on the same episodes. That grid ran while standing vehicles extended greens
         too; without them (5 s, 90 s) gives 81.8 s there, and on ``game/grid6``, where a
-        waiting left turner held greens for nobody, 128.4 s instead of 435.3 s."""
+        waiting left turner held greens for nobody, 128.4 s instead of 435.3 s.
+        ``spillback`` (0: off; an experiment): a movement whose exit edge's standing queue
+        fills at least this share of it (``zones.ExitQueues``) counts for nothing, neither
+        demand nor arrivals, so no green is given or held to feed a link that is full."""
         self.min_green, self.max_green, self.gap = min_green, max_green, gap
         self.crawl_speed, self.moving_speed = crawl_speed, moving_speed
+        if not 0.0 <= spillback <= 1.0:
+            raise CvtscError(f"spillback is a share of the exit edge (0: off), got {spillback}")
+        self.spillback = float(spillback)
 
     def reset(self, env: Any) -> None:
         self.env = env
+        self.exit_queues = ExitQueues(env.scenario.vehicle_spacing) if self.spillback else None
+
+    def _blocked(self, agent: str) -> set[int]:
+        """The agent's movements whose exit is filled past ``spillback``."""
+        if self.exit_queues is None:
+            return set()
+        share = self.exit_queues.share
+        return {m.index for m in self.env.intersection(agent).movements
+                if share(m.to_edge) >= self.spillback}  # fmt: skip
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         actions = {}
+        if self.exit_queues is not None:
+            self.exit_queues.start(self.env.sumo)  # this step's readings
         for agent in observations:
             phase, green = self.env.green_phase(agent)
             actions[agent] = phase
@@ -144,8 +163,9 @@ class GapOut(Controller):
             phases = self.env.intersection(agent).signal_phases
             waiting = [0] * len(self.env.intersection(agent).movements)
             arriving = False
+            blocked = self._blocked(agent)
             for z in self.env.zone_vehicles(agent):
-                if z.movement < 0 or z.distance < 0:
+                if z.movement < 0 or z.distance < 0 or z.movement in blocked:
                     continue
                 waiting[z.movement] += 1
                 if z.movement in phases[phase] and z.speed >= self.moving_speed:

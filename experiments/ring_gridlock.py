@@ -14,14 +14,23 @@ waiting to turn into the next, which no controller can clear.
 Rows: ``actuated``; ``gap-out`` with its defaults and with shorter greens; the env cycling
 the lights' own green states every 10 s and every 20 s (``fixed-time`` with
 ``own_program=0``), and the 10 s cycle with each light shifted by an offset of its own
-(``ShiftedCycle``); the net's own 42 s program (``fixed-time``); max-pressure; and ``tl``,
-which acts with the shipped ``tl-universal`` there.
+(``ShiftedCycle``); the net's own 42 s program (``fixed-time``); max-pressure; ``tl``,
+which acts with the shipped ``tl-universal`` there; and gap-out with its spillback guard.
+
+``--nets`` plays other nets the same way (scenario ids, e.g. the training grids
+``random-grid:0,random-grid:3``, with the lights of a user's net: the program's greens as
+phases, the junction clearance, 5 s minimum greens), and ``--demand`` another level: on
+training nets a rule can be tuned without touching grid6.
+
+    python experiments/ring_gridlock.py --nets random-grid:0,random-grid:3 \
+        --demand 2000-3000 --episodes 4 --rows gap-out,"gap-out spillback=0.3"
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import random
 import sys
 from pathlib import Path
@@ -30,10 +39,17 @@ from typing import Any
 from cvtsc_bench.baselines.signals import FixedTime
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import control_of, observation_of
-from cvtsc_bench.scenario import Scenario, custom_scenario
+from cvtsc_bench.scenario import (
+    USERS_NET_MIN_GREEN,
+    Scenario,
+    custom_scenario,
+    get_scenario,
+    with_overrides,
+)
 from cvtsc_bench.sumo_home import ensure_sumo_home
 from cvtsc_bench.workers import process_pool
 
@@ -42,6 +58,7 @@ ROWS: dict[str, tuple[str, dict[str, Any]]] = {
     "gap-out": ("gap-out", {}),
     "gap-out max_green=20": ("gap-out", {"max_green": 20.0}),
     "gap-out max_green=10": ("gap-out", {"max_green": 10.0}),
+    "gap-out spillback=0.3": ("gap-out", {"spillback": 0.3}),
     "env cycle 10 s": ("fixed-time", {"own_program": 0, "main": 10.0, "other": 10.0}),
     "env cycle 20 s": ("fixed-time", {"own_program": 0, "main": 20.0, "other": 20.0}),
     "env cycle 10 s shifted (offsets 1)": (
@@ -57,6 +74,8 @@ ROWS: dict[str, tuple[str, dict[str, Any]]] = {
     "tl-universal": ("tl", {}),
 }
 GRID = Path("tools/game/grid6/grid6.net.xml")
+GRID6 = "grid6"
+"""``--nets`` name of SUMO's ``game/grid6`` (found in the installed package)."""
 
 
 class ShiftedCycle(FixedTime):
@@ -108,11 +127,19 @@ def locked_rings(api: Any, spacing: float) -> list[tuple[str, ...]]:
     return sorted(rings)
 
 
-def play(task: tuple[Scenario, str, dict[str, Any], int, float]) -> dict[str, Any]:
+def study_net(name: str) -> Scenario:
+    """grid6 as a user's net, or a scenario id with a user's net's lights."""
+    if name == GRID6:
+        return custom_scenario(Path(ensure_sumo_home() or ".") / GRID)
+    return with_overrides(get_scenario(name), light_clearance=True, light_phases="program",
+                          min_green=USERS_NET_MIN_GREEN)  # fmt: skip
+
+
+def play(task: tuple[Scenario, str, dict[str, Any], int, float, str]) -> dict[str, Any]:
     """One episode: mean travel time, share released, and the rings locked at its end."""
-    scenario, name, options, seed, duration = task
+    scenario, name, options, seed, duration, demand = task
     controller = load_controller(name, **options)
-    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand="1000-2000", seed=seed,
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=demand, seed=seed,
                            duration=duration, control=control_of(controller, scenario),
                            observation=observation_of(controller, scenario))  # fmt: skip
     rings: list[tuple[str, ...]] = []
@@ -142,6 +169,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--rows", default=",".join(ROWS), help="comma-separated row names")
+    nets_help = f"comma-separated: {GRID6} or scenario ids (random-grid:3)"
+    parser.add_argument("--nets", default=GRID6, help=nets_help)
+    parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
     names = args.rows.split(",")
@@ -150,27 +180,38 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ring_gridlock: unknown row {unknown[0]!r}; valid: {', '.join(ROWS)}",
               file=sys.stderr)  # fmt: skip
         return 2
-    scenario = custom_scenario(Path(ensure_sumo_home() or ".") / GRID)
-    tasks = [(scenario, *ROWS[n], args.seed + k, args.duration)
-             for n in names for k in range(args.episodes)]  # fmt: skip
+    try:
+        nets = [study_net(n) for n in args.nets.split(",")]
+    except CvtscError as exc:
+        print(f"ring_gridlock: {exc}", file=sys.stderr)
+        return 2
+    tasks = [(net, *ROWS[n], args.seed + k, args.duration, args.demand)
+             for net in nets for n in names for k in range(args.episodes)]  # fmt: skip
     if args.workers > 1:
         with process_pool(args.workers) as pool:
             episodes = list(pool.map(play, tasks))
     else:
         episodes = [play(task) for task in tasks]
-    rows = {}
-    for i, name in enumerate(names):
-        mine = episodes[i * args.episodes : (i + 1) * args.episodes]
-        locked = sum(bool(e["locked_rings"]) for e in mine)
-        mean = sum(e["travel_time_mean"] for e in mine) / len(mine)
-        rows[name] = {"controller": ROWS[name][0], "options": ROWS[name][1],
-                      "travel_time_mean": mean, "locked": locked, "episodes": mine}  # fmt: skip
-        times = " ".join(f"{e['travel_time_mean']:.1f}" for e in mine)
-        print(f"{name:36s} {mean:7.1f} s  locked {locked}/{len(mine)}  ({times})")
+    results: dict[str, dict] = {}
+    for j, net in enumerate(nets):
+        rows = results[net.id] = {}
+        for i, name in enumerate(names):
+            at = (j * len(names) + i) * args.episodes
+            mine = episodes[at : at + args.episodes]
+            locked = sum(bool(e["locked_rings"]) for e in mine)
+            mean = sum(e["travel_time_mean"] for e in mine) / len(mine)
+            rows[name] = {"controller": ROWS[name][0], "options": ROWS[name][1],
+                          "travel_time_mean": mean, "locked": locked, "episodes": mine}  # fmt: skip
+            times = " ".join(f"{e['travel_time_mean']:.1f}" for e in mine)
+            print(f"{net.id:24s} {name:36s} {mean:7.1f} s  locked {locked}/{len(mine)}  "
+                  f"({times})")  # fmt: skip
+    for name in names[1:]:  # against the first row, over the nets
+        ratio = math.exp(sum(math.log(r[name]["travel_time_mean"] / r[names[0]]["travel_time_mean"])
+                             for r in results.values()) / len(results))  # fmt: skip
+        print(f"{name}: {ratio:.3f}x {names[0]} (geometric mean over {len(results)} nets)")
     if args.out:
         settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
-        args.out.write_text(json.dumps({"settings": settings, "scenario": scenario.id,
-                                        "rows": rows}, indent=1))  # fmt: skip
+        args.out.write_text(json.dumps({"settings": settings, "nets": results}, indent=1))
     return 0
 
 

@@ -69,11 +69,15 @@ stay comparable (and reusable with ``--baselines``); v2 changes only nets with t
 pockets, which the first ten held-out seeds have none of."""
 
 
-def held_out_scenarios(generated: int, grids: int = 0, family: str = HELD_OUT_FAMILY) -> list:
+def held_out_scenarios(
+    generated: int, grids: int = 0, family: str = HELD_OUT_FAMILY, first: int = 0
+) -> list:
     """The held-out nets, every one with the courtesy clearance (users' nets and
     random-junction-v1 have it; set here too, so that the studies run on v0, which has not,
-    read the same)."""
-    nets = [get_scenario(f"{family}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
+    read the same). ``first``: the generated nets start that many seeds into the held-out
+    range."""
+    seeds = range(HELD_OUT_SEEDS + first, HELD_OUT_SEEDS + first + generated)
+    nets = [get_scenario(f"{family}:{seed}") for seed in seeds]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     return [with_overrides(net, courtesy_clearance=True) for net in nets]
@@ -167,6 +171,9 @@ def main() -> None:
     parser.add_argument("--check", action="store_true",
                         help="with --table: exit 1 if the README's block is stale")  # fmt: skip
     parser.add_argument("--generated", type=int, default=10, help="held-out generated nets")
+    parser.add_argument("--first", type=int, default=0,
+                        help="skip this many held-out seeds (10: nets 1000010 on, which no "
+                        "study before 2026-12-22 played)")  # fmt: skip
     parser.add_argument("--grids", type=int, default=0, help="held-out generated grids")
     parser.add_argument("--family", default=HELD_OUT_FAMILY, choices=VERSION_NAMES,
                         help="the generated nets' version")  # fmt: skip
@@ -200,7 +207,7 @@ def main() -> None:
     }
     reused = reusable_rows(args.baselines, args) if args.baselines else {}
     results = []
-    for scenario in held_out_scenarios(args.generated, args.grids, args.family):
+    for scenario in held_out_scenarios(args.generated, args.grids, args.family, args.first):
         row = {"net": scenario.id}
         for name, options in controllers.items():
             if name != agent and scenario.id in reused:

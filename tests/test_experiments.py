@@ -300,9 +300,10 @@ def test_the_ring_gridlock_study_finds_grid6_s_locked_block(tmp_path: Path) -> N
     main = _experiment("ring_gridlock").main
     assert main(["--episodes", "1", "--duration", "1200", "--workers", "1",
                  "--rows", "gap-out,actuated", "--out", str(out)]) == 0  # fmt: skip
-    rows = json.loads(out.read_text())["rows"]
+    (rows,) = json.loads(out.read_text())["nets"].values()
     assert rows["gap-out"]["episodes"][0]["locked_rings"] == [
         ["1/0to1/1", "1/1to2/1", "2/0to1/0", "2/1to2/0"]
     ]
     assert rows["actuated"]["locked"] == 0
     _refuses_in_one_line("ring_gridlock.py", ["--rows", "nothing"], "unknown row 'nothing'")
+    _refuses_in_one_line("ring_gridlock.py", ["--nets", "nowhere:1"], "nowhere")

@@ -526,3 +526,39 @@ def test_fixed_time_cycles_a_lit_net_s_own_greens_when_asked() -> None:
     cross = custom_scenario(Path(ensure_sumo_home() or ".") / "tools/game/cross/cross.net.xml")
     assert load_controller("fixed-time").controls_on(cross) == "static"  # its own program
     assert load_controller("fixed-time", own_program=0).controls_on(cross) == "signals"
+
+
+def test_gap_out_s_spillback_guard_serves_no_movement_whose_exit_is_full() -> None:
+    """``spillback=S``: vehicles of a movement whose exit edge's standing queue fills S of
+    it count for nothing, so a green it moves to always has someone waiting who can leave;
+    on a busy corridor that changes some of gap-out's choices."""
+    from cvtsc_bench.baselines.signals import GapOut
+    from cvtsc_bench.errors import CvtscError
+
+    with pytest.raises(CvtscError, match="spillback"):
+        GapOut(spillback=1.5)
+    guarded, plain = GapOut(spillback=0.3), GapOut()
+    env = CvtscParallelEnv("corridor-v1", cav_rate=0.5, demand="2000-3000", duration=900,
+                           seed=5, control="signals")  # fmt: skip
+    moved = differed = 0
+    try:
+        observations, infos = env.reset(seed=5)
+        guarded.reset(env)
+        plain.reset(env)
+        while env.agents:
+            actions = guarded.act(observations, infos)
+            differed += actions != plain.act(observations, infos)
+            for agent, phase in actions.items():
+                if phase == env.green_phase(agent)[0]:
+                    continue
+                moved += 1
+                inter = env.intersection(agent)
+                free = {m.index for m in inter.movements
+                        if guarded.exit_queues.share(m.to_edge) < 0.3}  # fmt: skip
+                served = set(inter.signal_phases[phase]) & free
+                assert any(z.movement in served and z.distance >= 0
+                           for z in env.zone_vehicles(agent))  # fmt: skip
+            observations, _, _, _, infos = env.step(actions)
+    finally:
+        env.close()
+    assert moved >= 20 and differed >= 5

@@ -21,7 +21,7 @@ from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import stack
 from cvtsc_bench.learn.policy import AgentFile
 from cvtsc_bench.learn.ppo import make_optimizer, ppo_update
-from cvtsc_bench.learn.token_policy import TokenActorCritic
+from cvtsc_bench.learn.token_policy import EnsembleActor, TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import RunConfig, run
@@ -160,6 +160,38 @@ def test_workers_act_with_numpy_maths_equal_to_the_network() -> None:
     assert used == 9 and (logits.numpy()[:, used:] < -1e8).all()
     assert np.allclose(mine, logits.numpy()[:, :used], atol=1e-4, rtol=1e-4)
     assert np.allclose(my_values, values.numpy(), atol=1e-4, rtol=1e-4)
+
+
+def _random_actor(seed: int) -> Any:
+    torch.manual_seed(seed)
+    net = TokenActorCritic()
+    for parameter in net.parameters():
+        torch.nn.init.normal_(parameter, std=0.2)
+    return net.frozen()
+
+
+def test_an_ensemble_acts_on_the_mean_of_its_members_log_probabilities() -> None:
+    obs = stack([_busy_observation("t3"), _busy_observation("random-junction:9")])
+    one, other = _random_actor(1), _random_actor(2)
+    logits = [torch.log_softmax(torch.as_tensor(a.logits(obs)), dim=1) for a in (one, other)]
+    mean = ((logits[0] + logits[1]) / 2).numpy()
+    mine = EnsembleActor([one, other]).logits(obs)
+    masked = one.logits(obs) < -1e8  # t3 has fewer actions than the four-way: padding
+    assert masked.any() and (mine[masked] < -1e8).all()
+    assert np.allclose(mine[~masked], mean[~masked], atol=1e-5)
+    alone = EnsembleActor([one]).logits(obs)
+    assert (alone.argmax(axis=1) == one.logits(obs).argmax(axis=1)).all()
+
+
+def test_agent_files_joined_by_plus_act_as_one_ensemble(tiny_agent: Path) -> None:
+    single = load_controller("cvtsc-universal", agent_file=str(tiny_agent))
+    double = load_controller("cvtsc-universal", agent_file=f"{tiny_agent}+{tiny_agent}")
+    assert double.fingerprint_files("t3") == single.fingerprint_files("t3") * 2
+    assert _play_t3(double) == _play_t3(single)  # two equal members: the member's choices
+    assert isinstance(double.actor, EnsembleActor) and len(double.actor.members) == 2
+    missing = load_controller("cvtsc-universal", agent_file=f"{tiny_agent}+nowhere.pt")
+    with pytest.raises(CvtscError, match="nowhere"):
+        missing.fingerprint_files("t3")
 
 
 def test_the_value_loss_cannot_reach_the_policy() -> None:

@@ -384,3 +384,28 @@ class TokenActor:
         self, obs: dict[str, np.ndarray], rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]:
         return draw(self.logits(obs), rng)
+
+
+class EnsembleActor:
+    """Several token actors acting as one: each decision's log-probabilities are the mean
+    of the members' (a product of their policies, renormalised); an action one member
+    may not take stays masked for all."""
+
+    def __init__(self, members: list[TokenActor]) -> None:
+        if not members:
+            raise ValueError("an ensemble needs at least one member")
+        self.members = members
+
+    def logits(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        total = None
+        for member in self.members:
+            logits = member.logits(obs)
+            allowed = logits > MASKED_LOGIT / 10
+            shifted = np.where(allowed, logits, -np.inf)
+            shifted = shifted - shifted.max(axis=1, keepdims=True)
+            log_p = shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
+            log_p = np.where(allowed, log_p, MASKED_LOGIT)
+            total = log_p if total is None else total + log_p
+        assert total is not None
+        mean = total / len(self.members)
+        return np.where(mean > MASKED_LOGIT / 10, mean, MASKED_LOGIT)
