@@ -332,7 +332,6 @@ class UniversalCvtsc(Controller):
         self.agent_files = (
             [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
         )
-        self.agent_file = self.agent_files[0] if self.agent_files else None
         self.switch_margin = float(switch_margin)
         if self.switch_margin < 0:
             raise CvtscError(f"switch_margin is a logit margin (0: off), got {switch_margin}")

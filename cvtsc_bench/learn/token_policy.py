@@ -387,9 +387,9 @@ class TokenActor:
 
 
 class EnsembleActor:
-    """Several token actors acting as one: each decision's log-probabilities are the mean
-    of the members' (a product of their policies, renormalised); an action one member
-    may not take stays masked for all."""
+    """Several token actors acting as one: its logits are the mean of the members'
+    log-probabilities (so its policy is their geometric mean, renormalised); an action one
+    member may not take stays masked for all."""
 
     def __init__(self, members: list[TokenActor]) -> None:
         if not members:
