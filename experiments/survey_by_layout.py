@@ -8,7 +8,8 @@
 
 Per group: its nets, the geometric means of the agent's mean travel time over the rule's and
 over road signs', the rule's over road signs', and on how many nets the agent is above the
-rule. These are training nets: what this finds may steer training.
+rule. These are training nets: what this finds may steer training. A held-out study
+(``universal_zero_shot.py``'s ``--out``) reads the same; its hand-made nets are left out.
 """
 
 from __future__ import annotations
@@ -62,7 +63,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         rows = [r for path in args.surveys for r in json.loads(path.read_text())["results"]]
-        lines = table([r for r in rows if all(n in r for n in (AGENT, RULE, ROAD_SIGNS))])
+        generated = [r for r in rows if r["net"].startswith("random-junction")]
+        lines = table([r for r in generated if all(n in r for n in (AGENT, RULE, ROAD_SIGNS))])
     except (OSError, ValueError, KeyError) as exc:
         print(f"survey_by_layout: {exc}", file=sys.stderr)
         return 2

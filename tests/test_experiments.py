@@ -259,6 +259,17 @@ def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
     assert cells[2:4] == ["2", "1.000"] and cells[-1] == "1"
 
 
+def test_survey_by_layout_reads_a_held_out_study_without_its_hand_made_nets(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    hand_made = {**_survey_row(0, 100, 50, 25), "net": "custom:four-way-2lane-v2"}
+    study = tmp_path / "held-out.json"
+    study.write_text(json.dumps({"results": [_survey_row(0, 100, 50, 25), hand_made]}))
+    assert _experiment("survey_by_layout").main([str(study)]) == 0
+    (row,) = [line for line in capsys.readouterr().out.splitlines() if "| junctions |" in line]
+    assert row.split("|")[3].strip() == "1"  # the generated net alone
+
+
 def test_action_churn_refuses_bad_nets_and_a_missing_agent_in_one_line(tmp_path: Path) -> None:
     for extra, says in (
         (["--nets", "9,x", "--agent", "a.pt"], "nets are seeds like"),
