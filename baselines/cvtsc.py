@@ -348,10 +348,6 @@ class UniversalCvtsc(Controller):
         self._barred: dict[str, tuple[int, float]] = {}
         """agent -> (an action it may not choose, until when)"""
 
-    def weights(self) -> Path:
-        """The (first) agent file it acts with."""
-        return self.weight_files()[0]
-
     def weight_files(self) -> list[Path]:
         """Every agent file it acts with (several: an ensemble)."""
         if self.agent_files:

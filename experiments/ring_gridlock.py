@@ -30,11 +30,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import random
 import sys
 from pathlib import Path
 from typing import Any
+
+from compare_surveys import geometric_mean
 
 from cvtsc_bench.baselines.signals import FixedTime
 from cvtsc_bench.controllers import load_controller
@@ -206,8 +207,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{net.id:24s} {name:36s} {mean:7.1f} s  locked {locked}/{len(mine)}  "
                   f"({times})")  # fmt: skip
     for name in names[1:]:  # against the first row, over the nets
-        ratio = math.exp(sum(math.log(r[name]["travel_time_mean"] / r[names[0]]["travel_time_mean"])
-                             for r in results.values()) / len(results))  # fmt: skip
+        ratio = geometric_mean([r[name]["travel_time_mean"] / r[names[0]]["travel_time_mean"]
+                                for r in results.values()])  # fmt: skip
         print(f"{name}: {ratio:.3f}x {names[0]} (geometric mean over {len(results)} nets)")
     if args.out:
         settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}

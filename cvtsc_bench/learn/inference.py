@@ -128,11 +128,15 @@ def concatenate(batches: list[Observation]) -> Observation:
     return np.concatenate(batches)  # type: ignore[arg-type]
 
 
+def log_softmax(logits: np.ndarray) -> np.ndarray:
+    """Each row's log-probabilities; masked logits (``MASKED_LOGIT``) stay far below."""
+    shifted = logits - logits.max(axis=1, keepdims=True)
+    return shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
+
+
 def draw(logits: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """(actions, log-probabilities) drawn from a batch of logits."""
-    logits = logits.astype(np.float64)
-    logits -= logits.max(axis=1, keepdims=True)
-    logp_all = logits - np.log(np.exp(logits).sum(axis=1, keepdims=True))
+    logp_all = log_softmax(logits.astype(np.float64))
     cumulative = np.cumsum(np.exp(logp_all), axis=1)
     draws = rng.random(len(logits))[:, None] * cumulative[:, -1:]
     actions = np.minimum((cumulative <= draws).sum(axis=1), logits.shape[1] - 1)

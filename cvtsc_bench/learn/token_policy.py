@@ -25,7 +25,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from cvtsc_bench.learn.inference import MASKED_LOGIT, draw, stack
+from cvtsc_bench.learn.inference import MASKED_LOGIT, draw, log_softmax, stack
 from cvtsc_bench.tokens import (
     ACTION_FEATURES,
     MOVEMENT_DESCRIPTOR,
@@ -400,11 +400,7 @@ class EnsembleActor:
         total = None
         for member in self.members:
             logits = member.logits(obs)
-            allowed = logits > MASKED_LOGIT / 10
-            shifted = np.where(allowed, logits, -np.inf)
-            shifted = shifted - shifted.max(axis=1, keepdims=True)
-            log_p = shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
-            log_p = np.where(allowed, log_p, MASKED_LOGIT)
+            log_p = np.where(logits > MASKED_LOGIT / 10, log_softmax(logits), MASKED_LOGIT)
             total = log_p if total is None else total + log_p
         assert total is not None
         mean = total / len(self.members)
