@@ -16,9 +16,15 @@ their own (libsumo is one simulation per process) and all see the same random dr
 differ only by the action tried. It costs the copies' seconds of simulation: about
 ``(candidates + 1) * horizon`` simulated s per choice.
 
-The copies see what no junction could: the episode's next ``horizon`` seconds of demand and
-every driver's random draws. So ``lookahead`` is a planning reference and a teacher whose
-pupil learns from observations alone (``SpecialistOrLookahead``), not a controller to field.
+By default (``sees=all``) the copies see what no junction could: every vehicle in the net
+and the episode's next ``horizon`` seconds of demand. So ``lookahead`` is then a planning
+reference and a teacher whose pupil learns from observations alone
+(``SpecialistOrLookahead``), not a controller to field. With ``sees=zone`` each copy holds
+only what the deciding junction observes: the vehicles in its zone (those its token
+observation lists) and nothing else, no vehicle beyond it and none that departs later. That
+is a planner a junction with a model of its drivers could run, and a teacher whose choices
+depend on nothing its pupil cannot see. Neither kind knows the drivers' random draws: each
+copy's generators start afresh (``cvtsc_bench/branching.py``).
 """
 
 from __future__ import annotations
@@ -80,6 +86,20 @@ class FreeFlowTime:
         return total
 
 
+SEES = ("all", "zone")
+"""What a copy holds: every vehicle and the demand to come, or the deciding zone alone."""
+
+
+def forget_unseen(api: Any, seen: set[str]) -> None:
+    """Remove from a copy every vehicle not in ``seen``: the others in the net and those
+    waiting to be inserted (so no later departure enters it either, once called each step)."""
+    for vid in api.vehicle.getIDList():
+        if vid not in seen:
+            api.vehicle.remove(vid)
+    for vid in api.simulation.getPendingVehicles():
+        api.vehicle.remove(vid)
+
+
 def allowed_actions(observation: dict[str, np.ndarray]) -> list[int]:
     """Road signs (0) and every halt a token observation allows now."""
     allowed = np.flatnonzero(observation["action_allowed"]).tolist()
@@ -129,10 +149,15 @@ class BranchRunner:
         actions = dict(request["actions"])
         for other, (action, _) in holds.items():
             actions[other] = action
+        seen = set(request["seen"]) if request.get("seen") is not None else None
+        if seen is not None:
+            forget_unseen(env.sumo, seen)
         steps = int(min(request["horizon"], env.duration - env.time - 1.0))
         total = 0.0
         for _ in range(max(steps, 0)):
             observations, _, _, _, infos = env.step(actions)
+            if seen is not None:
+                forget_unseen(env.sumo, seen)
             total += vehicle_seconds_now(env.sumo)
             actions = self.base.act(observations, infos)
             keep_holds(holds, actions, observations, env.time)
@@ -196,7 +221,8 @@ class Lookahead(Controller):
     """Courtesy by trying the candidates in copies of the episode; see the module's text.
     ``base``: a token controller's name (``cvtsc-universal``); ``agent_file``: its weights;
     ``margin``: estimated seconds of travel time a candidate must save on the base policy's
-    own copy to be taken (0: any saving)."""
+    own copy to be taken (0: any saving); ``sees``: ``all`` (every vehicle and the demand
+    to come) or ``zone`` (the deciding junction's zone alone)."""
 
     name = "lookahead"
     controls = "cav"
@@ -210,7 +236,11 @@ class Lookahead(Controller):
         hold: float = 10.0,
         horizon: float = 40.0,
         margin: float = 0.0,
+        sees: str = "all",
     ) -> None:
+        if sees not in SEES:
+            raise CvtscError(f"lookahead: sees must be one of {', '.join(SEES)}, got {sees!r}")
+        self.sees = sees
         if not 0 < hold <= horizon:
             raise CvtscError(f"lookahead: hold must be in (0, horizon], got {hold} and {horizon}")
         if every <= 0:
@@ -280,7 +310,7 @@ class Lookahead(Controller):
         for agent, candidates in due.items():  # each knows what those before it chose
             tried = [FOLLOW_BASE, *candidates]
             request = {**common, "agent": agent, "candidates": tried, "holds": self.holding,
-                       "actions": dict(actions)}  # fmt: skip
+                       "actions": dict(actions), "seen": self._seen(agent)}  # fmt: skip
             costs = self.helper.costs(request)
             cheapest = int(np.argmin(costs))
             gain = costs[0] - costs[cheapest]  # costs[0]: FOLLOW_BASE's copy
@@ -290,6 +320,12 @@ class Lookahead(Controller):
             if best != FOLLOW_BASE:
                 actions[agent] = best
                 self.holding[agent] = (best, now + self.hold)
+
+    def _seen(self, agent: str) -> list[str] | None:
+        """The vehicles a copy may hold for ``agent``'s choice (None: all of them)."""
+        if self.sees == "all":
+            return None
+        return [v.id for v in self.env.zone_vehicles(agent)]
 
 
 class SpecialistOrLookahead(SpecialistOrUniversal):

@@ -143,10 +143,14 @@ class CourtesyStops:
 
     def _can_stop(self, vid: str, distance: float, speed: float) -> bool:
         """Whether ``vid`` can stop comfortably ``STOP_MARGIN`` m before a line ``distance``
-        m ahead."""
+        m ahead (False for one SUMO no longer knows: a copy of an episode may have removed
+        a vehicle since the zones were read, ``baselines/lookahead.py``)."""
         decel = self._decel.get(vid)
         if decel is None:
-            decel = self._decel[vid] = float(self._api.vehicle.getDecel(vid))
+            try:
+                decel = self._decel[vid] = float(self._api.vehicle.getDecel(vid))
+            except Exception:
+                return False
         return distance >= speed**2 / (2.0 * decel) + STOP_MARGIN
 
     def _cleared(

@@ -19,6 +19,7 @@ below fixed-time and max-pressure, within 1.1x of actuated) and its phase change
     python experiments/lights_zero_shot.py --agent A.pt --generated 3 --real \
         game/cross,game/square,game/kuehne --episodes 2 --light-phases program
     python experiments/lights_zero_shot.py --agent B.pt ... --baselines A.json  # agent only
+    python experiments/lights_zero_shot.py --agent B.pt --agent-option switch_margin=1 ...
 
 Results go to ``experiments/lights-zero-shot.json`` (``--out``), one entry per net, with
 each controller's figures pooled over the episodes and episode by episode (``episodes``: a
@@ -34,6 +35,7 @@ from pathlib import Path
 
 from phase_usage import changes_per, phase_usage
 
+from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES
@@ -97,9 +99,15 @@ def held_out_scenarios(
             for net in nets]  # fmt: skip
 
 
-def changes_per_window(scenario: Scenario, agent: str, demand: str, duration: float) -> float:
+def changes_per_window(
+    scenario: Scenario,
+    agent: str,
+    demand: str,
+    duration: float,
+    options: tuple[tuple[str, object], ...] = (),
+) -> float:
     """The agent's phase changes per :data:`CHANGE_WINDOW` s and junction, first episode."""
-    controller = load_controller(AGENT, agent_file=agent)
+    controller = load_controller(AGENT, agent_file=agent, **dict(options))
     return changes_per(phase_usage(scenario, controller, demand, SEED, duration), duration,
                        CHANGE_WINDOW)  # fmt: skip
 
@@ -126,6 +134,11 @@ def main(argv: list[str] | None = None) -> int:
         "--baselines", type=Path,
         help="an earlier --out of the same settings: its rule rows are reused, only the agent runs",
     )  # fmt: skip
+    add_controller_options(
+        parser,
+        "--agent-option",
+        "an option of tl-universal, e.g. switch_margin=1 (the rule rows do not depend on it)",
+    )
     args = parser.parse_args(argv)
     if not Path(args.agent).is_file():
         print(f"lights_zero_shot: no agent file {args.agent}", file=sys.stderr)
@@ -136,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"lights_zero_shot: {exc}", file=sys.stderr)
         return 2
     controllers = {name: () for name in RULES}
-    controllers[AGENT] = (("agent_file", args.agent),)
+    controllers[AGENT] = (("agent_file", args.agent), *args.agent_option)
     results = []
     real = "" if args.real == "none" else args.real
     nets = held_out_scenarios(
@@ -163,8 +176,9 @@ def main(argv: list[str] | None = None) -> int:
             ]
         agent = row[AGENT]["travel_time_mean"]
         row["ratios"] = {name: agent / row[name]["travel_time_mean"] for name in LIGHTS}
-        row["changes_per_20s"] = changes_per_window(scenario, args.agent, args.demand,
-                                                    args.duration)  # fmt: skip
+        row["changes_per_20s"] = changes_per_window(
+            scenario, args.agent, args.demand, args.duration, tuple(args.agent_option)
+        )
         results.append(row)
         ratios = "  ".join(f"x{v:.2f} of {k}" for k, v in row["ratios"].items())
         each = "/".join(f"{e['travel_time_mean']:.1f}" for e in row[AGENT]["episodes"])

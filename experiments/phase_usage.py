@@ -8,6 +8,9 @@ python experiments/phase_usage.py --scenario corridor --controller tl --demand 5
     --seed 300000
 python experiments/phase_usage.py --scenario random-grid:1000002 --as-users-net \
     --controller actuated --demand 1000-2000 --seed 710000 --duration 3600
+python experiments/phase_usage.py --scenario random-grid:1000002 --as-users-net \
+    --controller tl-universal --controller-option switch_margin=1 --demand 1000-2000 \
+    --seed 710000 --duration 3600
 
 ``--as-users-net`` runs the scenario's lights as the held-out light studies do
 (``experiments/lights_zero_shot.py``): the greens of netconvert's program as the env's
@@ -20,10 +23,16 @@ import argparse
 import sys
 from typing import Any
 
+from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, Scenario, get_scenario, with_overrides
+
+Usage = dict[str, tuple[int, dict[int, int]]]
+"""Junction -> (phase changes, {phase: seconds of green})."""
 
 
 def phase_usage(
@@ -33,9 +42,22 @@ def phase_usage(
     seed: int,
     duration: float,
     cav_rate: float = 0.5,
-) -> dict[str, tuple[int, dict[int, int]]]:
+) -> Usage:
     """Junction -> (phase changes, {phase: seconds of green}). ``controller``: a name or a
     controller object (e.g. one loaded with options)."""
+    return phase_usage_and_summary(scenario, controller, demand, seed, duration, cav_rate)[0]
+
+
+def phase_usage_and_summary(
+    scenario: Scenario | str,
+    controller: Any,
+    demand: str,
+    seed: int,
+    duration: float,
+    cav_rate: float = 0.5,
+) -> tuple[Usage, dict[str, Any]]:
+    """:func:`phase_usage` and the episode's summary (``metrics.summarize``: travel times,
+    throughput, collisions), from the one episode."""
     ctrl = load_controller(controller) if isinstance(controller, str) else controller
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     control = control_of(ctrl, scenario)
@@ -70,14 +92,14 @@ def phase_usage(
                 changes[agent] += int(shown.get(agent, phase) != phase)
                 shown[agent] = phase
             observations, _, _, _, infos = env.step(actions)
+        record = env.episode_record()
     finally:
         env.close()
-    return {a: (changes[a], dict(sorted(green[a].items()))) for a in changes}
+    summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
+    return {a: (changes[a], dict(sorted(green[a].items()))) for a in changes}, summary
 
 
-def changes_per(
-    usage: dict[str, tuple[int, dict[int, int]]], duration: float, window: float = 20.0
-) -> float:
+def changes_per(usage: Usage, duration: float, window: float = 20.0) -> float:
     """Phase changes per ``window`` s and junction, over a :func:`phase_usage` episode."""
     return sum(changes for changes, _ in usage.values()) / (len(usage) * duration / window)
 
@@ -94,15 +116,24 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="program greens, 5 s minimum green, junction clearance",
     )
+    add_controller_options(parser, "--controller-option", "an option of the controller")
     args = parser.parse_args(argv)
     scenario = get_scenario(args.scenario)
     if args.as_users_net:
         scenario = with_overrides(
             scenario, light_phases="program", light_clearance=True, min_green=USERS_NET_MIN_GREEN
         )
-    usage = phase_usage(scenario, args.controller, args.demand, args.seed, args.duration)
-    print(f"{args.scenario} {args.controller} {args.demand} seed {args.seed}, {args.duration:g} s; "
-          f"each change costs {AMBER + ALL_RED} s of amber and all-red")  # fmt: skip
+    try:
+        controller = load_controller(args.controller, **dict(args.controller_option))
+    except CvtscError as exc:
+        print(f"phase_usage: {exc}", file=sys.stderr)
+        return 2
+    usage = phase_usage(scenario, controller, args.demand, args.seed, args.duration)
+    options = "".join(f" {k}={v}" for k, v in args.controller_option)
+    print(
+        f"{args.scenario} {args.controller}{options} {args.demand} seed {args.seed}, "
+        f"{args.duration:g} s; each change costs {AMBER + ALL_RED} s of amber and all-red"
+    )
     for agent, (changes, green) in usage.items():
         seconds = ", ".join(f"phase {p}: {s} s" for p, s in green.items())
         print(f"  {agent}: {changes} phase changes; green {seconds}")

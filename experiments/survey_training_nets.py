@@ -61,6 +61,7 @@ def survey_net(
     family: str = FAMILY,
     controllers: tuple[str, ...] = DEFAULT_CONTROLLERS,
     agent_options: tuple[tuple[str, object], ...] = (),
+    lookahead_options: tuple[tuple[str, object], ...] = (),
 ) -> dict:
     """One net's row: each controller's mean travel time and collisions, and the agent's
     travel time over the rule's where both ran."""
@@ -69,8 +70,9 @@ def survey_net(
         options: tuple[tuple[str, object], ...] = ()
         if name == "cvtsc-universal":
             options = (("agent_file", str(agent)), *agent_options)
-        elif name == "lookahead" and agent is not None:
-            options = (("agent_file", str(agent)),)
+        elif name == "lookahead":
+            base = (("agent_file", str(agent)),) if agent is not None else ()
+            options = (*base, *lookahead_options)
         config = RunConfig(scenario=get_scenario(row["net"]), controller=name, cav_rate=cav_rate,
                            demand=demand, episodes=1, duration=duration,
                            seed=EPISODE_SEED + seed, workers=1,
@@ -88,13 +90,14 @@ def survey(agent: Path | None, seeds: list[int], cav_rate: float, demand: str, d
            workers: int, family: str = FAMILY,
            controllers: tuple[str, ...] = DEFAULT_CONTROLLERS,
            agent_options: tuple[tuple[str, object], ...] = (),
+           lookahead_options: tuple[tuple[str, object], ...] = (),
            initializer: Callable[..., None] | None = None,
            initargs: tuple = ()) -> list[dict]:  # fmt: skip
     """Every net's row, in seed order whatever the number of workers (``initializer``: run
     in each worker before its first net, with ``initargs``)."""
     play = partial(survey_net, agent=agent, cav_rate=cav_rate, demand=demand, duration=duration,
-                   family=family, controllers=controllers,
-                   agent_options=agent_options)  # fmt: skip
+                   family=family, controllers=controllers, agent_options=agent_options,
+                   lookahead_options=lookahead_options)  # fmt: skip
     with ProcessPoolExecutor(workers, get_context("spawn"), initializer, initargs) as pool:
         rows = []
         for row in pool.map(play, seeds):
@@ -152,6 +155,7 @@ def main() -> None:
     pockets.add_argument("--without-turn-pockets", action="store_true",
                          help="only the nets without (the same in v1 and v2)")  # fmt: skip
     add_controller_options(parser, "--agent-option", "an option of cvtsc-universal")
+    add_controller_options(parser, "--lookahead-option", "an option of lookahead, e.g. sees=zone")
     parser.add_argument("--cav-rate", type=float, default=0.5)
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=1200.0)
@@ -164,10 +168,13 @@ def main() -> None:
     elif args.agent_option or (args.agent is not None and "lookahead" not in args.controllers):
         parser.error("--agent and --agent-option are for cvtsc-universal (--agent also for "
                      "lookahead), which --controllers leaves out")  # fmt: skip
+    if args.lookahead_option and "lookahead" not in args.controllers:
+        parser.error("--lookahead-option is for lookahead, which --controllers leaves out")
     pockets = True if args.turn_pockets else False if args.without_turn_pockets else None
     seeds = select_nets(args.seeds, pockets)
     rows = survey(args.agent, seeds, args.cav_rate, args.demand, args.duration, args.workers,
-                  args.family, args.controllers, tuple(args.agent_option))  # fmt: skip
+                  args.family, args.controllers, tuple(args.agent_option),
+                  tuple(args.lookahead_option))  # fmt: skip
     ranked = sorted((r for r in rows if r.get("vs_courteous") is not None),
                     key=lambda r: -r["vs_courteous"])  # fmt: skip
     if ranked:

@@ -58,9 +58,12 @@ def test_imitation_fits_the_teachers_choices() -> None:
     optimizer = make_optimizer(student, TEACHING)
     rng = np.random.default_rng(0)
     first = imitation_update(student, optimizer, batch, TEACHING, rng)
-    for _ in range(20):
+    for _ in range(20):  # until it fits (about 12 updates), at most 20
         last = imitation_update(student, optimizer, batch, TEACHING, rng)
-    assert last["policy_loss"] < 0.5 * first["policy_loss"]  # the cross-entropy
+        fitted = last["policy_loss"] < 0.5 * first["policy_loss"]  # the cross-entropy
+        if fitted and last["imitation/accuracy"] > 0.8:
+            break
+    assert last["policy_loss"] < 0.5 * first["policy_loss"]
     assert last["imitation/accuracy"] > 0.75  # from 0.45 (a random policy)
     greedy = frozen_policies({TOKENS: student})[TOKENS]
     logits, _ = greedy.forward(batch["obs"])

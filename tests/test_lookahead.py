@@ -68,6 +68,34 @@ def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
     assert signs != own
 
 
+def test_a_copy_that_sees_the_zone_holds_its_vehicles_alone(tmp_path):
+    """``sees=zone``: a copy keeps only the vehicles it is given (the deciding zone's) and
+    lets no later departure in. Given none, every copy costs nothing; given the zone, less
+    than a copy of the whole net, and the controller gives it the zone's vehicles."""
+    env, agent, observations = _busy_t3(tmp_path)
+    zone = [v.id for v in env.zone_vehicles(agent)]
+    assert zone and len(zone) < env.sumo.vehicle.getIDCount()
+    halt = allowed_actions(observations[agent])[1]
+    helper = BranchHelper(env.scenario, env.control, "rs", {})
+    try:
+        saved = save_point(env, tmp_path / "point.xml")
+        request = {"state_file": str(tmp_path / "point.xml"), "saved": saved,
+                   "actions": {agent: 0}, "sumo_arguments": env.sumo_arguments(),
+                   "hold": 10.0, "horizon": 40.0, "agent": agent,
+                   "candidates": [FOLLOW_BASE, halt], "holds": {}}  # fmt: skip
+        whole = helper.costs(request)
+        empty = helper.costs({**request, "seen": []})
+        seen = helper.costs({**request, "seen": zone})
+    finally:
+        helper.close()
+    planner = Lookahead(sees="zone")
+    planner.env = env
+    assert planner._seen(agent) == zone and Lookahead()._seen(agent) is None
+    env.close()
+    assert empty == [0.0, 0.0]
+    assert all(0 < mine < theirs for mine, theirs in zip(seen, whole, strict=True))
+
+
 def test_lookahead_acts_on_the_cheapest_copy(tmp_path):
     """Each choice takes the copy with the fewest vehicle-seconds (the base policy on a tie),
     and a halt it chose is held until ``hold`` s have passed."""
@@ -133,6 +161,8 @@ def test_lookahead_says_what_is_wrong_with_its_options():
         Lookahead(hold=90.0, horizon=60.0)
     with pytest.raises(CvtscError, match="margin must be"):
         Lookahead(margin=-1.0)
+    with pytest.raises(CvtscError, match="sees must be one of all, zone"):
+        Lookahead(sees="net")
     with pytest.raises(CvtscError, match="must read tokens"):
         Lookahead(base="courteous")
 

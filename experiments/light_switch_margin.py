@@ -1,0 +1,152 @@
+"""Tune ``tl-universal``'s hysteresis (``switch_margin``) on training nets (issue 15: at most
+one phase change per 20 s on average, without giving up travel time).
+
+A deciding light keeps its phase while the best phase's logit beats it by less than the
+margin. Each margin plays the same one-hour episode on each net: generated junctions and
+grids from the training seeds (below 1 000 000), their lights run as a user's net has them
+(the greens of netconvert's program, a 5 s minimum green, the junction clearance), as the
+held-out light studies run them. The nets are training nets, so the chosen margin is then
+judged on held-out nets by ``lights_zero_shot.py --agent-option switch_margin=M``.
+
+    python experiments/light_switch_margin.py --margins 0,0.5,1,2 --junctions 0-7 \\
+        --grids 0-7 --out experiments/light-switch-margin-training.json
+
+The table gives, per margin, the geometric mean of each net's travel time over the margin
+0's (the shipped policy), the mean and the largest phase changes per 20 s and junction, and
+the collisions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+from phase_usage import changes_per, phase_usage_and_summary
+
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, get_scenario, with_overrides
+
+HERE = Path(__file__).resolve().parent
+EPISODE_SEED = 760_000
+"""Each net's episode seed is this plus the net's seed (the training-net surveys' seeds)."""
+JUNCTIONS = "random-junction-v1"
+"""The generated junctions' version, as the held-out light studies pin it."""
+GRIDS = "random-grid-v0"
+
+
+def seed_range(text: str) -> list[int]:
+    """``A-B`` (inclusive) or ``A,B,C``, training seeds only; an empty string is none."""
+    if not text:
+        return []
+    try:
+        if "-" in text:
+            first, last = (int(x) for x in text.split("-"))
+            seeds = list(range(first, last + 1))
+        else:
+            seeds = [int(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seeds look like 0-7 or 1,4,9, got {text!r}") from None
+    if not seeds or min(seeds) < 0 or max(seeds) >= 1_000_000:
+        raise argparse.ArgumentTypeError(f"training seeds are 0-999999, got {text!r}")
+    return seeds
+
+
+def margins(text: str) -> list[float]:
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"margins look like 0,0.5,1, got {text!r}") from None
+    if any(v < 0 for v in values):
+        raise argparse.ArgumentTypeError("a margin is at least 0 (0: the shipped policy)")
+    return values
+
+
+def play(task: tuple[str, int, float, str, float, str | None]) -> dict:
+    """One net at one margin: the episode's travel time, throughput, collisions and phase
+    changes per 20 s."""
+    net, net_seed, margin, demand, duration, agent = task
+    scenario = with_overrides(get_scenario(net), light_phases="program", light_clearance=True,
+                              min_green=USERS_NET_MIN_GREEN)  # fmt: skip
+    options = {"switch_margin": margin, **({"agent_file": agent} if agent else {})}
+    controller = load_controller("tl-universal", **options)
+    usage, summary = phase_usage_and_summary(
+        scenario, controller, demand, EPISODE_SEED + net_seed, duration
+    )
+    return {
+        "net": net,
+        "margin": margin,
+        "travel_time_mean": summary["travel_time_mean"],
+        "throughput": summary["throughput"],
+        "collisions": summary["collisions"],
+        "changes_per_20s": changes_per(usage, duration),
+    }
+
+
+def summarise(rows: list[dict]) -> list[dict]:
+    """Per margin: the geometric mean of travel time over margin 0's, phase changes, collisions."""
+    base = {r["net"]: r["travel_time_mean"] for r in rows if r["margin"] == 0}
+    out = []
+    for margin in sorted({r["margin"] for r in rows}):
+        mine = [r for r in rows if r["margin"] == margin]
+        ratios = [r["travel_time_mean"] / base[r["net"]] for r in mine if r["net"] in base]
+        changes = [r["changes_per_20s"] for r in mine]
+        out.append({
+            "margin": margin,
+            "time_vs_margin_0": math.exp(sum(map(math.log, ratios)) / len(ratios))
+            if ratios else None,
+            "changes_mean": sum(changes) / len(changes),
+            "changes_max": max(changes),
+            "nets_over_one_change": sum(c > 1.0 for c in changes),
+            "collisions": sum(r["collisions"] for r in mine),
+        })  # fmt: skip
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--margins", type=margins, default=margins("0,0.5,1,2"))
+    parser.add_argument("--junctions", type=seed_range, default=seed_range("0-7"))
+    parser.add_argument("--grids", type=seed_range, default=seed_range("0-7"))
+    parser.add_argument("--agent", help="a light agent file (default: the shipped tl-universal)")
+    parser.add_argument("--demand", default="1000-2000")
+    parser.add_argument("--duration", type=float, default=3600.0)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args(argv)
+    if 0.0 not in args.margins:
+        args.margins.insert(0, 0.0)  # the shipped policy, what every ratio is taken over
+    if args.agent and not Path(args.agent).is_file():
+        print(f"light_switch_margin: no agent file {args.agent}", file=sys.stderr)
+        return 2
+    nets = [(f"{JUNCTIONS}:{s}", s) for s in args.junctions]
+    nets += [(f"{GRIDS}:{s}", s) for s in args.grids]
+    tasks = [(net, seed, m, args.demand, args.duration, args.agent)
+             for net, seed in nets for m in args.margins]  # fmt: skip
+    with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn")) as pool:
+        rows = []
+        for row in pool.map(play, tasks):
+            rows.append(row)
+            print(f"{row['net']:24s} margin {row['margin']:4g}  {row['travel_time_mean']:7.1f} s"
+                  f"  {row['changes_per_20s']:.2f} changes per 20 s  "
+                  f"collisions {row['collisions']}", flush=True)  # fmt: skip
+    summary = summarise(rows)
+    settings = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()}
+    args.out.write_text(json.dumps({"settings": settings, "rows": rows, "summary": summary},
+                                   indent=1) + "\n")  # fmt: skip
+    print("\n| margin | travel time / margin 0 (geometric mean) | changes per 20 s, mean | max "
+          "| nets above 1 | collisions |\n|---|---|---|---|---|---|")  # fmt: skip
+    for s in summary:
+        print(
+            f"| {s['margin']:g} | {s['time_vs_margin_0']:.3f} | {s['changes_mean']:.2f} | "
+            f"{s['changes_max']:.2f} | {s['nets_over_one_change']} | {s['collisions']} |"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
