@@ -355,3 +355,14 @@ class SpecialistOrConfidentLookahead(SpecialistOrLookahead):
 
     def make_fallback(self) -> Controller:
         return Lookahead(margin=self.MARGIN)
+
+
+class SpecialistOrZoneLookahead(SpecialistOrLookahead):
+    """:class:`SpecialistOrLookahead` whose ``lookahead`` copies hold the deciding zone's
+    vehicles alone (``sees=zone``): no vehicle beyond the zone and no demand to come, so
+    each label depends on nothing the pupil's observation lacks but the drivers' model."""
+
+    name = "specialist-or-zone-lookahead"
+
+    def make_fallback(self) -> Controller:
+        return Lookahead(sees="zone")

@@ -10,6 +10,7 @@ from cvtsc_bench.baselines.lookahead import (
     BranchHelper,
     FreeFlowTime,
     Lookahead,
+    SpecialistOrLookahead,
     allowed_actions,
     vehicle_seconds_now,
 )
@@ -191,7 +192,6 @@ def test_the_free_flow_time_owed_falls_as_vehicles_drive_on():
 
 def test_the_planning_teacher_asks_the_specialists_on_t3_and_lookahead_elsewhere():
     from cvtsc_bench.baselines.cvtsc import CvtscAgent
-    from cvtsc_bench.baselines.lookahead import SpecialistOrLookahead
 
     teacher = SpecialistOrLookahead()
     assert isinstance(teacher.fallback, Lookahead) and isinstance(teacher.specialist, CvtscAgent)
@@ -204,6 +204,14 @@ def test_the_confident_teacher_departs_from_its_base_only_past_its_margin():
     teacher = SpecialistOrConfidentLookahead()
     assert teacher.fallback.margin == SpecialistOrConfidentLookahead.MARGIN > 0
     assert teacher.teaches("tulla") and not teacher.teaches("random-junction")
+
+
+def test_the_zone_teacher_plans_with_the_deciding_zone_alone():
+    from cvtsc_bench.baselines.lookahead import SpecialistOrZoneLookahead
+
+    teacher = SpecialistOrZoneLookahead()
+    assert teacher.fallback.sees == "zone" and SpecialistOrLookahead().fallback.sees == "all"
+    assert teacher.teaches("t3") and not teacher.teaches("random-junction")
 
 
 def test_a_lost_helper_process_is_one_clear_error(tmp_path):
