@@ -157,8 +157,10 @@ def _same(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> bool:
 def test_one_and_two_workers_train_the_same_policy(tmp_path: Path, overlap: bool) -> None:
     cfg = TrainConfig(**{**TINY, "total_steps": 900}, overlap_update=overlap)
     one = Trainer(cfg, tmp_path / "one").train(progress=False)
+    threads = torch.get_num_threads()
     two = Trainer(replace(cfg, workers=2), tmp_path / "two").train(progress=False)
     assert _same(_final_weights(one), _final_weights(two))
+    assert torch.get_num_threads() == threads  # an overlapping run's one thread given back
     if overlap:  # the next rollouts were played by the policy before the update: one stale
         serial = replace(cfg, overlap_update=False)
         plain = Trainer(serial, tmp_path / "serial").train(progress=False)

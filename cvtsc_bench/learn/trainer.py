@@ -239,6 +239,7 @@ class Trainer:
                        desc=f"train {cfg.scenario} {cfg.controller} p={cfg.cav_rate:g}",
                        dynamic_ncols=True)  # fmt: skip
         executor: Executor
+        threads = torch.get_num_threads()  # given back when the run ends
         if ray_address is not None:
             executor = RayExecutor(ray_address, cfg.workers)
         elif cfg.workers > 1:
@@ -271,6 +272,7 @@ class Trainer:
                         bar.set_postfix(post)
                         bar.refresh()
         finally:
+            torch.set_num_threads(threads)
             logger.close()
             if bar is not None:
                 bar.close()
