@@ -344,8 +344,8 @@ class SpecialistOrConfidentLookahead(SpecialistOrLookahead):
     """:class:`SpecialistOrLookahead` whose ``lookahead`` departs from the base policy only
     where the cheapest copy saves more than :attr:`MARGIN` estimated seconds on the base
     policy's own copy, so that its labels elsewhere are the base policy's own choices. The
-    copies see the next seconds of demand and every driver's draws; a small saving there
-    says little about what an observation alone could tell."""
+    copies see the next seconds of demand and the whole net; a small saving there says
+    little about what an observation alone could tell."""
 
     name = "specialist-or-confident-lookahead"
 
