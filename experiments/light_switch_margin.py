@@ -26,7 +26,7 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
-from phase_usage import changes_per, phase_usage_and_summary
+from phase_usage import changes_per, phase_usage
 
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, get_scenario, with_overrides
@@ -74,9 +74,7 @@ def play(task: tuple[str, int, float, str, float, str | None]) -> dict:
                               min_green=USERS_NET_MIN_GREEN)  # fmt: skip
     options = {"switch_margin": margin, **({"agent_file": agent} if agent else {})}
     controller = load_controller("tl-universal", **options)
-    usage, summary = phase_usage_and_summary(
-        scenario, controller, demand, EPISODE_SEED + net_seed, duration
-    )
+    usage, summary = phase_usage(scenario, controller, demand, EPISODE_SEED + net_seed, duration)
     return {
         "net": net,
         "margin": margin,

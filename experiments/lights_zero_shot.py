@@ -108,7 +108,7 @@ def changes_per_window(
 ) -> float:
     """The agent's phase changes per :data:`CHANGE_WINDOW` s and junction, first episode."""
     controller = load_controller(AGENT, agent_file=agent, **dict(options))
-    return changes_per(phase_usage(scenario, controller, demand, SEED, duration), duration,
+    return changes_per(phase_usage(scenario, controller, demand, SEED, duration)[0], duration,
                        CHANGE_WINDOW)  # fmt: skip
 
 

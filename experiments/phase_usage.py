@@ -42,22 +42,10 @@ def phase_usage(
     seed: int,
     duration: float,
     cav_rate: float = 0.5,
-) -> Usage:
-    """Junction -> (phase changes, {phase: seconds of green}). ``controller``: a name or a
-    controller object (e.g. one loaded with options)."""
-    return phase_usage_and_summary(scenario, controller, demand, seed, duration, cav_rate)[0]
-
-
-def phase_usage_and_summary(
-    scenario: Scenario | str,
-    controller: Any,
-    demand: str,
-    seed: int,
-    duration: float,
-    cav_rate: float = 0.5,
 ) -> tuple[Usage, dict[str, Any]]:
-    """:func:`phase_usage` and the episode's summary (``metrics.summarize``: travel times,
-    throughput, collisions), from the one episode."""
+    """Junction -> (phase changes, {phase: seconds of green}), and the episode's summary
+    (``metrics.summarize``: travel times, throughput, collisions). ``controller``: a name
+    or a controller object (e.g. one loaded with options)."""
     ctrl = load_controller(controller) if isinstance(controller, str) else controller
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     control = control_of(ctrl, scenario)
@@ -128,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     except CvtscError as exc:
         print(f"phase_usage: {exc}", file=sys.stderr)
         return 2
-    usage = phase_usage(scenario, controller, args.demand, args.seed, args.duration)
+    usage, _ = phase_usage(scenario, controller, args.demand, args.seed, args.duration)
     options = "".join(f" {k}={v}" for k, v in args.controller_option)
     print(
         f"{args.scenario} {args.controller}{options} {args.demand} seed {args.seed}, "

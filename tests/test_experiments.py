@@ -318,3 +318,19 @@ def test_the_ring_gridlock_study_finds_grid6_s_locked_block(tmp_path: Path) -> N
     assert rows["actuated"]["locked"] == 0
     _refuses_in_one_line("ring_gridlock.py", ["--rows", "nothing"], "unknown row 'nothing'")
     _refuses_in_one_line("ring_gridlock.py", ["--nets", "nowhere:1"], "nowhere")
+
+
+def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
+    study = _experiment("light_switch_margin")
+    rows = [
+        {"net": n, "margin": m, "travel_time_mean": t, "changes_per_20s": c, "collisions": k}
+        for n, m, t, c, k in [("a", 0, 20.0, 1.2, 0), ("b", 0, 40.0, 0.8, 1),
+                              ("a", 1, 22.0, 0.9, 0), ("b", 1, 40.0, 0.7, 0)]
+    ]  # fmt: skip
+    base, held = study.summarise(rows)
+    assert base["time_vs_margin_0"] == 1.0 and base["nets_over_one_change"] == 1
+    assert held["time_vs_margin_0"] == pytest.approx(1.1**0.5)  # 1.1 and 1.0
+    assert held["changes_max"] == 0.9 and held["nets_over_one_change"] == 0
+    assert (base["collisions"], held["collisions"]) == (1, 0)
+    _refuses_in_one_line("light_switch_margin.py", ["--margins", "-1", "--out", "x.json"],
+                         "a margin is at least 0")  # fmt: skip

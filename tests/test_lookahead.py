@@ -30,6 +30,14 @@ def _busy_t3(tmp_path, **options):
     return env, agent, observations
 
 
+def _halt_request(env, agent, halt, point):
+    """A branch point saved now, and the request to cost road signs and ``halt`` there
+    (held 10 s of a 40 s horizon)."""
+    return {"state_file": str(point), "saved": save_point(env, point), "actions": {agent: 0},
+            "sumo_arguments": env.sumo_arguments(), "hold": 10.0, "horizon": 40.0,
+            "agent": agent, "candidates": [FOLLOW_BASE, halt], "holds": {}}  # fmt: skip
+
+
 def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
     """With EXACT_OPTIONS a copy resumed in the helper process goes on as the episode itself
     does under the same actions: the same estimated travel time to the last digit, for a
@@ -39,11 +47,7 @@ def test_a_copy_of_the_episode_replays_it_exactly(tmp_path):
     halt = allowed_actions(observations[agent])[1]
     helper = BranchHelper(env.scenario, env.control, "rs", {})
     try:
-        saved = save_point(env, tmp_path / "point.xml")
-        request = {"state_file": str(tmp_path / "point.xml"), "saved": saved,
-                   "actions": {agent: 0}, "sumo_arguments": env.sumo_arguments(),
-                   "hold": 10.0, "horizon": 40.0, "agent": agent,
-                   "candidates": [FOLLOW_BASE, halt], "holds": {}}  # fmt: skip
+        request = _halt_request(env, agent, halt, tmp_path / "point.xml")
         copies = helper.costs(request)
     finally:
         helper.close()
@@ -79,11 +83,7 @@ def test_a_copy_that_sees_the_zone_holds_its_vehicles_alone(tmp_path):
     halt = allowed_actions(observations[agent])[1]
     helper = BranchHelper(env.scenario, env.control, "rs", {})
     try:
-        saved = save_point(env, tmp_path / "point.xml")
-        request = {"state_file": str(tmp_path / "point.xml"), "saved": saved,
-                   "actions": {agent: 0}, "sumo_arguments": env.sumo_arguments(),
-                   "hold": 10.0, "horizon": 40.0, "agent": agent,
-                   "candidates": [FOLLOW_BASE, halt], "holds": {}}  # fmt: skip
+        request = _halt_request(env, agent, halt, tmp_path / "point.xml")
         whole = helper.costs(request)
         empty = helper.costs({**request, "seen": []})
         seen = helper.costs({**request, "seen": zone})

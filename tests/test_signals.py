@@ -100,7 +100,8 @@ def test_phase_usage_reads_a_program_that_sumo_runs_itself() -> None:
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
     from phase_usage import phase_usage
 
-    ((changes, green),) = phase_usage("t3", "actuated", "1000-2000", 300_000, 300.0).values()
+    usage, _ = phase_usage("t3", "actuated", "1000-2000", 300_000, 300.0)
+    ((changes, green),) = usage.values()
     assert changes >= 2 and len(green) >= 2  # the program's green phases, by their index
     assert sum(green.values()) + changes * (AMBER + ALL_RED) <= 300 + AMBER + ALL_RED
 
@@ -112,20 +113,20 @@ def test_phase_usage_summary_is_the_runner_s_and_hysteresis_holds_phases() -> No
     from pathlib import Path
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
-    from phase_usage import changes_per, phase_usage_and_summary
+    from phase_usage import changes_per, phase_usage
 
     from cvtsc_bench.controllers import load_controller
     from cvtsc_bench.runner import RunConfig, run
     from cvtsc_bench.scenario import get_scenario
 
-    usage, summary = phase_usage_and_summary("t3", "tl-universal", "1000-2000", 300_000, 300.0)
+    usage, summary = phase_usage("t3", "tl-universal", "1000-2000", 300_000, 300.0)
     ran = run(RunConfig(scenario=get_scenario("t3"), controller="tl-universal", cav_rate=0.5,
                         demand="1000-2000", episodes=1, duration=300.0, seed=300_000,
                         workers=1), progress=False).summary  # fmt: skip
     assert summary["travel_time_mean"] == ran["travel_time_mean"] > 0
     assert summary["throughput"] == ran["throughput"]
     held = load_controller("tl-universal", switch_margin=1e9)
-    usage_held, _ = phase_usage_and_summary("t3", held, "1000-2000", 300_000, 300.0)
+    usage_held, _ = phase_usage("t3", held, "1000-2000", 300_000, 300.0)
     assert changes_per(usage_held, 300.0) < changes_per(usage, 300.0)
 
 
