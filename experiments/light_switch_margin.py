@@ -8,8 +8,8 @@ grids from the training seeds (below 1 000 000), their lights run as a user's ne
 held-out light studies run them. The nets are training nets, so the chosen margin is then
 judged on held-out nets by ``lights_zero_shot.py --agent-option switch_margin=M``.
 
-    python experiments/light_switch_margin.py --margins 0,0.5,1,2 --junctions 0-7 \\
-        --grids 0-7 --out experiments/light-switch-margin-training.json
+    python experiments/light_switch_margin.py --margins 0,0.5,1,2,4 --junctions 0-7 \\
+        --grids 0-7 --workers 2 --out experiments/light-switch-margin-training.json
 
 The table gives, per margin, the geometric mean of each net's travel time over the margin
 0's (the shipped policy), the mean and the largest phase changes per 20 s and junction, and
