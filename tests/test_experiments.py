@@ -194,6 +194,7 @@ def test_the_training_net_survey_refuses_bad_choices_in_one_line(tmp_path: Path)
         (["--family", "random-junction-v9"], "the family is one of"),
         (["--controllers", "rs", "--agent", "a.pt"], "are for cvtsc-universal"),
         (["--controllers", "rs", "--agent-option", "serve_after=30"], "are for cvtsc-universal"),
+        (["--controllers", "rs", "--lookahead-option", "sees=zone"], "is for lookahead"),
         (["--turn-pockets", "--without-turn-pockets"], "not allowed with argument"),
         ([], "cvtsc-universal needs --agent FILE"),
     ):
