@@ -20,16 +20,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
-from phase_usage import changes_per, phase_usage
+from compare_surveys import geometric_mean
+from phase_usage import as_users_net, changes_per, phase_usage
+from survey_training_nets import seed_range
 
 from cvtsc_bench.controllers import load_controller
-from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, get_scenario, with_overrides
+from cvtsc_bench.scenario import get_scenario
 
 HERE = Path(__file__).resolve().parent
 EPISODE_SEED = 760_000
@@ -39,21 +40,10 @@ JUNCTIONS = "random-junction-v1"
 GRIDS = "random-grid-v0"
 
 
-def seed_range(text: str) -> list[int]:
-    """``A-B`` (inclusive) or ``A,B,C``, training seeds only; an empty string is none."""
-    if not text:
-        return []
-    try:
-        if "-" in text:
-            first, last = (int(x) for x in text.split("-"))
-            seeds = list(range(first, last + 1))
-        else:
-            seeds = [int(x) for x in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seeds look like 0-7 or 1,4,9, got {text!r}") from None
-    if not seeds or min(seeds) < 0 or max(seeds) >= 1_000_000:
-        raise argparse.ArgumentTypeError(f"training seeds are 0-999999, got {text!r}")
-    return seeds
+def training_seeds(text: str) -> list[int]:
+    """``A-B`` of training seeds (``survey_training_nets.seed_range``); an empty string is
+    none (e.g. ``--grids ""``: junctions alone)."""
+    return list(seed_range(text)) if text else []
 
 
 def margins(text: str) -> list[float]:
@@ -70,8 +60,7 @@ def play(task: tuple[str, int, float, str, float, str | None]) -> dict:
     """One net at one margin: the episode's travel time, throughput, collisions and phase
     changes per 20 s."""
     net, net_seed, margin, demand, duration, agent = task
-    scenario = with_overrides(get_scenario(net), light_phases="program", light_clearance=True,
-                              min_green=USERS_NET_MIN_GREEN)  # fmt: skip
+    scenario = as_users_net(get_scenario(net))
     options = {"switch_margin": margin, **({"agent_file": agent} if agent else {})}
     controller = load_controller("tl-universal", **options)
     usage, summary = phase_usage(scenario, controller, demand, EPISODE_SEED + net_seed, duration)
@@ -95,8 +84,7 @@ def summarise(rows: list[dict]) -> list[dict]:
         changes = [r["changes_per_20s"] for r in mine]
         out.append({
             "margin": margin,
-            "time_vs_margin_0": math.exp(sum(map(math.log, ratios)) / len(ratios))
-            if ratios else None,
+            "time_vs_margin_0": geometric_mean(ratios) if ratios else None,
             "changes_mean": sum(changes) / len(changes),
             "changes_max": max(changes),
             "nets_over_one_change": sum(c > 1.0 for c in changes),
@@ -108,8 +96,8 @@ def summarise(rows: list[dict]) -> list[dict]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--margins", type=margins, default=margins("0,0.5,1,2"))
-    parser.add_argument("--junctions", type=seed_range, default=seed_range("0-7"))
-    parser.add_argument("--grids", type=seed_range, default=seed_range("0-7"))
+    parser.add_argument("--junctions", type=training_seeds, default=training_seeds("0-7"))
+    parser.add_argument("--grids", type=training_seeds, default=training_seeds("0-7"))
     parser.add_argument("--agent", help="a light agent file (default: the shipped tl-universal)")
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=3600.0)

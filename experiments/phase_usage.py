@@ -87,6 +87,14 @@ def phase_usage(
     return {a: (changes[a], dict(sorted(green[a].items()))) for a in changes}, summary
 
 
+def as_users_net(scenario: Scenario) -> Scenario:
+    """The scenario's lights as the held-out light studies run a user's net: the greens of
+    netconvert's program as the env's phases, the junction clearance, a 5 s minimum green."""
+    return with_overrides(
+        scenario, light_phases="program", light_clearance=True, min_green=USERS_NET_MIN_GREEN
+    )
+
+
 def changes_per(usage: Usage, duration: float, window: float = 20.0) -> float:
     """Phase changes per ``window`` s and junction, over a :func:`phase_usage` episode."""
     return sum(changes for changes, _ in usage.values()) / (len(usage) * duration / window)
@@ -108,9 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     scenario = get_scenario(args.scenario)
     if args.as_users_net:
-        scenario = with_overrides(
-            scenario, light_phases="program", light_clearance=True, min_green=USERS_NET_MIN_GREEN
-        )
+        scenario = as_users_net(scenario)
     try:
         controller = load_controller(args.controller, **dict(args.controller_option))
     except CvtscError as exc:
