@@ -257,6 +257,10 @@ class Lookahead(Controller):
         self.helper: BranchHelper | None = None
         self.folder = Path(tempfile.mkdtemp(prefix="cvtsc-lookahead-"))
         weakref.finalize(self, shutil.rmtree, self.folder, ignore_errors=True)
+        self.priced: dict[str, dict[int, float]] = {}
+        """This step's choices by copies, and the choices still held: agent -> {action: its
+        copy's estimated cost}, the base policy's own action priced by the cheaper of its
+        copy and the base's (a teacher's soft labels, ``TrainConfig.teacher_cost_temperature``)"""
         self.gains: list[tuple[float, float]] = []
         """per choice made by the copies (this controller's lifetime): (the base policy's
         copy's cost, what the cheapest copy saves on it)"""
@@ -281,11 +285,14 @@ class Lookahead(Controller):
                                        self.base_options)  # fmt: skip
         self.next_choice: dict[str, float] = {}
         self.holding: dict[str, tuple[int, float]] = {}
+        self._held_prices: dict[str, dict[int, float]] = {}
+        """agent -> the prices of the choice it holds"""
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         actions = self.base.act(observations, infos)
         now = self.env.time
         keep_holds(self.holding, actions, observations, now)
+        self.priced = {agent: self._held_prices[agent] for agent in self.holding}
         due = {}
         for agent, info in infos.items():
             if agent in self.holding or not info["needs_action"]:
@@ -316,10 +323,15 @@ class Lookahead(Controller):
             gain = costs[0] - costs[cheapest]  # costs[0]: FOLLOW_BASE's copy
             best = tried[cheapest] if gain > self.margin else FOLLOW_BASE
             self.gains.append((costs[0], gain))
+            priced = dict(zip(tried[1:], costs[1:], strict=True))
+            own = actions[agent]  # the base policy's: following it is taking it now
+            priced[own] = min(priced.get(own, costs[0]), costs[0])
+            self.priced[agent] = priced
             self.next_choice[agent] = now + self.every
             if best != FOLLOW_BASE:
                 actions[agent] = best
                 self.holding[agent] = (best, now + self.hold)
+                self._held_prices[agent] = priced
 
     def _seen(self, agent: str) -> list[str] | None:
         """The vehicles a copy may hold for ``agent``'s choice (None: all of them)."""

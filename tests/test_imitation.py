@@ -16,12 +16,13 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.policy import AgentFile
 from cvtsc_bench.learn.ppo import (
+    _tensors,
     grouped_optimizer_state,
     imitation_update,
     make_optimizer,
     ppo_update,
 )
-from cvtsc_bench.learn.rollout import TOKENS, collect_episode
+from cvtsc_bench.learn.rollout import TOKENS, collect_episode, priced_target
 from cvtsc_bench.learn.token_policy import TokenActorCritic
 from cvtsc_bench.learn.trainer import Trainer, build_policies, frozen_policies
 
@@ -96,6 +97,8 @@ def test_a_run_learns_from_its_teacher_then_goes_on_with_ppo(
         ({"teacher_iterations": 3}, "no teacher is named"),
         ({"teacher_coef": 0.1}, "no teacher is named"),
         ({"rule_reference": "no-such-rule"}, "no-such-rule"),
+        ({"teacher_cost_temperature": 10.0}, "needs a teacher"),
+        ({"teacher": "courteous", "teacher_cost_temperature": -1.0}, "at least 0"),
     ],
 )
 def test_a_teacher_that_cannot_teach_this_run_is_refused(fields: dict, message: str) -> None:
@@ -338,6 +341,54 @@ def test_dagger_learns_the_labels_not_the_actions_played() -> None:
     logits, _ = trainer.policies[TOKENS].frozen().forward(batch["obs"])
     assert stats["imitation/accuracy"] > 0.0
     assert (logits.argmax(axis=1) == batch["taught"]).mean() > 0.75
+
+
+def test_priced_candidates_become_a_soft_label_over_the_allowed_ones() -> None:
+    obs = {"action_mask": np.array([1, 1, 1, 0], np.float32),
+           "action_allowed": np.array([1, 1, 0, 0], np.float32)}  # fmt: skip
+    target = priced_target({0: 110.0, 1: 100.0, 2: 50.0}, obs, temperature=10.0)
+    assert target is not None and target[2] == target[3] == 0.0  # 2 is not allowed now
+    assert target[1] / target[0] == pytest.approx(np.e) and target.sum() == pytest.approx(1.0)
+    assert priced_target({1: 100.0}, obs, 10.0) is None  # one price: the choice alone
+    assert priced_target(None, obs, 10.0) is None
+
+
+def test_a_planning_teacher_s_prices_are_soft_labels_that_imitation_fits() -> None:
+    """With ``teacher_cost_temperature``, the decisions where ``lookahead`` priced its
+    candidates carry the softmax of their costs, whose peak is the teacher's own label;
+    imitation on them learns those distributions, where its choice alone would not."""
+    torch.manual_seed(0)
+    policy = TokenActorCritic(width=16)
+    priced = replace(TEACHING, teacher="cvtsc_bench.baselines.lookahead:Lookahead",
+                     teacher_iterations=0, dagger_iterations=1, episode_duration=120.0,
+                     teacher_cost_temperature=10.0, learning_rate=3e-3)  # fmt: skip
+    batch = collect_episode(priced, {TOKENS: policy.frozen()}, seed=12, watch=True)
+    batch = batch["batches"][TOKENS]
+    rows = np.flatnonzero(batch["targets"].sum(axis=1) > 0)
+    assert len(rows) >= 5 and np.allclose(batch["targets"][rows].sum(axis=1), 1.0)
+    targets = batch["targets"][rows]
+    assert (targets[np.arange(len(rows)), batch["taught"][rows]] == targets.max(axis=1)).all()
+    assert (targets * (1 - batch["obs"]["action_allowed"][rows])).sum() == 0
+    # the priced decisions alone, labelled as the trainer's DAgger update labels them
+    obs = {key: value[rows] for key, value in batch["obs"].items()}
+    choices = {"obs": obs, "actions": batch["taught"][rows], "returns": batch["returns"][rows]}
+
+    def gap_after_fitting(labels: dict) -> float:
+        """The mean KL(target || policy) on those decisions after 8 imitation updates."""
+        student = copy.deepcopy(policy)
+        optimizer, rng = make_optimizer(student, priced), np.random.default_rng(0)
+        for _ in range(8):
+            stats = imitation_update(student, optimizer, labels, priced, rng)
+        with torch.no_grad():
+            log_probs = student.evaluate(_tensors(obs))[0].logits
+        target = torch.as_tensor(targets)[:, : log_probs.shape[-1]]
+        assert stats.get("imitation/priced_share", 1.0) == 1.0
+        return float(
+            torch.where(target > 0, target * (target.log() - log_probs), 0.0).sum(-1).mean()
+        )
+
+    soft = gap_after_fitting({**choices, "targets": targets})
+    assert soft < 0.2 and gap_after_fitting(choices) > 4 * soft
 
 
 KICKSTART_TEACHER = "cvtsc_bench.baselines.cvtsc:SpecialistWhereShipped"

@@ -122,6 +122,11 @@ def test_lookahead_acts_on_the_cheapest_copy(tmp_path):
                 _, tried, costs = asked[-1]
                 best = tried[costs.index(min(costs))]
                 assert actions["C"] == best or best == FOLLOW_BASE
+                priced = controller.priced["C"]  # each candidate's copy; the base's own action
+                assert set(tried[1:]) <= set(priced) and min(priced.values()) == min(costs)
+                assert all(priced[a] <= cost for a, cost in zip(tried[1:], costs[1:], strict=True))
+            else:  # between choices: the prices of a choice still held, of no other
+                assert set(controller.priced) == set(controller.holding)
             taken.append((env.time, actions["C"]))
             observations, _, _, _, infos = env.step(actions)
     finally:

@@ -138,6 +138,12 @@ class TrainConfig:
     policy's own decisions, and a cross-entropy towards that choice with this weight joins
     the PPO loss (kickstarting), so the policy leaves the rule only where the advantages
     say so consistently. 0: the teacher stops at ``teacher_iterations``."""
+    teacher_cost_temperature: float = 0.0
+    """s. Where the ``teacher`` prices its candidates at a decision (``lookahead``'s choices:
+    each candidate's estimated travel time in copies of the episode, its ``priced``),
+    cloning and DAgger learn softmax(-(cost - cheapest) / this) over them instead of its one
+    choice, so the policy learns what each alternative costs, not only which won
+    (cost-sensitive imitation, as in AggreVaTe). 0: the choice alone."""
     rule_reference: str = ""
     """A controller evaluated once on the evaluation episodes beside road signs, the second
     line the curves are read against (``rule_eval.json``); empty: none."""

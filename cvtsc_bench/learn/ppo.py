@@ -124,16 +124,24 @@ def imitation_update(
     """Behaviour cloning on a teacher's episodes (``TrainConfig.teacher``): the policy learns
     the batch's actions (cross-entropy, logged as ``policy_loss``) and the value its returns,
     in the same minibatch passes and gradient clipping as PPO. ``imitation/accuracy``: the
-    share of the teacher's choices the policy ranks first."""
+    share of the teacher's choices the policy ranks first. Rows with a soft label (the
+    batch's ``targets``, from a teacher's priced candidates; zero rows: none) learn that
+    distribution instead (``imitation/priced_share``: the share of such rows)."""
+    targets = batch.get("targets")
+    soft = torch.as_tensor(targets) if targets is not None else None
 
     def loss_of(idx: torch.Tensor, dist: Any, value: torch.Tensor, actions: torch.Tensor,
                 returns: torch.Tensor) -> Terms:  # fmt: skip
         cross_entropy, accuracy = _imitation(dist, actions, slice(None))
+        extra: dict[str, float] = {}
+        if soft is not None:
+            cross_entropy, share = _soft_imitation(dist, actions, soft[idx])
+            extra["imitation/priced_share"] = share
         value_loss = _value_loss(value, returns)
         return (cross_entropy, cfg.value_coef * value_loss,
                 {"policy_loss": cross_entropy.item(), "value_loss": value_loss.item(),
                  "entropy": dist.entropy().mean().item(),
-                 "imitation/accuracy": accuracy})  # fmt: skip
+                 "imitation/accuracy": accuracy, **extra})  # fmt: skip
 
     return _minibatch_passes(policy, optimizer, batch, cfg, rng, loss_of)
 
@@ -148,6 +156,19 @@ def _imitation(dist: Any, labels: torch.Tensor, rows: Any) -> tuple[torch.Tensor
     with torch.no_grad():
         agreement = (dist.logits.argmax(dim=-1) == labels)[rows].float().mean()
     return cross_entropy, agreement.item()
+
+
+def _soft_imitation(
+    dist: Any, labels: torch.Tensor, targets: torch.Tensor
+) -> tuple[torch.Tensor, float]:
+    """(the mean cross-entropy, each row towards its soft target where it has one and its
+    label elsewhere; the share of rows with a soft target)."""
+    log_probs = dist.logits  # a Categorical's logits are its normalised log-probabilities
+    targets = targets[:, : log_probs.shape[-1]]  # the minibatch's actions, padding trimmed
+    has_target = targets.sum(-1) > 0
+    soft = -torch.where(targets > 0, targets * log_probs, torch.zeros_like(log_probs)).sum(-1)
+    rows = torch.where(has_target, soft, -dist.log_prob(labels))
+    return rows.mean(), has_target.float().mean().item()
 
 
 Terms = tuple[torch.Tensor, torch.Tensor, dict[str, float]]

@@ -124,6 +124,7 @@ class _Pending:
     logp: float
     scale: float
     taught: int = NO_LABEL
+    target: np.ndarray | None = None
     reward: float = 0.0
     seconds: int = 0
 
@@ -137,6 +138,7 @@ class Trajectory:
     logps: list[float] = field(default_factory=list)
     scales: list[float] = field(default_factory=list)
     taught: list[int] = field(default_factory=list)
+    targets: list[np.ndarray | None] = field(default_factory=list)
     rewards: list[float] = field(default_factory=list)
     seconds: list[int] = field(default_factory=list)
 
@@ -146,6 +148,7 @@ class Trajectory:
         self.logps.append(p.logp)
         self.scales.append(p.scale)
         self.taught.append(p.taught)
+        self.targets.append(p.target)
         self.rewards.append(p.reward)
         self.seconds.append(p.seconds)
 
@@ -156,6 +159,23 @@ def allowed_label(obs: Observation, label: int) -> int:
     if isinstance(obs, dict) and not obs["action_allowed"][label]:  # slot vectors: as chosen
         return 0
     return label
+
+
+def priced_target(
+    costs: dict[int, float] | None, obs: Observation, temperature: float
+) -> np.ndarray | None:
+    """A teacher's priced candidates as a soft label: softmax(-(cost - cheapest) / T) over
+    those the observation allows, zero elsewhere; None where fewer than two are priced."""
+    if not costs or not isinstance(obs, dict):
+        return None
+    allowed = [a for a in sorted(costs) if obs["action_allowed"][a]]
+    if len(allowed) < 2:
+        return None
+    prices = np.asarray([costs[a] for a in allowed], dtype=np.float64)
+    weights = np.exp(-(prices - prices.min()) / temperature)
+    target = np.zeros(len(obs["action_mask"]), dtype=np.float32)
+    target[allowed] = weights / weights.sum()
+    return target
 
 
 def collect_episode(
@@ -199,6 +219,8 @@ def collect_episode(
         taught = teacher.act(observations, infos) if teacher is not None else None
         # a teacher may name no choice on some scenarios (SpecialistWhereShipped)
         labelled = taught is not None and getattr(teacher, "labels", True)
+        temperature = config.teacher_cost_temperature
+        priced = getattr(teacher, "priced", {}) if labelled and temperature > 0 else {}
         for key, agents in deciding.items():
             labels = ([allowed_label(observations[a], taught[a]) for a in agents] if labelled
                       else [NO_LABEL] * len(agents))  # fmt: skip
@@ -218,8 +240,9 @@ def collect_episode(
                 if previous is not None:
                     trajectories[agent].add(previous)
                 action = int(chosen[i])
+                target = priced_target(priced.get(agent), observations[agent], temperature)
                 pending[agent] = _Pending(
-                    observations[agent], action, float(logps[i]), scale, int(labels[i])
+                    observations[agent], action, float(logps[i]), scale, int(labels[i]), target
                 )
                 actions[agent] = action
         return actions
@@ -301,6 +324,12 @@ def _finish(
         batch["actions"].append(np.asarray(traj.actions))
         batch["logps"].append(np.asarray(traj.logps))
         batch["taught"].append(np.asarray(traj.taught, dtype=np.int64))
+        if config.teacher_cost_temperature > 0:  # zero rows: the teacher's choice alone
+            width = len(traj.obs[0]["action_mask"])
+            none = np.zeros(width, dtype=np.float32)
+            batch.setdefault("targets", []).append(
+                np.stack([none if t is None else t for t in traj.targets])
+            )
         batch["advantages"].append(adv * scales)
         batch["returns"].append(ret * scales)
     return {key: {k: concatenate(v) for k, v in b.items()} for key, b in out.items()}

@@ -425,6 +425,10 @@ def _check_settings(config: TrainConfig) -> None:
         )
     if config.policy_learning_rate and config.observation != TOKENS:
         raise CvtscError("policy_learning_rate is for token policies (observation = 'tokens')")
+    if config.teacher_cost_temperature < 0:
+        raise CvtscError("teacher_cost_temperature is in s and at least 0 (0: the choice alone)")
+    if config.teacher_cost_temperature and not (config.teacher and config.observation == TOKENS):
+        raise CvtscError("teacher_cost_temperature needs a teacher and token observations")
     if not 0.0 <= config.published_share <= 1.0:
         raise CvtscError("published_share is a share of episodes, from 0 to 1")
     if not 0.0 <= config.shipped_share <= 1.0:
