@@ -227,6 +227,11 @@ class SpecialistOrRule(Controller):
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         return self.acting.act(observations, infos)
 
+    @property
+    def priced(self) -> dict[str, dict[int, float]]:
+        """The acting controller's candidates priced this step (a planner's), else none."""
+        return getattr(self.acting, "priced", {})
+
 
 class SpecialistWhereShipped(SpecialistOrRule):
     """A watching teacher for kickstarting (``teacher_coef``; ``teacher =
@@ -312,7 +317,9 @@ class UniversalCvtsc(Controller):
     the rule's action is taken instead, so no side-road vehicle starves behind the policy.
     ``switch_margin=M`` (an experiment; off by default): hysteresis. A deciding agent keeps
     its previous action while that is still allowed and the best action's logit beats it by
-    less than M, so the policy stops flipping between near-equal halts."""
+    less than M, so the policy stops flipping between near-equal halts;
+    ``switch_margin_for=S`` (with it): only while the kept action has been chosen for less
+    than S s in a row, so a young choice is protected from flicker and an old one is not."""
 
     name = "cvtsc-universal"
     controls = "cav"
@@ -328,6 +335,7 @@ class UniversalCvtsc(Controller):
         max_hold: float = 0.0,
         serve_after: float = 0.0,
         switch_margin: float = 0.0,
+        switch_margin_for: float = 0.0,
     ) -> None:
         self.agent_files = (
             [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
@@ -335,6 +343,9 @@ class UniversalCvtsc(Controller):
         self.switch_margin = float(switch_margin)
         if self.switch_margin < 0:
             raise CvtscError(f"switch_margin is a logit margin (0: off), got {switch_margin}")
+        self.switch_margin_for = float(switch_margin_for)
+        if self.switch_margin_for < 0:
+            raise CvtscError(f"switch_margin_for is in s (0: always), got {switch_margin_for}")
         self.max_hold = float(max_hold)
         self.serve_after = float(serve_after)
         if self.serve_after < 0:
@@ -370,6 +381,8 @@ class UniversalCvtsc(Controller):
             actors = [self._load_actor(path) for path in self.weight_files()]
             self.actor = actors[0] if len(actors) == 1 else EnsembleActor(actors)
         self.env, self._held, self._barred, self._previous = env, {}, {}, {}
+        self._chosen_since: dict[str, float] = {}
+        """agent -> since when its previous action has been chosen without a break"""
         if self.guard is not None:
             self.guard.reset(env)
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
@@ -400,10 +413,16 @@ class UniversalCvtsc(Controller):
             for row, (agent, best) in enumerate(zip(deciding, logits.argmax(axis=1), strict=True)):
                 actions[agent] = int(best)
                 previous = self._previous.get(agent)
-                if self.switch_margin > 0 and previous is not None:
+                if self.switch_margin > 0 and previous is not None and self._young(agent):
                     kept = logits[row, previous]
                     if is_allowed_logit(kept) and logits[row, best] - kept < self.switch_margin:
                         actions[agent] = previous
+        if self.switch_margin > 0 and self.switch_margin_for > 0:
+            now = self.env.time
+            self._chosen_since = {
+                a: self._chosen_since.get(a, now) if actions[a] == self._previous.get(a) else now
+                for a in deciding
+            }
         if self.switch_margin > 0:
             self._previous = {a: actions[a] for a in deciding}
         if self.guard is not None:
@@ -415,6 +434,12 @@ class UniversalCvtsc(Controller):
                 if held is None or held[0] != action:
                     self._held[agent] = (action, now)
         return actions
+
+    def _young(self, agent: str) -> bool:
+        """Whether ``agent``'s previous action is young enough for the switch margin."""
+        if self.switch_margin_for <= 0:
+            return True
+        return self.env.time - self._chosen_since.get(agent, self.env.time) < self.switch_margin_for
 
     def _guard_waits(
         self, observations: dict[str, Any], infos: dict[str, dict], actions: dict[str, int]

@@ -12,7 +12,7 @@ judged on held-out nets by ``lights_zero_shot.py --agent-option switch_margin=M`
         --grids 0-7 --workers 2 --out experiments/light-switch-margin-training.json
 
 The table gives, per margin, the geometric mean of each net's travel time over the margin
-0's (the shipped policy), the mean and the largest phase changes per 20 s and junction, and
+0's (no hysteresis), the mean and the largest phase changes per 20 s and junction, and
 the collisions.
 """
 
@@ -52,16 +52,17 @@ def margins(text: str) -> list[float]:
     except ValueError:
         raise argparse.ArgumentTypeError(f"margins look like 0,0.5,1, got {text!r}") from None
     if any(v < 0 for v in values):
-        raise argparse.ArgumentTypeError("a margin is at least 0 (0: the shipped policy)")
+        raise argparse.ArgumentTypeError("a margin is at least 0 (0: no hysteresis)")
     return values
 
 
-def play(task: tuple[str, int, float, str, float, str | None]) -> dict:
-    """One net at one margin: the episode's travel time, throughput, collisions and phase
-    changes per 20 s."""
-    net, net_seed, margin, demand, duration, agent = task
+def play(task: tuple[str, int, float, float, str, float, str | None]) -> dict:
+    """One net at one margin (held for ``margin_for`` s of a choice; 0: always): the
+    episode's travel time, throughput, collisions and phase changes per 20 s."""
+    net, net_seed, margin, margin_for, demand, duration, agent = task
     scenario = as_users_net(get_scenario(net))
-    options = {"switch_margin": margin, **({"agent_file": agent} if agent else {})}
+    options = {"switch_margin": margin, "switch_margin_for": margin_for,
+               **({"agent_file": agent} if agent else {})}  # fmt: skip
     controller = load_controller("tl-universal", **options)
     usage, summary = phase_usage(scenario, controller, demand, EPISODE_SEED + net_seed, duration)
     return {
@@ -98,6 +99,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--margins", type=margins, default=margins("0,0.5,1,2"))
     parser.add_argument("--junctions", type=training_seeds, default=training_seeds("0-7"))
     parser.add_argument("--grids", type=training_seeds, default=training_seeds("0-7"))
+    parser.add_argument(
+        "--margin-for",
+        type=float,
+        default=0.0,
+        help="s of a choice the margin protects (switch_margin_for; 0: always)",
+    )
     parser.add_argument("--agent", help="a light agent file (default: the shipped tl-universal)")
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=3600.0)
@@ -105,13 +112,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     if 0.0 not in args.margins:
-        args.margins.insert(0, 0.0)  # the shipped policy, what every ratio is taken over
+        args.margins.insert(0, 0.0)  # no hysteresis: what every ratio is taken over
     if args.agent and not Path(args.agent).is_file():
         print(f"light_switch_margin: no agent file {args.agent}", file=sys.stderr)
         return 2
     nets = [(f"{JUNCTIONS}:{s}", s) for s in args.junctions]
     nets += [(f"{GRIDS}:{s}", s) for s in args.grids]
-    tasks = [(net, seed, m, args.demand, args.duration, args.agent)
+    if args.margin_for < 0:
+        print("light_switch_margin: --margin-for is in s, at least 0", file=sys.stderr)
+        return 2
+    tasks = [(net, seed, m, args.margin_for, args.demand, args.duration, args.agent)
              for net, seed in nets for m in args.margins]  # fmt: skip
     with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn")) as pool:
         rows = []

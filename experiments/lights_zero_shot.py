@@ -144,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"lights_zero_shot: no agent file {args.agent}", file=sys.stderr)
         return 2
     try:
-        earlier = earlier_baselines(args.baselines, vars(args)) if args.baselines else {}
+        earlier = earlier_baselines(args.baselines, vars(args)) if args.baselines else []
     except CvtscError as exc:
         print(f"lights_zero_shot: {exc}", file=sys.stderr)
         return 2
@@ -155,13 +155,18 @@ def main(argv: list[str] | None = None) -> int:
     nets = held_out_scenarios(
         args.generated, real, args.light_phases, args.min_green, args.grids, args.family
     )
-    for scenario in nets:
+    for position, scenario in enumerate(nets):
         row: dict = {"net": scenario.id}
+        reused = earlier[position] if position < len(earlier) else {}
+        if reused and reused["net"] != scenario.id:
+            print(f"lights_zero_shot: baselines {args.baselines} have {reused['net']} where "
+                  f"this run has {scenario.id}", file=sys.stderr)  # fmt: skip
+            return 2
         for name, options in controllers.items():
             if name == "rs" and scenario.own_lights:
                 continue  # no priority junction to leave to road signs
-            if name in earlier.get(scenario.id, {}):
-                row[name] = earlier[scenario.id][name]
+            if name in reused:
+                row[name] = reused[name]
                 continue
             config = RunConfig(scenario=scenario, controller=name, cav_rate=0.5,
                                demand=args.demand, episodes=args.episodes,
@@ -199,8 +204,10 @@ SETTING_DEFAULTS = {"grids": 0, "family": HELD_OUT_FAMILY}
 """Settings that runs before them did not write down, as those runs had them."""
 
 
-def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
-    """net -> rule controller -> its row, from an earlier run's JSON with the same settings."""
+def earlier_baselines(path: Path, settings: dict) -> list[dict]:
+    """Per net, in the run's order, its id (``net``) and each rule controller's row, from an
+    earlier run's JSON with the same settings. By position, not by id: nets of the package
+    may share a file name (RiLSA's examples), and so a scenario id."""
     try:
         earlier = json.loads(path.read_text())
     except (OSError, ValueError) as exc:
@@ -209,7 +216,8 @@ def earlier_baselines(path: Path, settings: dict) -> dict[str, dict]:
     differ = [k for k in SAME_SETTINGS if ran.get(k) != settings[k]]
     if differ or earlier.get("seed") != SEED:
         raise CvtscError(f"baselines {path} ran other settings: {', '.join(differ) or 'seed'}")
-    return {row["net"]: {n: row[n] for n in RULES if n in row} for row in earlier["nets"]}
+    return [{"net": row["net"], **{n: row[n] for n in RULES if n in row}}
+            for row in earlier["nets"]]  # fmt: skip
 
 
 def print_table(results: list[dict]) -> None:

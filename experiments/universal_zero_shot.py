@@ -35,7 +35,9 @@ import numpy as np
 from readme_block import update_block
 
 from cvtsc_bench.cli import add_controller_options
+from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, VERSION_NAMES
+from cvtsc_bench.learn.policy import resolve_agent_path
 from cvtsc_bench.runner import RunConfig, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario, with_overrides
 
@@ -199,6 +201,10 @@ def main() -> None:
         return
     if args.agent is None:
         parser.error("give --agent FILE (or --table FILE to print a saved run)")
+    try:
+        resolve_agent_path(args.agent)
+    except CvtscError as exc:
+        raise SystemExit(f"--agent: {exc}") from None
     agent = args.controller
     controllers = {
         "rs": (),

@@ -99,6 +99,16 @@ def test_a_saved_zero_shot_run_prints_as_a_table_with_the_bounds_counted(tmp_pat
     assert "at most 0.8x the rule on 1, at most 0.4x road signs on 1, both on 1" in lines[-1]
 
 
+def test_the_zero_shot_study_refuses_a_missing_agent_in_one_line(tmp_path: Path) -> None:
+    missing = subprocess.run(
+        [sys.executable, str(ROOT / "experiments" / "universal_zero_shot.py"), "--agent",
+         str(tmp_path / "none.pt"), "--generated", "1"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert missing.returncode != 0 and missing.stderr.strip().count("\n") == 0
+    assert "none.pt not found" in missing.stderr  # before any episode runs
+
+
 def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
     def times(agent: float, pick: float, hits: int = 0) -> dict:
         return {"cvtsc-universal": {"travel_time_mean": agent, "collisions": hits},
@@ -140,10 +150,12 @@ def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_pat
     lights = _experiment("lights_zero_shot")
     settings = dict.fromkeys(lights.SAME_SETTINGS, 1) | {"agent": "a.pt"}
     row = {"net": "n", "rs": {"travel_time_mean": 9.0}, "tl-universal": {"travel_time_mean": 1.0}}
+    namesake = {"net": "n", "rs": {"travel_time_mean": 5.0}}  # another file of the same name
     earlier = tmp_path / "earlier.json"
-    earlier.write_text(json.dumps({"settings": settings, "seed": lights.SEED, "nets": [row]}))
+    nets = [row, namesake]
+    earlier.write_text(json.dumps({"settings": settings, "seed": lights.SEED, "nets": nets}))
     reused = lights.earlier_baselines(earlier, settings | {"agent": "b.pt"})
-    assert reused == {"n": {"rs": row["rs"]}}
+    assert reused == [{"net": "n", "rs": row["rs"]}, namesake]  # by position: each its own
     with pytest.raises(CvtscError, match="ran other settings: min_green"):
         lights.earlier_baselines(earlier, settings | {"min_green": 5.0})
 
@@ -335,3 +347,5 @@ def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
     assert (base["collisions"], held["collisions"]) == (1, 0)
     _refuses_in_one_line("light_switch_margin.py", ["--margins", "-1", "--out", "x.json"],
                          "a margin is at least 0")  # fmt: skip
+    _refuses_in_one_line("light_switch_margin.py", ["--margin-for", "-1", "--out", "x.json"],
+                         "--margin-for is in s")  # fmt: skip

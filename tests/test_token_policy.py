@@ -314,9 +314,9 @@ class _FlipsBetweenTwoHalts:
         return out
 
 
-def _direct_switches(margin: float) -> int:
+def _direct_switches(margin: float, margin_for: float = 0.0) -> int:
     """How often a busy t3 episode goes straight from one halt to the other."""
-    controller = cvtsc_baseline.UniversalCvtsc(switch_margin=margin)
+    controller = cvtsc_baseline.UniversalCvtsc(switch_margin=margin, switch_margin_for=margin_for)
     controller.actor = _FlipsBetweenTwoHalts()  # set: reset loads no weights
     chosen, _ = _play_t3(controller)
     return sum(1 for a, b in itertools.pairwise(chosen) if a and b and a != b)
@@ -326,6 +326,10 @@ def test_switch_margin_keeps_the_previous_action_against_a_smaller_lead() -> Non
     assert _direct_switches(0.0) > 50  # without it the flipping policy flips
     assert _direct_switches(0.25) == _direct_switches(0.0)  # a lead above the margin wins
     assert _direct_switches(1.0) == 0  # kept while the other leads by less than the margin
+    # for 5 s of a choice only: an older choice gives way to the lead, a young one does not
+    assert 0 < _direct_switches(1.0, margin_for=5.0) < _direct_switches(0.0) / 3
+    with pytest.raises(CvtscError, match="switch_margin_for"):
+        cvtsc_baseline.UniversalCvtsc(switch_margin_for=-1)
     with pytest.raises(CvtscError, match="switch_margin"):
         cvtsc_baseline.UniversalCvtsc(switch_margin=-1)
 
