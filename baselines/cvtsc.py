@@ -22,7 +22,7 @@ from cvtsc_bench.controllers import Controller
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path
 from cvtsc_bench.observation import SlotObservation
-from cvtsc_bench.tokens import PHASE_FEATURES, action_features, resting_action
+from cvtsc_bench.tokens import resting_action
 
 
 def agents_folder(scenario_name: str) -> Path:
@@ -394,9 +394,8 @@ class UniversalCvtsc(Controller):
         policy = AgentFile.load(path).policy
         if not isinstance(policy, TokenActorCritic):
             raise CvtscError(f"{path} is not a layout-free (token) agent")
-        want = len(action_features(self.controls == "signals"))
-        if policy.action_features != want:
-            kind = "light (phase)" if want == len(PHASE_FEATURES) else "courtesy"
+        if policy.signals != (self.controls == "signals"):
+            kind = "light (phase)" if self.controls == "signals" else "courtesy"
             raise CvtscError(f"{path} is not a layout-free {kind} agent")
         return policy.frozen()
 

@@ -76,6 +76,7 @@ class AgentState:
                 inter, zone_range, duration, not self.lights, n_actions[control],
                 limits=token_limits, phases=self.phases if self.signals else None,
                 phase_clock=self.phase_clock if self.signals else None, exit_queue=exit_queue,
+                action_clock=None if self.lights else self.action_clock,
             )  # fmt: skip
         else:
             self.encoder = SlotObservation(inter, zone_range, duration, cav_flag=not self.lights)
@@ -102,6 +103,10 @@ class AgentState:
     def phase_clock(self) -> tuple[int, float]:
         """The green phase shown, or being changed to, and its seconds of green so far."""
         return (self.target if self.amber_left else self.phase), float(self.green_for)
+
+    def action_clock(self) -> tuple[int, float]:
+        """Courtesy: the action in force (the last one chosen) and when it was chosen."""
+        return self.action, self.action_since
 
     def amber_state(self, target: int) -> str:
         """Amber from the current phase towards ``target``: links losing green go yellow, and
@@ -148,6 +153,8 @@ class AgentState:
         """vehicles in the zone after the last step"""
         self.has_cav = False
         self.action = 0
+        self.action_since = 0.0
+        """s of the episode when ``action`` was chosen (it has been in force since)"""
         self.phase = 0
         """Signalized variant: the green phase shown (or left, during amber)."""
         self.amber_left = 0

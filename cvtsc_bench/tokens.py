@@ -17,8 +17,10 @@ can read any junction:
   descriptor; ``vehicle_movement`` points at its movement token;
 * an **action token** per action of the env, in the env's action order (token k is action k):
   is it action 0 (road signs), how many movements it halts and frees, how many of those are on
-  the main road; ``halts`` and ``frees`` say which movement tokens, ``yields`` is the foe relation
-  (row yields to column);
+  the main road, whether it is the action in force (chosen at the last decision) and for how
+  long it has been (``current``, ``held_time``: the rule and the planners hold a halt for a
+  while, which a policy cannot tell from the zone alone); ``halts`` and ``frees`` say which
+  movement tokens, ``yields`` is the foe relation (row yields to column);
 * on the signalized variant the actions are green phases, so each action token is a **phase
   token** (:data:`PHASE_FEATURES`): whether it is the green shown now and for how long (choosing
   it keeps it), and the shares of movements it gives green, protected (no green foe) and
@@ -69,7 +71,11 @@ VEHICLE_FEATURES = (
     "distance", "speed", "time_in_zone", "is_cav", "inside_junction", "movement_known",
     *MOVEMENT_DESCRIPTOR,
 )  # fmt: skip
-ACTION_FEATURES = ("road_signs", "halted_share", "freed_share", "halted_main_share")
+ACTION_FEATURES = (
+    "road_signs", "halted_share", "freed_share", "halted_main_share", "current", "held_time",
+)  # fmt: skip
+"""A courtesy action token's features. Features are only ever appended here: older agents load
+with a zero weight for each new one (``token_policy.TokenEncoder``)."""
 PHASE_FEATURES = (
     "current", "green_time", "green_share", "protected_share", "permissive_share",
     "green_main_share",
@@ -171,10 +177,12 @@ class TokenObservation:
         phases: tuple[frozenset[int], ...] | None = None,
         phase_clock: Callable[[], tuple[int, float]] | None = None,
         exit_queue: Callable[[str], float] | None = None,
+        action_clock: Callable[[], tuple[int, float]] | None = None,
     ) -> None:
         """``phases``: the actions are these green phases (the signalized variant): a phase
         token halts the movements it gives red and frees those it gives green;
         ``phase_clock`` tells the phase shown (or being changed to) and its green seconds;
+        ``action_clock`` (courtesy) the action in force and since when (s of the episode);
         ``exit_queue(edge)`` how far a standing queue on an exit edge reaches (0 without it)."""
         self.limits = limits or TokenLimits()
         n_mov = len(inter.movements)
@@ -186,6 +194,7 @@ class TokenObservation:
             )
         self.inter = inter
         self.phases, self.phase_clock = phases, phase_clock
+        self.action_clock = action_clock
         self.exit_queue = exit_queue
         self.inv_range = 1.0 / zone_range
         self.cav_flag = cav_flag
@@ -270,6 +279,7 @@ class TokenObservation:
                 obs["actions"][k] = (
                     float(not halted), len(halted) / n_mov, len(freed) / n_mov,
                     sum(inter.movements[i].main_road for i in halted) / n_mov,
+                    0.0, 0.0,  # current, held_time: set by encode
                 )  # fmt: skip
             for i in halted:
                 obs["halts"][k, self.token_of[i]] = 1.0
@@ -282,7 +292,8 @@ class TokenObservation:
 
     def empty(self, block: np.ndarray, offset: int) -> dict[str, np.ndarray]:
         """The observation of an empty zone (``block``, ``offset``: unused here); on the
-        signalized variant with the phase shown and its green time."""
+        signalized variant with the phase shown and its green time (a courtesy agent with an
+        empty zone takes no decision, and its tokens show no action in force)."""
         obs = {key: value.copy() for key, value in self._empty.items()}
         if self.phase_clock is not None:
             shown, green = self.phase_clock()
@@ -332,6 +343,9 @@ class TokenObservation:
             for token, edge in self.exits:
                 movements[token, column] = self.exit_queue(edge)
         if self.phases is None:
+            if self.action_clock is not None and rows:  # an empty zone's shows none (empty)
+                action, since = self.action_clock()
+                obs["actions"][action, -2:] = (1.0, (now - since) * inv_time)
             vehicles_at = movements[:, state + MOVEMENT_STATE.index("vehicles")]
             inside_at = movements[:, state + MOVEMENT_STATE.index("inside_junction")]
             frees_someone = obs["frees"] @ (vehicles_at - inside_at) > 0.5 / COUNT_SCALE

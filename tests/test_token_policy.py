@@ -408,6 +408,50 @@ def test_agents_saved_before_the_exit_queue_feature_load_and_act_the_same() -> N
     optimizer = make_optimizer(loaded, TrainConfig(observation="tokens"))
     weight = loaded.actor.movement[0].weight
     optimizer.state[weight] = {"exp_avg": old[keys[0]].clone(), "step": torch.tensor(3.0)}
-    widen_optimizer_moments(optimizer)
+    widen_optimizer_moments(loaded, optimizer)
     moment = optimizer.state[weight]["exp_avg"]
     assert moment.shape == weight.shape and not moment[:, column].any()
+
+
+def test_agents_saved_before_the_action_clock_load_and_act_the_same(tmp_path: Path) -> None:
+    """A courtesy agent saved with the four action features before ``current`` and
+    ``held_time`` loads with zero weights for them: the same logits as before, whatever the
+    new features say; its optimizer moments widen too; the shipped one loads so."""
+    from cvtsc_bench.learn.policy import AgentFile
+    from cvtsc_bench.learn.token_policy import widen_optimizer_moments
+    from cvtsc_bench.tokens import ACTION_FEATURES
+
+    obs = stack([_busy_observation("t3"), _busy_observation("random-junction:9")])
+    obs["actions"][:, 1, ACTION_FEATURES.index("current")] = 1.0
+    obs["actions"][:, 1, ACTION_FEATURES.index("held_time")] = 0.3
+    torch.manual_seed(4)
+    net = TokenActorCritic()
+    for parameter in net.parameters():
+        torch.nn.init.normal_(parameter, std=0.2)
+    old_features = ACTION_FEATURES.index("current")
+    key = "actor.action.0.weight"
+    with torch.no_grad():
+        net.state_dict()[key][:, old_features : len(ACTION_FEATURES)] = 0.0
+        logits, values = net({k: torch.as_tensor(v) for k, v in obs.items()})
+    old = {k: v.clone() for k, v in net.state_dict().items()}
+    old[key] = torch.cat([old[key][:, :old_features], old[key][:, len(ACTION_FEATURES) :]], 1)
+    loaded = TokenActorCritic()
+    loaded.load_state_dict(old)
+    with torch.no_grad():
+        again, values_again = loaded({k: torch.as_tensor(v) for k, v in obs.items()})
+    assert torch.allclose(again, logits, atol=1e-6) and torch.equal(values_again, values)
+    optimizer = make_optimizer(loaded, TrainConfig(observation="tokens"))
+    weight = loaded.actor.action[0].weight
+    optimizer.state[weight] = {"exp_avg": old[key].clone(), "step": torch.tensor(3.0)}
+    widen_optimizer_moments(loaded, optimizer)
+    moment = optimizer.state[weight]["exp_avg"]
+    assert moment.shape == weight.shape
+    assert not moment[:, old_features : len(ACTION_FEATURES)].any()
+    shipped_file = cvtsc_baseline.universal_weights()
+    assert shipped_file is not None
+    agent = AgentFile.load(shipped_file).policy
+    assert not agent.signals and agent.action_features == len(ACTION_FEATURES)
+    assert not agent.actor.action[0].weight[:, old_features : len(ACTION_FEATURES)].any()
+    saved = tmp_path / "new.pt"
+    AgentFile(policy=loaded, meta={}).save(saved)
+    assert not AgentFile.load(saved).policy.signals

@@ -234,3 +234,43 @@ def test_a_teachers_choice_the_observation_bars_is_learned_as_road_signs() -> No
     obs = {"action_allowed": np.array([1.0, 0.0, 1.0], np.float32)}
     assert [allowed_label(obs, k) for k in range(3)] == [0, 0, 2]
     assert allowed_label(np.zeros(4, np.float32), 3) == 3  # slot observations: as chosen
+
+
+def test_courtesy_action_tokens_show_the_action_in_force_and_for_how_long() -> None:
+    """``current`` and ``held_time``: after an agent chooses an action, its next observations
+    mark that action's token, with the seconds since it was chosen (kept while it is chosen
+    again, restarted when it changes); an empty zone's observation marks none."""
+    from cvtsc_bench.observation import TIME_SCALE
+    from cvtsc_bench.tokens import ACTION_FEATURES
+
+    current, held = ACTION_FEATURES.index("current"), ACTION_FEATURES.index("held_time")
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1000-2000", duration=400,
+                           observation="tokens")  # fmt: skip
+    (agent,) = env.possible_agents
+    last = {"action": 0, "since": 0.0}  # as reset leaves every agent
+    checked = {"kept": 0, "changed": 0, "empty": 0}
+
+    def act(observations: dict, infos: dict) -> dict[str, int]:
+        obs, now = observations[agent], infos[agent]["time"]
+        marked = np.flatnonzero(obs["actions"][:, current])
+        if infos[agent]["vehicles"]:
+            assert marked.tolist() == [last["action"]]
+            assert obs["actions"][marked[0], held] == pytest.approx(
+                (now - last["since"]) / TIME_SCALE
+            )
+            checked["kept" if now - last["since"] > 1 else "changed"] += 1
+        else:
+            assert not obs["actions"][:, current:].any()
+            checked["empty"] += 1
+        # a halt for 20 s, then road signs for 20 s, where allowed
+        want = 1 if (now // 20) % 2 and obs["action_allowed"][1] else 0
+        action = want if infos[agent]["needs_action"] else 0
+        if action != last.get("action"):
+            last.update(action=action, since=now)
+        return {agent: action}
+
+    try:
+        play_episode(env, 5, act)
+    finally:
+        env.close()
+    assert checked["kept"] > 20 and checked["changed"] > 5 and checked["empty"] > 0

@@ -100,7 +100,7 @@ class AgentFile:
             width, layers, heads = self.policy.shape
             payload: dict[str, Any] = {
                 "format": TOKEN_FORMAT, "width": width, "layers": layers, "heads": heads,
-                "action_features": self.policy.action_features,
+                "action_features": self.policy.action_features, "signals": self.policy.signals,
                 "state": _half(self.policy.state_dict()), "meta": meta,
             }  # fmt: skip
         else:
@@ -125,10 +125,11 @@ class AgentFile:
         kind = payload.get("format") if isinstance(payload, dict) else None
         if kind == TOKEN_FORMAT:
             from cvtsc_bench.learn.token_policy import TokenActorCritic
-            from cvtsc_bench.tokens import ACTION_FEATURES
+            from cvtsc_bench.tokens import PHASE_FEATURES
 
-            features = payload.get("action_features", len(ACTION_FEATURES))  # absent: courtesy
-            net = TokenActorCritic(payload["width"], payload["layers"], payload["heads"], features)
+            # files from before "signals" was saved: light agents had phase tokens' width
+            signals = payload.get("signals", payload.get("action_features") == len(PHASE_FEATURES))
+            net = TokenActorCritic(payload["width"], payload["layers"], payload["heads"], signals)
             net.load_state_dict({k: v.float() for k, v in payload["state"].items()})
             return cls(policy=net.eval(), meta=json.loads(payload["meta"]))
         if kind != FORMAT:

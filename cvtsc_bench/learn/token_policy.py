@@ -27,10 +27,10 @@ from torch import nn
 
 from cvtsc_bench.learn.inference import MASKED_LOGIT, draw, log_softmax, stack
 from cvtsc_bench.tokens import (
-    ACTION_FEATURES,
     MOVEMENT_DESCRIPTOR,
     MOVEMENT_STATE,
     VEHICLE_FEATURES,
+    action_features,
 )
 
 KEYS = (
@@ -72,19 +72,41 @@ def widen_movement_input(weight: torch.Tensor) -> torch.Tensor:
     missing = n_desc + n_state + width + 1 - weight.shape[1]
     if not 0 < missing <= n_state:
         return weight
-    at = n_desc + n_state - missing
-    zeros = weight.new_zeros(width, missing)
+    return _zero_columns(weight, n_desc + n_state - missing, missing)
+
+
+def widen_action_input(weight: torch.Tensor, features: int) -> torch.Tensor:
+    """An action embedding's first weight (or a moment of it) saved before its token had
+    ``features`` features (``tokens.ACTION_FEATURES`` grew), with zero columns for the new
+    ones, which come last among the features. Others unchanged."""
+    if weight.dim() != 2:
+        return weight
+    missing = features + 2 * weight.shape[0] - weight.shape[1]
+    if not 0 < missing < features:
+        return weight
+    return _zero_columns(weight, features - missing, missing)
+
+
+def _zero_columns(weight: torch.Tensor, at: int, count: int) -> torch.Tensor:
+    zeros = weight.new_zeros(weight.shape[0], count)
     return torch.cat([weight[:, :at], zeros, weight[:, at:]], 1)
 
 
-def widen_optimizer_moments(optimizer: torch.optim.Optimizer) -> None:
-    """After loading an optimizer state saved before ``MOVEMENT_STATE`` grew: the moments of
-    the movement embeddings' first weights get the same zero columns as the weights."""
+def widen_optimizer_moments(policy: nn.Module, optimizer: torch.optim.Optimizer) -> None:
+    """After loading an optimizer state saved before a token's features grew: the moments
+    of the widened first weights get the same zero columns as the weights."""
+    widen = {}
+    for name, param in policy.named_parameters():
+        if name.endswith("action.0.weight"):
+            features = param.shape[1] - 2 * param.shape[0]
+            widen[param] = lambda w, f=features: widen_action_input(w, f)
+        else:
+            widen[param] = widen_movement_input
     for group in optimizer.param_groups:
         for param in group["params"]:
             for key, value in optimizer.state.get(param, {}).items():
                 if torch.is_tensor(value) and value.shape != param.shape:
-                    optimizer.state[param][key] = widen_movement_input(value)
+                    optimizer.state[param][key] = widen[param](value)
 
 
 def _mlp(inputs: int, width: int, outputs: int) -> nn.Sequential:
@@ -144,23 +166,27 @@ class TokenEncoder(nn.Module):
     ``actions``, each action token embedded with the movements it halts and frees."""
 
     def __init__(
-        self, width: int, layers: int, heads: int, actions: bool = True,
-        action_features: int = len(ACTION_FEATURES),
-    ) -> None:  # fmt: skip
+        self, width: int, layers: int, heads: int, actions: bool = True, signals: bool = False
+    ) -> None:
+        """``signals``: the action tokens are phase tokens (``tokens.PHASE_FEATURES``)."""
         super().__init__()
+        self.action_features = len(action_features(signals))
         self.vehicle = _mlp(len(VEHICLE_FEATURES), width, width)
         n_movement = len(MOVEMENT_DESCRIPTOR) + len(MOVEMENT_STATE)
         self.movement = _mlp(n_movement + width + 1, width, width)
         self.relations = nn.ModuleList(_RelationAttention(width, heads) for _ in range(layers))
         self.final_norm = nn.LayerNorm(width)  # the residual stream grows; heads read it normed
-        self.action = _mlp(action_features + 2 * width, width, width) if actions else None
+        self.action = _mlp(self.action_features + 2 * width, width, width) if actions else None
 
     def _load_from_state_dict(self, state_dict: dict, prefix: str, *args: Any) -> None:
-        """Agents saved before a movement state feature was added load with a zero weight for
-        it (:func:`widen_movement_input`)."""
+        """Agents saved before a movement state or action feature was added load with a zero
+        weight for it (:func:`widen_movement_input`, :func:`widen_action_input`)."""
         key = f"{prefix}movement.0.weight"
         if key in state_dict:
             state_dict[key] = widen_movement_input(state_dict[key])
+        key = f"{prefix}action.0.weight"
+        if key in state_dict:
+            state_dict[key] = widen_action_input(state_dict[key], self.action_features)
         super()._load_from_state_dict(state_dict, prefix, *args)
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor | None, torch.Tensor]:
@@ -214,16 +240,16 @@ class TokenActorCritic(nn.Module):
     Hence a final LayerNorm on the movement tokens and one on the pointer's input."""
 
     def __init__(
-        self, width: int = 64, layers: int = 2, heads: int = 4,
-        action_features: int = len(ACTION_FEATURES),
-    ) -> None:  # fmt: skip
-        """``action_features``: the action tokens' width, courtesy actions' by default; the
-        light policy's are phase tokens (``tokens.PHASE_FEATURES``)."""
+        self, width: int = 64, layers: int = 2, heads: int = 4, signals: bool = False
+    ) -> None:
+        """``signals``: the light policy, whose action tokens are phase tokens
+        (``tokens.PHASE_FEATURES``); else courtesy actions (``tokens.ACTION_FEATURES``)."""
         super().__init__()
         self.width, self.layers, self.heads = width, layers, heads
         self.shape = (width, layers, heads)
-        self.action_features = action_features
-        self.actor = TokenEncoder(width, layers, heads, action_features=action_features)
+        self.signals = signals
+        self.actor = TokenEncoder(width, layers, heads, signals=signals)
+        self.action_features = self.actor.action_features
         self.critic = TokenEncoder(width, layers, heads, actions=False)
         self.pointer = nn.Sequential(
             nn.LayerNorm(2 * width), nn.Linear(2 * width, width), nn.Tanh(), nn.Linear(width, 1)

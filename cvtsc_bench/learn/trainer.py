@@ -48,7 +48,6 @@ from cvtsc_bench.learn.rollout import (
 )
 from cvtsc_bench.learn.token_policy import TokenActorCritic, widen_optimizer_moments
 from cvtsc_bench.sumo_home import sumo_version
-from cvtsc_bench.tokens import action_features
 from cvtsc_bench.workers import RayExecutor, process_pool
 
 EVAL_SEED = 900_000
@@ -58,8 +57,8 @@ EVAL_SEED = 900_000
 def build_policies(config: TrainConfig) -> dict[str, ActorCritic | TokenActorCritic]:
     """One fresh network per junction layout of the scenario; tokens: one for all."""
     if config.observation == TOKENS:
-        features = action_features(controls_of(config) == "signals")
-        return {TOKENS: TokenActorCritic(width=config.token_width, action_features=len(features))}
+        signals = controls_of(config) == "signals"
+        return {TOKENS: TokenActorCritic(width=config.token_width, signals=signals)}
     env = make_env(config, 10.0, "0-0", 0)
     try:
         keys = sorted({layout_key(env, a) for a in env.possible_agents})
@@ -184,7 +183,7 @@ class Trainer:
             p.load_state_dict(state["policies"][k])
         for k, o in trainer.optimizers.items():
             o.load_state_dict(grouped_optimizer_state(trainer.policies[k], state["optimizers"][k]))
-            widen_optimizer_moments(o)
+            widen_optimizer_moments(trainer.policies[k], o)
         trainer.iteration = state["iteration"]
         trainer.sim_seconds = state["sim_seconds"]
         trainer.decisions = state["decisions"]
