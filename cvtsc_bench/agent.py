@@ -104,6 +104,11 @@ class AgentState:
         """The green phase shown, or being changed to, and its seconds of green so far."""
         return (self.target if self.amber_left else self.phase), float(self.green_for)
 
+    def choose(self, action: int, now: float) -> None:
+        """Courtesy: ``action`` is in force from ``now`` (its clock restarts only on a change)."""
+        if action != self.action:
+            self.action, self.action_since = action, now
+
     def action_clock(self) -> tuple[int, float]:
         """Courtesy: the action in force (the last one chosen) and when it was chosen."""
         return self.action, self.action_since

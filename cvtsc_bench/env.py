@@ -256,8 +256,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         still: set[str] = set()
         for agent_id in sorted(acting, key=self._order.__getitem__):
             state = self._agents[agent_id]
-            if int(actions[agent_id]) != state.action:
-                state.action, state.action_since = int(actions[agent_id]), self._time
+            state.choose(int(actions[agent_id]), self._time)
             if state.action or state.commanded:
                 actuator.apply(state)
                 if state.action or state.commanded:  # halting, or a stop still to cancel
