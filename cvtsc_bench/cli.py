@@ -11,6 +11,7 @@ import json
 import math
 import os
 import signal
+import subprocess
 import sys
 import threading
 from pathlib import Path
@@ -58,6 +59,45 @@ def _controller_option(text: str) -> tuple[str, Any]:
         except ValueError:
             pass
     return key, raw
+
+
+ENV_SET_SUMO_OPTIONS = frozenset({
+    "n", "net-file", "r", "route-files", "c", "configuration-file", "seed", "b", "begin", "e",
+    "end", "step-length", "time-to-teleport", "collision.check-junctions", "collision.action",
+    "statistic-output", "collision-output", "no-step-log", "no-warnings", "start",
+    "quit-on-end",
+})  # fmt: skip
+"""SUMO options the env sets itself (files, seeds, timing, collision handling and records)."""
+
+
+def _sumo_option(text: str) -> tuple[str, str]:
+    """``NAME=VALUE`` -> ("--NAME", "VALUE") for SUMO, refusing what the env sets itself."""
+    name, sep, value = text.partition("=")
+    name = name.lstrip("-")
+    if not sep or not name or not value:
+        raise argparse.ArgumentTypeError(
+            f"a SUMO option looks like NAME=VALUE (e.g. time-to-impatience=0), got {text!r}"
+        )
+    if name in ENV_SET_SUMO_OPTIONS:
+        raise argparse.ArgumentTypeError(f"SUMO's --{name} is set by the env itself")
+    return f"--{name}", value
+
+
+def check_sumo_options(scenario_options: tuple[str, ...], options: tuple[str, ...]) -> None:
+    """Fail in one line, before any episode, on an option name SUMO does not know or one the
+    scenario sets already."""
+    if not options:
+        return
+    from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary
+
+    ensure_sumo_home()
+    command = [sumo_binary(), *scenario_options, *options, "--version"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    errors = [line for line in (done.stdout + done.stderr).splitlines()
+              if line.strip() and not line.strip().startswith("Possible synonym")]  # fmt: skip
+    if done.returncode != 0 or (errors and errors[0].startswith("Error")):
+        detail = " ".join(line.strip() for line in errors[:2])
+        raise CvtscError(f"SUMO refuses the --sumo-option given: {detail}")
 
 
 def _positive(kind: type) -> Any:
@@ -117,6 +157,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--duration", type=_positive_float, help="episode length in s")
     run.add_argument("--seed", type=int, default=0, help="seed of episode 0 (episode i: seed+i)")
     run.add_argument("--workers", type=_positive_int, default=1, help="worker processes")
+    run.add_argument(
+        "--sumo-option",
+        type=_sumo_option,
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="an extra SUMO option for every episode (repeatable), e.g. time-to-impatience=0; "
+        "recorded with the results",
+    )
     run.add_argument("--out", type=Path, help="folder for route files and CSVs")
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     run.add_argument("--gui", action="store_true", help="watch the run in sumo-gui")
@@ -244,6 +293,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if cav_rate is None and scenario.route_file is None:
         cav_rate = 0.5
     spec = scenario.parse_demand(args.demand)  # validate before starting any worker
+    sumo_options = tuple(part for option in args.sumo_option for part in option)
+    check_sumo_options(scenario.sumo_options, sumo_options)
     if spec.kind != "counts" and spec.high <= 0 and scenario.route_file is None:
         raise CvtscError(f"demand {spec.label} v/h generates no vehicle: give a flow above 0")
     config = RunConfig(
@@ -257,6 +308,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         workers=1 if args.gui else args.workers,
         gui=args.gui,
         controller_options=tuple(args.controller_option),
+        sumo_options=sumo_options,
     )
     result = run(config, progress=not (args.no_progress or args.json))
     for note in result.notes:

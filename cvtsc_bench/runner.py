@@ -44,6 +44,8 @@ class RunConfig:
     gui: bool = False
     controller_options: tuple[tuple[str, Any], ...] = ()
     """Keyword arguments for the controller's constructor (e.g. a rule's threshold)."""
+    sumo_options: tuple[str, ...] = ()
+    """SUMO options for every episode beside the scenario's (``run --sumo-option``)."""
 
 
 @dataclass
@@ -110,6 +112,7 @@ def run_episode(config: RunConfig, index: int) -> EpisodeResult:
         gui=config.gui,
         control=control_of(controller, config.scenario),
         observation=observation_of(controller, config.scenario),
+        sumo_options=config.sumo_options,
     )
     reset = getattr(controller, "reset", None)
 
@@ -226,7 +229,7 @@ def run(config: RunConfig, progress: bool = True) -> RunResult:
         [row for e in result.episodes for row in e.trips],
         [e.safety for e in result.episodes],
     )
-    env_options = config.scenario.sumo_options
+    env_options = (*config.scenario.sumo_options, *config.sumo_options)
     result.sumo_options = (*env_options, "--seed", f"{config.seed}+episode")
     return result
 

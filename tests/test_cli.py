@@ -286,3 +286,33 @@ def test_bad_controller_option(capsys) -> None:
     for malformed in ("threshold", "2x=1"):
         _argparse_bad(capsys, [*args, "--controller-option", malformed], "KEY=VALUE")
     _bad(capsys, [*args, "--controller-option", "nope=1"], "could not be created")
+
+
+def test_an_extra_sumo_option_runs_every_episode_and_is_recorded(capsys) -> None:
+    """``--sumo-option NAME=VALUE`` reaches SUMO (driver impatience off changes the traffic
+    of a heavy t3 hour's first 600 s) and is recorded with the results."""
+    args = ["--scenario", "t3", "--demand", "2000-3000", "--episodes", "1", "--duration", "600"]
+    plain = _json_run(capsys, *args)
+    patient = _json_run(capsys, *args, "--sumo-option", "time-to-impatience=0")
+    assert patient["sumo_options"][-4:-2] == ["--time-to-impatience", "0"]
+    assert "--time-to-impatience" not in plain["sumo_options"]
+    assert patient["travel_time_mean"] != plain["travel_time_mean"]
+
+
+@pytest.mark.parametrize(
+    ("option", "needle"),
+    [("no-such-option=1", "No option with the name 'no-such-option'"),
+     ("time-to-impatience=0", "already set")],
+)  # fmt: skip
+def test_a_sumo_option_sumo_refuses_fails_in_one_line(capsys, option: str, needle: str) -> None:
+    # corridor-v1 sets --time-to-impatience 0 itself
+    _bad(capsys, ["run", "--scenario", "corridor-v1", "--sumo-option", option], needle)
+
+
+@pytest.mark.parametrize(
+    ("option", "needle"), [("seed=3", "set by the env"), ("--end", "NAME=VALUE")]
+)
+def test_a_sumo_option_the_env_sets_or_a_malformed_one_is_refused(
+    capsys, option: str, needle: str
+) -> None:
+    _argparse_bad(capsys, ["run", "--scenario", "t3", f"--sumo-option={option}"], needle)
