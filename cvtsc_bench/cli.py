@@ -378,10 +378,10 @@ def _cmd_train(args: argparse.Namespace) -> int:
             if key.startswith("config_") and v is not None
         },
     }
-    if args.net is not None and args.config is None:
+    if args.net is not None and args.config is None and args.resume is None:
         _fine_tune_universal_by_default(args, overrides)
     if args.resume is not None:
-        trainer = Trainer.resume(args.resume, total_steps=args.steps, workers=args.workers)
+        trainer = Trainer.resume(args.resume, **_resume_overrides(args, overrides))
     else:
         recipe = args.config
         if recipe is None and universal:
@@ -405,6 +405,24 @@ def _cmd_train(args: argparse.Namespace) -> int:
     final = trainer.train(progress=not args.no_progress, ray_address=args.ray)
     print(f"trained {trainer.config.scenario} {trainer.config.controller}: {final}")
     return 0
+
+
+FIXED_ON_RESUME = ("scenario", "controller", "observation", "token_width", "hidden")
+"""TrainConfig fields a resumed run keeps: what it trains on and the networks' shape."""
+
+
+def _resume_overrides(args: argparse.Namespace, overrides: dict) -> dict:
+    """The settings given beside ``--resume`` (e.g. ``--steps``, ``--dagger-iterations``),
+    which the resumed run takes; one line for those it cannot change."""
+    if args.config is not None:
+        raise CvtscError("--config starts a run; --resume continues one with its own config")
+    given = {k: v for k, v in overrides.items() if v is not None}
+    fixed = [k for k in FIXED_ON_RESUME if k in given]
+    if fixed:
+        flags = ", ".join("--" + ("net or --scenario" if k == "scenario" else k.replace("_", "-"))
+                          for k in fixed)  # fmt: skip
+        raise CvtscError(f"a resumed run keeps its {flags}: start a new run to change it")
+    return given
 
 
 def _fine_tune_universal_by_default(args: argparse.Namespace, overrides: dict) -> None:

@@ -209,3 +209,27 @@ def test_every_config_field_is_a_documented_train_flag(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     written = TrainConfig.from_toml(out / "config.toml")
     assert written.learning_rate == 0.001 and written.hidden == (16, 16)
+
+
+def test_train_resume_takes_the_settings_given_beside_it(tmp_path: Path, capsys) -> None:
+    """``train --resume RUN --steps N --epochs K``: the resumed run takes them (they were
+    once silently dropped); what fixes the run (its scenario, networks) is refused in one
+    line, and so is a --config."""
+    from cvtsc_bench.cli import main
+
+    out = tmp_path / "run"
+    Trainer(TrainConfig(**TINY), out).train(progress=False)
+    args = ["train", "--resume", str(out), "--no-progress"]
+    assert main([*args, "--steps", "600", "--epochs", "1"]) == 0
+    state = torch.load(out / "checkpoint.pt", map_location="cpu", weights_only=False)
+    assert state["config"]["epochs"] == 1 and state["sim_seconds"] == 600
+    capsys.readouterr()
+    refused = [
+        (["--scenario", "tulla"], "keeps its --net or --scenario"),
+        (["--token-width", "16"], "keeps its --token-width"),
+        (["--config", str(tmp_path / "x.toml")], "--config starts a run"),
+    ]
+    for extra, needle in refused:
+        assert main([*args, *extra]) != 0
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and needle in err, err
