@@ -61,24 +61,27 @@ def _controller_option(text: str) -> tuple[str, Any]:
     return key, raw
 
 
-ENV_SET_SUMO_OPTIONS = frozenset({
+EPISODE_SUMO_OPTIONS = frozenset({
     "n", "net-file", "r", "route-files", "c", "configuration-file", "seed", "b", "begin", "e",
-    "end", "step-length", "time-to-teleport", "collision.check-junctions", "collision.action",
-    "statistic-output", "collision-output", "no-step-log", "no-warnings", "start",
+    "end", "statistic-output", "collision-output", "no-step-log", "no-warnings", "start",
     "quit-on-end",
 })  # fmt: skip
-"""SUMO options the env sets itself (files, seeds, timing, collision handling and records)."""
+"""SUMO options each episode sets itself (files, seed, timing, records, the GUI's start);
+beside them every scenario's ``PINNED_SUMO_OPTIONS``."""
 
 
 def _sumo_option(text: str) -> tuple[str, str]:
     """``NAME=VALUE`` -> ("--NAME", "VALUE") for SUMO, refusing what the env sets itself."""
+    from cvtsc_bench.scenario import PINNED_SUMO_OPTIONS
+
     name, sep, value = text.partition("=")
     name = name.lstrip("-")
     if not sep or not name or not value:
         raise argparse.ArgumentTypeError(
             f"a SUMO option looks like NAME=VALUE (e.g. time-to-impatience=0), got {text!r}"
         )
-    if name in ENV_SET_SUMO_OPTIONS:
+    pinned = {option.lstrip("-") for option in PINNED_SUMO_OPTIONS[::2]}
+    if name in EPISODE_SUMO_OPTIONS or name in pinned:
         raise argparse.ArgumentTypeError(f"SUMO's --{name} is set by the env itself")
     return f"--{name}", value
 

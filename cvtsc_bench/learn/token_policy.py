@@ -95,18 +95,15 @@ def _zero_columns(weight: torch.Tensor, at: int, count: int) -> torch.Tensor:
 def widen_optimizer_moments(policy: nn.Module, optimizer: torch.optim.Optimizer) -> None:
     """After loading an optimizer state saved before a token's features grew: the moments
     of the widened first weights get the same zero columns as the weights."""
-    widen = {}
     for name, param in policy.named_parameters():
-        if name.endswith("action.0.weight"):
-            features = param.shape[1] - 2 * param.shape[0]
-            widen[param] = lambda w, f=features: widen_action_input(w, f)
-        else:
-            widen[param] = widen_movement_input
-    for group in optimizer.param_groups:
-        for param in group["params"]:
-            for key, value in optimizer.state.get(param, {}).items():
-                if torch.is_tensor(value) and value.shape != param.shape:
-                    optimizer.state[param][key] = widen[param](value)
+        for key, value in optimizer.state.get(param, {}).items():
+            if not torch.is_tensor(value) or value.shape == param.shape:
+                continue
+            if name.endswith("action.0.weight"):
+                features = param.shape[1] - 2 * param.shape[0]
+                optimizer.state[param][key] = widen_action_input(value, features)
+            else:
+                optimizer.state[param][key] = widen_movement_input(value)
 
 
 def _mlp(inputs: int, width: int, outputs: int) -> nn.Sequential:
