@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from cvtsc_bench.learn.adam import FusedAdam
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Observation
 from cvtsc_bench.learn.token_policy import trim
@@ -28,17 +29,17 @@ def _take(obs: torch.Tensor | dict[str, torch.Tensor], idx: torch.Tensor) -> Any
     return obs[idx]
 
 
-def make_optimizer(policy: Any, cfg: TrainConfig) -> torch.optim.Optimizer:
+def make_optimizer(policy: Any, cfg: TrainConfig) -> FusedAdam:
     """Adam for the slot policies (as their shipped agents were trained); AdamW for the token
     policy, whose decay must not act like a gradient when the policy's own is small (see
     ``TokenActorCritic``), with the policy's and the value's parameters as two groups, so that
-    each can have its own learning rate (``TrainConfig.policy_learning_rate``)."""
+    each can have its own learning rate (``TrainConfig.policy_learning_rate``). Both are
+    torch's fused kernels without ``torch.optim``'s import of its compiler (:mod:`.adam`)."""
     groups = policy.parameter_groups()
     if len(groups) == 1:
-        return torch.optim.Adam(groups[0], lr=cfg.learning_rate, weight_decay=cfg.weight_decay,
-                                fused=True)  # fmt: skip
-    return torch.optim.AdamW([{"params": g} for g in groups], lr=cfg.learning_rate,
-                             weight_decay=cfg.weight_decay, fused=True)  # fmt: skip
+        return FusedAdam(groups[0], lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    return FusedAdam([{"params": g} for g in groups], lr=cfg.learning_rate,
+                     weight_decay=cfg.weight_decay, decoupled=True)  # fmt: skip
 
 
 def grouped_optimizer_state(policy: Any, state: dict[str, Any]) -> dict[str, Any]:
@@ -63,7 +64,7 @@ def grouped_optimizer_state(policy: Any, state: dict[str, Any]) -> dict[str, Any
 
 def ppo_update(
     policy: Any,
-    optimizer: torch.optim.Optimizer,
+    optimizer: FusedAdam,
     batch: dict[str, Any],
     cfg: TrainConfig,
     rng: np.random.Generator,
@@ -116,7 +117,7 @@ def ppo_update(
 
 def imitation_update(
     policy: Any,
-    optimizer: torch.optim.Optimizer,
+    optimizer: FusedAdam,
     batch: dict[str, Any],
     cfg: TrainConfig,
     rng: np.random.Generator,
@@ -179,7 +180,7 @@ LossOf = Callable[..., Terms]
 
 def _minibatch_passes(
     policy: Any,
-    optimizer: torch.optim.Optimizer,
+    optimizer: FusedAdam,
     batch: dict[str, Any],
     cfg: TrainConfig,
     rng: np.random.Generator,

@@ -25,6 +25,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from cvtsc_bench.learn.adam import FusedAdam
 from cvtsc_bench.learn.inference import MASKED_LOGIT, draw, log_softmax, stack
 from cvtsc_bench.tokens import (
     MOVEMENT_DESCRIPTOR,
@@ -92,7 +93,7 @@ def _zero_columns(weight: torch.Tensor, at: int, count: int) -> torch.Tensor:
     return torch.cat([weight[:, :at], zeros, weight[:, at:]], 1)
 
 
-def widen_optimizer_moments(policy: nn.Module, optimizer: torch.optim.Optimizer) -> None:
+def widen_optimizer_moments(policy: nn.Module, optimizer: FusedAdam) -> None:
     """After loading an optimizer state saved before a token's features grew: the moments
     of the widened first weights get the same zero columns as the weights."""
     for name, param in policy.named_parameters():

@@ -25,6 +25,7 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.generator import HELD_OUT_SEEDS, parse_instance
 from cvtsc_bench.generator import VERSIONS as GENERATOR_VERSIONS
 from cvtsc_bench.grids import parse_grid
+from cvtsc_bench.learn.adam import FusedAdam
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, concatenate
 from cvtsc_bench.learn.policy import ActorCritic, AgentFile, resolve_agent_path
@@ -356,9 +357,7 @@ class Trainer:
         stats["time/update"] = round(time.perf_counter() - collected, 3)
         return stats
 
-    def _update(
-        self, policy: Any, optimizer: torch.optim.Optimizer, batch: dict[str, Any]
-    ) -> dict[str, float]:
+    def _update(self, policy: Any, optimizer: FusedAdam, batch: dict[str, Any]) -> dict[str, float]:
         cfg = self.config
         cloning = self.iteration < imitation_iterations(cfg)
         if cloning and self.iteration >= cfg.teacher_iterations:  # DAgger: the policy played
