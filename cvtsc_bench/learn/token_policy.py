@@ -258,12 +258,15 @@ class TokenActorCritic(nn.Module):
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         """(logits (B, A) with absent actions at -1e9, values (B,))."""
+        return self.logits(obs), self.value_of(obs)
+
+    def logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """Logits (B, A) alone, absent actions at -1e9: the actor's encoder, not the critic's."""
         actions, summary = self.actor(obs)
         assert actions is not None
         context = summary[:, : self.width].unsqueeze(1).expand_as(actions)
         logits = self.pointer(torch.cat([actions, context], -1)).squeeze(-1)
-        logits = logits.masked_fill(obs["action_allowed"] <= 0, MASKED_LOGIT)
-        return logits, self.value_of(obs)
+        return logits.masked_fill(obs["action_allowed"] <= 0, MASKED_LOGIT)
 
     def evaluate(
         self, obs: dict[str, torch.Tensor]
