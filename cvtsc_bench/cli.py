@@ -667,7 +667,23 @@ def describe_scenario(scenario: Any, everything: bool = False) -> str:
         lines += _courtesy_agents(courtesy.intersections, everything)
     if lights is not None:
         lines += _light_agents(lights.intersections, everything)
+    lines += _unwatched_merges(scenario.run_net_file(), everything)
     return "\n".join(lines)
+
+
+def _unwatched_merges(net_file: Path, everything: bool) -> list[str]:
+    """The line on merges SUMO's junction model leaves unwatched (``junction_model``)."""
+    from cvtsc_bench.junction_model import merges_by_junction, unwatched_merges
+
+    merges = unwatched_merges(net_file)
+    if not merges:
+        return []
+    counts = [f"{j} ({n})" for j, n in merges_by_junction(merges).items()]
+    shown = counts if everything else counts[:SHOWN_AGENTS]
+    more = f", ... {len(counts) - len(shown)} more junctions" if shown != counts else ""
+    where = ", ".join(shown)
+    return [f"SUMO's junction model: {len(merges)} merges no internal junction watches, "
+            f"where vehicles past their waiting points can meet: {where}{more}"]  # fmt: skip
 
 
 def _shown(agents: tuple, everything: bool, what: str) -> tuple[tuple, list[str]]:

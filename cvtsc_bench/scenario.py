@@ -145,10 +145,14 @@ class Scenario:
 
     def network(self) -> Network:
         """The parsed net for courtesy control (cached per scenario file and zone settings)."""
-        net = self._reprocessed() if self.reprocess else self.net_file
         return _cached_network(
-            str(net), self.zone_range, self.vehicle_spacing, self.agents
+            str(self.run_net_file()), self.zone_range, self.vehicle_spacing, self.agents
         ).require_agents(name=self.net_file.name)
+
+    def run_net_file(self) -> Path:
+        """The net the env runs (for courtesy control; a signalized variant adds lights to
+        it): the declared file, or its re-processed copy where :attr:`reprocess` says so."""
+        return self._reprocessed() if self.reprocess else self.net_file
 
     def signals_net_file(self, kind: str = "signals") -> Path:
         """A signalized variant's net: the same net with a traffic light at every agent.

@@ -1,4 +1,4 @@
-"""Merges that no internal junction watches: a diagnosis of collisions SUMO makes by itself.
+"""Merges that no internal junction watches (``cvtsc_bench.junction_model``), net by net.
 
 Inside a junction netconvert splits a turning link at an internal junction (the point where
 the turner waits for the traffic it yields to); the lane after that point is an internal
@@ -21,37 +21,9 @@ and their target lane). It only reads the nets.
 from __future__ import annotations
 
 import argparse
-import gzip
-import xml.etree.ElementTree as ET
-from collections import defaultdict
 from pathlib import Path
 
-Pair = tuple[str, str, str]
-
-
-def unwatched_merges(net_file: Path) -> list[Pair]:
-    """(second part a, second part b, target lane) of every unwatched merge in the net."""
-    watched: dict[str, set[str]] = {}
-    target: dict[str, str] = {}
-    opener = gzip.open if net_file.suffix == ".gz" else open
-    with opener(net_file, "rb") as fh:
-        for _, element in ET.iterparse(fh):
-            if element.tag == "junction" and element.get("type") == "internal":
-                watched[element.get("id", "")] = set(element.get("intLanes", "").split())
-            elif element.tag == "connection" and element.get("from", "").startswith(":"):
-                lane = f"{element.get('from')}_{element.get('fromLane')}"
-                target[lane] = f"{element.get('to')}_{element.get('toLane')}"
-            element.clear()
-    by_target: dict[str, list[str]] = defaultdict(list)
-    for lane, to in sorted(target.items()):
-        if lane in watched:  # an internal junction has the id of the lane that starts there
-            by_target[to].append(lane)
-    pairs = []
-    for to, lanes in by_target.items():
-        for i, a in enumerate(lanes):
-            pairs.extend((a, b, to) for b in lanes[i + 1 :]
-                         if b not in watched[a] and a not in watched[b])  # fmt: skip
-    return pairs
+from cvtsc_bench.junction_model import unwatched_merges
 
 
 def package_nets(as_published: bool) -> list[tuple[str, Path]]:
@@ -77,8 +49,8 @@ def main() -> None:
     for name, path in named:
         pairs = unwatched_merges(path)
         print(f"{len(pairs):5d}  {name}")
-        for a, b, to in pairs if args.list else ():
-            print(f"         {a} + {b} -> {to}")
+        for merge in pairs if args.list else ():
+            print(f"         {merge.first} + {merge.second} -> {merge.target}")
 
 
 if __name__ == "__main__":
