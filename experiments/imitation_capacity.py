@@ -93,17 +93,12 @@ def lead_pooling_policy(width: int) -> Any:
             n_movement = len(tp.MOVEMENT_DESCRIPTOR) + len(tp.MOVEMENT_STATE)
             self.movement = tp._mlp(n_movement + 3 * width + 1, width, width)
 
-        def forward(self, obs: dict) -> tuple:
-            vehicles, movements = tp._Packed(obs["vehicle_mask"]), tp._Packed(obs["movement_mask"])
-            b, n_mov = movements.shape
-            onto = vehicles.batch * n_mov + vehicles.take(obs["vehicle_movement"]).long()
-            embedded = self.vehicle(vehicles.take(obs["vehicles"]))
-            slots = b * n_mov
-            pooled = embedded.new_zeros(slots, width).index_add(0, onto, embedded)
-            counts = torch.bincount(onto, minlength=slots).to(embedded.dtype).unsqueeze(-1)
-            pooled = pooled / counts.clamp(min=1.0)
-            order = torch.arange(len(onto))
-            first = torch.full((slots,), len(onto)).scatter_reduce(0, onto, order, "amin")
+        def movement_inputs(self, obs: dict, vehicles: Any, movements: Any) -> list:
+            embedded, onto, counts = self.embed_vehicles(obs, vehicles, movements)
+            slots = len(counts)
+            first = torch.full((slots,), len(onto)).scatter_reduce(
+                0, onto, torch.arange(len(onto)), "amin"
+            )
             has = first < len(onto)
             lead = embedded.new_zeros(slots, width)
             lead[has] = embedded[first[has]]
@@ -111,33 +106,9 @@ def lead_pooling_policy(width: int) -> Any:
                 0, onto.unsqueeze(-1).expand_as(embedded), embedded, "amax"
             )
             peak = torch.where(counts > 0, peak, torch.zeros_like(peak))
+            features, mean, log_counts = super().movement_inputs(obs, vehicles, movements)
             own = movements.flat
-            h = self.movement(
-                torch.cat(
-                    [
-                        movements.take(obs["movements"]),
-                        pooled[own],
-                        lead[own],
-                        peak[own],
-                        torch.log1p(counts[own]),
-                    ],
-                    -1,
-                )
-            )
-            for layer in self.relations:
-                h = layer(h, movements, obs["yields"])
-            h = movements.pad(self.final_norm(h))
-            mmask = movements.mask
-            mean = h.sum(1) / mmask.sum(1, keepdim=True).clamp(min=1)
-            top = h.masked_fill(~mmask.unsqueeze(-1), -1e9).amax(1)
-            summary = torch.cat([mean, top], -1)
-
-            def over(relation: torch.Tensor) -> torch.Tensor:
-                return relation / relation.sum(-1, keepdim=True).clamp(min=1.0) @ h
-
-            actions = tp._Packed(obs["action_mask"])
-            features = [obs["actions"], over(obs["halts"]), over(obs["frees"])]
-            return actions.pad(self.action(actions.take(torch.cat(features, -1)))), summary
+            return [features, mean, lead[own], peak[own], log_counts]
 
     policy = tp.TokenActorCritic(width=width)
     policy.actor = LeadEncoder(width, policy.layers, policy.heads)

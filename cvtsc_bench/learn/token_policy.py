@@ -191,16 +191,36 @@ class TokenEncoder(nn.Module):
         """(action embeddings (B, A, W) or None, junction summary (B, 2W)); the per-token
         layers run on the real tokens only (:class:`_Packed`)."""
         vehicles, movements = _Packed(obs["vehicle_mask"]), _Packed(obs["movement_mask"])
+        h = self.movement(torch.cat(self.movement_inputs(obs, vehicles, movements), -1))
+        return self.read_out(h, movements, obs)
+
+    def embed_vehicles(
+        self, obs: dict[str, torch.Tensor], vehicles: _Packed, movements: _Packed
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """(the real vehicles' embeddings (N_v, W), each one's movement slot in the packed
+        (B * M) movements, each slot's vehicle count (B * M, 1))."""
         b, n_mov = movements.shape
         onto = vehicles.batch * n_mov + vehicles.take(obs["vehicle_movement"]).long()
         embedded = self.vehicle(vehicles.take(obs["vehicles"]))
-        pooled = embedded.new_zeros(b * n_mov, embedded.shape[-1]).index_add(0, onto, embedded)
         counts = torch.bincount(onto, minlength=b * n_mov).to(embedded.dtype).unsqueeze(-1)
+        return embedded, onto, counts
+
+    def movement_inputs(
+        self, obs: dict[str, torch.Tensor], vehicles: _Packed, movements: _Packed
+    ) -> list[torch.Tensor]:
+        """The parts of each real movement token's input: its features, the mean of its
+        vehicles' embeddings and log(1 + their count)."""
+        embedded, onto, counts = self.embed_vehicles(obs, vehicles, movements)
+        pooled = embedded.new_zeros(len(counts), embedded.shape[-1]).index_add(0, onto, embedded)
         pooled = pooled / counts.clamp(min=1.0)
         own = movements.flat
-        h = self.movement(
-            torch.cat([movements.take(obs["movements"]), pooled[own], torch.log1p(counts[own])], -1)
-        )
+        return [movements.take(obs["movements"]), pooled[own], torch.log1p(counts[own])]
+
+    def read_out(
+        self, h: torch.Tensor, movements: _Packed, obs: dict[str, torch.Tensor]
+    ) -> tuple[torch.Tensor | None, torch.Tensor]:
+        """From the movement tokens (N_m, W): relation attention, the junction summary and
+        the action embeddings (see :meth:`forward`)."""
         for layer in self.relations:
             h = layer(h, movements, obs["yields"])
         h = movements.pad(self.final_norm(h))
