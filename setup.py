@@ -6,21 +6,26 @@ sub-package below them is found here, never listed by hand; everything else is i
 ``pyproject.toml``. ``tests/test_packaging.py`` checks the wheel against the tracked files.
 """
 
-from setuptools import find_packages, setup
+from setuptools import find_namespace_packages, setup
 
 SOURCE_FOLDERS = {
     "cvtsc_bench": "cvtsc_bench",
     "cvtsc_bench.scenarios": "scenarios",
     "cvtsc_bench.baselines": "baselines",
 }
+SKIPPED = ["__pycache__", "*.__pycache__"]
 
 
 def discovered_packages() -> list[str]:
-    """Each mapped package and every package found below its folder."""
+    """Each mapped package and every folder below it, code or data (as namespace packages:
+    a data folder listed so, setuptools does not warn that it would drop it)."""
     return [
         name
         for package, folder in SOURCE_FOLDERS.items()
-        for name in [package, *(f"{package}.{sub}" for sub in find_packages(folder))]
+        for name in [
+            package,
+            *(f"{package}.{sub}" for sub in find_namespace_packages(folder, exclude=SKIPPED)),
+        ]
     ]
 
 
