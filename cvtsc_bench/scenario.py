@@ -169,7 +169,7 @@ class Scenario:
         if self.own_lights:
             if kind == "actuated":
                 return _built_signals_net(str(self.net_file), None, kind, width)
-            return self._reprocessed() if self.reprocess else self.net_file
+            return self.run_net_file()
         if kind == "static":
             kind = "signals"
         if self.directory is not None:

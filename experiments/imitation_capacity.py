@@ -93,8 +93,8 @@ def lead_pooling_policy(width: int) -> Any:
             n_movement = len(tp.MOVEMENT_DESCRIPTOR) + len(tp.MOVEMENT_STATE)
             self.movement = tp._mlp(n_movement + 3 * width + 1, width, width)
 
-        def movement_inputs(self, obs: dict, vehicles: Any, movements: Any) -> list:
-            embedded, onto, counts = self.embed_vehicles(obs, vehicles, movements)
+        def movement_inputs(self, obs: dict, movements: Any, embedded: Any, onto: Any,
+                            counts: Any) -> list:  # fmt: skip
             slots = len(counts)
             first = torch.full((slots,), len(onto)).scatter_reduce(
                 0, onto, torch.arange(len(onto)), "amin"
@@ -106,7 +106,9 @@ def lead_pooling_policy(width: int) -> Any:
                 0, onto.unsqueeze(-1).expand_as(embedded), embedded, "amax"
             )
             peak = torch.where(counts > 0, peak, torch.zeros_like(peak))
-            features, mean, log_counts = super().movement_inputs(obs, vehicles, movements)
+            features, mean, log_counts = super().movement_inputs(
+                obs, movements, embedded, onto, counts
+            )
             own = movements.flat
             return [features, mean, lead[own], peak[own], log_counts]
 

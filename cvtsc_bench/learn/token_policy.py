@@ -191,7 +191,8 @@ class TokenEncoder(nn.Module):
         """(action embeddings (B, A, W) or None, junction summary (B, 2W)); the per-token
         layers run on the real tokens only (:class:`_Packed`)."""
         vehicles, movements = _Packed(obs["vehicle_mask"]), _Packed(obs["movement_mask"])
-        h = self.movement(torch.cat(self.movement_inputs(obs, vehicles, movements), -1))
+        embedded = self.embed_vehicles(obs, vehicles, movements)
+        h = self.movement(torch.cat(self.movement_inputs(obs, movements, *embedded), -1))
         return self.read_out(h, movements, obs)
 
     def embed_vehicles(
@@ -206,11 +207,15 @@ class TokenEncoder(nn.Module):
         return embedded, onto, counts
 
     def movement_inputs(
-        self, obs: dict[str, torch.Tensor], vehicles: _Packed, movements: _Packed
+        self,
+        obs: dict[str, torch.Tensor],
+        movements: _Packed,
+        embedded: torch.Tensor,
+        onto: torch.Tensor,
+        counts: torch.Tensor,
     ) -> list[torch.Tensor]:
-        """The parts of each real movement token's input: its features, the mean of its
-        vehicles' embeddings and log(1 + their count)."""
-        embedded, onto, counts = self.embed_vehicles(obs, vehicles, movements)
+        """The parts of each real movement token's input (from :meth:`embed_vehicles`): its
+        features, the mean of its vehicles' embeddings and log(1 + their count)."""
         pooled = embedded.new_zeros(len(counts), embedded.shape[-1]).index_add(0, onto, embedded)
         pooled = pooled / counts.clamp(min=1.0)
         own = movements.flat
