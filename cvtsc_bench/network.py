@@ -55,13 +55,13 @@ def parse_xml(path: Path, what: str) -> ET.ElementTree:
         raise CvtscError(f"{what} {path} is not valid XML: {exc}") from None
 
 
-def _root_attribute(path: Path, name: str, default: str) -> str:
-    """An attribute of a (possibly gzipped) XML file's root element, read without parsing
-    the rest of the file."""
+def _root_element(path: Path) -> ET.Element:
+    """A (possibly gzipped) XML file's root element with its attributes, read without
+    parsing the rest of the file."""
     with open_xml(path) as fh:
         for _event, element in ET.iterparse(fh, events=("start",)):
-            return element.get(name, default)
-    return default
+            return element
+    raise CvtscError(f"{path} holds no XML element")
 
 
 @dataclass(frozen=True)
@@ -300,7 +300,11 @@ def load_network(
     except Exception as exc:
         parse_xml(path, "net file")  # a damaged file: the XML parser's readable line
         raise CvtscError(f"cannot read net file {path}: {exc}") from None
-    lefthand = _root_attribute(path, "lefthand", "false").lower() == "true"
+    root = _root_element(path)
+    if root.tag != "net":
+        raise CvtscError(f"{path} is not a SUMO net: its root element is <{root.tag}>, a net's "
+                         "is <net> (netconvert writes one from node and edge files)")  # fmt: skip
+    lefthand = root.get("lefthand", "false").lower() == "true"
     if not net.getEdges(withInternal=False):
         raise CvtscError(f"net file {path} has no edges: is it a SUMO .net.xml?")
 

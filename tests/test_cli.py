@@ -181,6 +181,13 @@ def test_corrupt_net(capsys, tmp_path: Path) -> None:
     _bad(capsys, ["run", "--net", str(bad)], "not valid XML")
 
 
+def test_an_edge_file_given_as_the_net(capsys, tmp_path: Path) -> None:
+    """netconvert's input, not its output: one line naming the root element, no traceback."""
+    edges = tmp_path / "roads.edg.xml"
+    edges.write_text('<edges><edge id="ab" from="a" to="b" numLanes="1"/></edges>')
+    _bad(capsys, ["run", "--net", str(edges)], "is not a SUMO net: its root element is <edges>")
+
+
 def test_route_file_with_unknown_edges(capsys, tmp_path: Path) -> None:
     routes = tmp_path / "r.rou.xml"
     routes.write_text(
