@@ -14,11 +14,12 @@ scenarios show`` counts them per junction; ``experiments/merge_hazards.py`` list
 
 from __future__ import annotations
 
-import gzip
 import xml.etree.ElementTree as ET
 from collections import Counter, defaultdict
 from pathlib import Path
 from typing import NamedTuple
+
+from cvtsc_bench.network import open_xml
 
 
 class UnwatchedMerge(NamedTuple):
@@ -38,8 +39,7 @@ def unwatched_merges(net_file: Path) -> list[UnwatchedMerge]:
     """Every unwatched merge of a net (plain or gzipped ``.net.xml``), in lane order."""
     watched: dict[str, set[str]] = {}
     target: dict[str, str] = {}
-    opener = gzip.open if Path(net_file).suffix == ".gz" else open
-    with opener(net_file, "rb") as fh:
+    with open_xml(Path(net_file)) as fh:
         for _, element in ET.iterparse(fh):
             if element.tag == "junction" and element.get("type") == "internal":
                 watched[element.get("id", "")] = set(element.get("intLanes", "").split())
