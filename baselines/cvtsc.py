@@ -11,6 +11,7 @@ greedily, and only where a CAV is in the zone.
 from __future__ import annotations
 
 import tomllib
+from collections import deque
 from pathlib import Path
 from typing import Any
 
@@ -319,7 +320,11 @@ class UniversalCvtsc(Controller):
     its previous action while that is still allowed and the best action's logit beats it by
     less than M, so the policy stops flipping between near-equal halts;
     ``switch_margin_for=S`` (with it): only while the kept action has been chosen for less
-    than S s in a row, so a young choice is protected from flicker and an old one is not."""
+    than S s in a row, so a young choice is protected from flicker and an old one is not.
+    ``change_cap=K`` (lights only; off by default): at most K phase changes in any
+    ``K * CHANGE_INTERVAL`` s, so a light changes at most once per ``CHANGE_INTERVAL`` s on
+    average over any such window and an episode, yet may change K times in quick
+    succession; a change beyond the cap keeps the phase shown."""
 
     name = "cvtsc-universal"
     controls = "cav"
@@ -328,6 +333,8 @@ class UniversalCvtsc(Controller):
 
     HOLD_COOLDOWN = 10.0
     """s an action stays barred once it reached ``max_hold``."""
+    CHANGE_INTERVAL = 20.0
+    """s per phase change on average that ``change_cap`` allows (issue 15's flicker bound)."""
 
     def __init__(
         self,
@@ -336,6 +343,7 @@ class UniversalCvtsc(Controller):
         serve_after: float = 0.0,
         switch_margin: float = 0.0,
         switch_margin_for: float = 0.0,
+        change_cap: int = 0,
     ) -> None:
         self.agent_files = (
             [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
@@ -346,6 +354,11 @@ class UniversalCvtsc(Controller):
         self.switch_margin_for = float(switch_margin_for)
         if self.switch_margin_for < 0:
             raise CvtscError(f"switch_margin_for is in s (0: always), got {switch_margin_for}")
+        self.change_cap = int(change_cap)
+        if self.change_cap < 0 or self.change_cap != float(change_cap):
+            raise CvtscError(f"change_cap is a whole number of changes (0: off), got {change_cap}")
+        if self.change_cap and self.controls != "signals":
+            raise CvtscError(f"{self.name} has no change_cap: it caps a light's phase changes")
         self.max_hold = float(max_hold)
         self.serve_after = float(serve_after)
         if self.serve_after < 0:
@@ -383,6 +396,8 @@ class UniversalCvtsc(Controller):
         self.env, self._held, self._barred, self._previous = env, {}, {}, {}
         self._chosen_since: dict[str, float] = {}
         """agent -> since when its previous action has been chosen without a break"""
+        self._changed_at: dict[str, deque[float]] = {}
+        """agent -> the times of its last ``change_cap`` phase changes"""
         if self.guard is not None:
             self.guard.reset(env)
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
@@ -426,6 +441,8 @@ class UniversalCvtsc(Controller):
             self._previous = {a: actions[a] for a in deciding}
         if self.guard is not None:
             self._guard_waits(observations, infos, actions)
+        if self.change_cap:
+            self._cap_changes(observations, deciding, actions)
         if self.max_hold > 0:
             now = self.env.time
             for agent, action in actions.items():
@@ -439,6 +456,23 @@ class UniversalCvtsc(Controller):
         if self.switch_margin_for <= 0:
             return True
         return self.env.time - self._chosen_since.get(agent, self.env.time) < self.switch_margin_for
+
+    def _cap_changes(
+        self, observations: dict[str, Any], deciding: list[str], actions: dict[str, int]
+    ) -> None:
+        """Keep (in place) the phase shown where a change would be the cap's (K+1)th in
+        ``K * CHANGE_INTERVAL`` s; record the changes that go ahead. A deciding light's
+        green has shown its minimum, so a different phase chosen is a change the env makes."""
+        now, window = self.env.time, self.change_cap * self.CHANGE_INTERVAL
+        for agent in deciding:
+            shown = resting_action(observations[agent], signals=True)
+            if actions[agent] == shown:
+                continue
+            changes = self._changed_at.setdefault(agent, deque(maxlen=self.change_cap))
+            if len(changes) == self.change_cap and now - changes[0] < window:
+                actions[agent] = shown
+            else:
+                changes.append(now)
 
     def _guard_waits(
         self, observations: dict[str, Any], infos: dict[str, dict], actions: dict[str, int]

@@ -1,8 +1,10 @@
-"""Tune ``tl-universal``'s hysteresis (``switch_margin``) on training nets (issue 15: at most
-one phase change per 20 s on average, without giving up travel time).
+"""Tune ``tl-universal``'s hysteresis (``switch_margin``) or its change cap (``change_cap``)
+on training nets (issue 15: at most one phase change per 20 s on average, without giving up
+travel time).
 
 A deciding light keeps its phase while the best phase's logit beats it by less than the
-margin. Each margin plays the same one-hour episode on each net: generated junctions and
+margin; with a cap of K it makes at most K changes in any K x 20 s. Each setting plays the
+same one-hour episode on each net: generated junctions and
 grids from the training seeds (below 1 000 000), their lights run as a user's net has them
 (the greens of netconvert's program, a 5 s minimum green, the junction clearance), as the
 held-out light studies run them. The nets are training nets, so the chosen margin is then
@@ -10,10 +12,11 @@ judged on held-out nets by ``lights_zero_shot.py --agent-option switch_margin=M`
 
     python experiments/light_switch_margin.py --margins 0,0.5,1,2,4 --junctions 0-7 \\
         --grids 0-7 --workers 2 --out experiments/light-switch-margin-training.json
+    python experiments/light_switch_margin.py --margins 0 --change-caps 0,1,3,6 ...
 
-The table gives, per margin, the geometric mean of each net's travel time over the margin
-0's (no hysteresis), the mean and the largest phase changes per 20 s and junction, and
-the collisions.
+The table gives, per setting (margin, cap), the geometric mean of each net's travel time
+over that of margin 0 with no cap (the policy as it ships), the mean and the largest phase
+changes per 20 s and junction, and the collisions.
 """
 
 from __future__ import annotations
@@ -56,18 +59,29 @@ def margins(text: str) -> list[float]:
     return values
 
 
-def play(task: tuple[str, int, float, float, str, float, str | None]) -> dict:
-    """One net at one margin (held for ``margin_for`` s of a choice; 0: always): the
-    episode's travel time, throughput, collisions and phase changes per 20 s."""
-    net, net_seed, margin, margin_for, demand, duration, agent = task
+def change_caps(text: str) -> list[int]:
+    try:
+        values = [int(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"caps look like 0,3,6, got {text!r}") from None
+    if any(v < 0 for v in values):
+        raise argparse.ArgumentTypeError("a change cap is at least 0 (0: none)")
+    return values
+
+
+def play(task: tuple[str, int, float, float, int, str, float, str | None]) -> dict:
+    """One net at one margin (held for ``margin_for`` s of a choice; 0: always) and change
+    cap: the episode's travel time, throughput, collisions and phase changes per 20 s."""
+    net, net_seed, margin, margin_for, cap, demand, duration, agent = task
     scenario = as_users_net(get_scenario(net))
-    options = {"switch_margin": margin, "switch_margin_for": margin_for,
+    options = {"switch_margin": margin, "switch_margin_for": margin_for, "change_cap": cap,
                **({"agent_file": agent} if agent else {})}  # fmt: skip
     controller = load_controller("tl-universal", **options)
     usage, summary = phase_usage(scenario, controller, demand, EPISODE_SEED + net_seed, duration)
     return {
         "net": net,
         "margin": margin,
+        "change_cap": cap,
         "travel_time_mean": summary["travel_time_mean"],
         "throughput": summary["throughput"],
         "collisions": summary["collisions"],
@@ -76,15 +90,21 @@ def play(task: tuple[str, int, float, float, str, float, str | None]) -> dict:
 
 
 def summarise(rows: list[dict]) -> list[dict]:
-    """Per margin: the geometric mean of travel time over margin 0's, phase changes, collisions."""
-    base = {r["net"]: r["travel_time_mean"] for r in rows if r["margin"] == 0}
+    """Per (margin, cap): the geometric mean of travel time over margin 0's without a cap,
+    phase changes, collisions."""
+
+    def setting(row: dict) -> tuple[float, int]:
+        return row["margin"], row.get("change_cap", 0)
+
+    base = {r["net"]: r["travel_time_mean"] for r in rows if setting(r) == (0, 0)}
     out = []
-    for margin in sorted({r["margin"] for r in rows}):
-        mine = [r for r in rows if r["margin"] == margin]
+    for margin, cap in sorted({setting(r) for r in rows}):
+        mine = [r for r in rows if setting(r) == (margin, cap)]
         ratios = [r["travel_time_mean"] / base[r["net"]] for r in mine if r["net"] in base]
         changes = [r["changes_per_20s"] for r in mine]
         out.append({
             "margin": margin,
+            "change_cap": cap,
             "time_vs_margin_0": geometric_mean(ratios) if ratios else None,
             "changes_mean": sum(changes) / len(changes),
             "changes_max": max(changes),
@@ -105,6 +125,12 @@ def main(argv: list[str] | None = None) -> int:
         default=0.0,
         help="s of a choice the margin protects (switch_margin_for; 0: always)",
     )
+    parser.add_argument(
+        "--change-caps",
+        type=change_caps,
+        default=[0],
+        help="change caps to try beside the margins (change_cap; 0: none)",
+    )
     parser.add_argument("--agent", help="a light agent file (default: the shipped tl-universal)")
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=3600.0)
@@ -113,6 +139,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if 0.0 not in args.margins:
         args.margins.insert(0, 0.0)  # no hysteresis: what every ratio is taken over
+    if 0 not in args.change_caps:
+        args.change_caps.insert(0, 0)
     if args.agent and not Path(args.agent).is_file():
         print(f"light_switch_margin: no agent file {args.agent}", file=sys.stderr)
         return 2
@@ -121,25 +149,29 @@ def main(argv: list[str] | None = None) -> int:
     if args.margin_for < 0:
         print("light_switch_margin: --margin-for is in s, at least 0", file=sys.stderr)
         return 2
-    tasks = [(net, seed, m, args.margin_for, args.demand, args.duration, args.agent)
-             for net, seed in nets for m in args.margins]  # fmt: skip
+    settings = [(m, 0) for m in args.margins] + [(0.0, c) for c in args.change_caps if c]
+    tasks = [(net, seed, m, args.margin_for, c, args.demand, args.duration, args.agent)
+             for net, seed in nets for m, c in settings]  # fmt: skip
     with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn")) as pool:
         rows = []
         for row in pool.map(play, tasks):
             rows.append(row)
-            print(f"{row['net']:24s} margin {row['margin']:4g}  {row['travel_time_mean']:7.1f} s"
+            print(f"{row['net']:24s} margin {row['margin']:4g} cap {row['change_cap']}"
+                  f"  {row['travel_time_mean']:7.1f} s"
                   f"  {row['changes_per_20s']:.2f} changes per 20 s  "
                   f"collisions {row['collisions']}", flush=True)  # fmt: skip
     summary = summarise(rows)
     settings = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()}
     args.out.write_text(json.dumps({"settings": settings, "rows": rows, "summary": summary},
                                    indent=1) + "\n")  # fmt: skip
-    print("\n| margin | travel time / margin 0 (geometric mean) | changes per 20 s, mean | max "
-          "| nets above 1 | collisions |\n|---|---|---|---|---|---|")  # fmt: skip
+    print("\n| margin | change cap | travel time / margin 0 (geometric mean) | changes per "
+          "20 s, mean | max | nets above 1 | collisions |\n"
+          "|---|---|---|---|---|---|---|")  # fmt: skip
     for s in summary:
         print(
-            f"| {s['margin']:g} | {s['time_vs_margin_0']:.3f} | {s['changes_mean']:.2f} | "
-            f"{s['changes_max']:.2f} | {s['nets_over_one_change']} | {s['collisions']} |"
+            f"| {s['margin']:g} | {s['change_cap'] or '-'} | {s['time_vs_margin_0']:.3f} | "
+            f"{s['changes_mean']:.2f} | {s['changes_max']:.2f} | {s['nets_over_one_change']} | "
+            f"{s['collisions']} |"
         )
     return 0
 

@@ -15,7 +15,7 @@ from conftest import run_cli
 from cvtsc_bench import shipped
 from cvtsc_bench.baselines import cvtsc as cvtsc_baseline
 from cvtsc_bench.controllers import load_controller
-from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import stack
@@ -332,6 +332,62 @@ def test_switch_margin_keeps_the_previous_action_against_a_smaller_lead() -> Non
         cvtsc_baseline.UniversalCvtsc(switch_margin_for=-1)
     with pytest.raises(CvtscError, match="switch_margin"):
         cvtsc_baseline.UniversalCvtsc(switch_margin=-1)
+
+
+class _FlipsBetweenPhases:
+    """Logits that rank each light's phases first in turn, one more at each call."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def logits(self, batch: dict[str, np.ndarray]) -> np.ndarray:
+        mask = batch["action_mask"].astype(bool)
+        self.calls += 1
+        out = np.where(mask, 0.0, -1e9)
+        for row in range(len(out)):
+            allowed = np.flatnonzero(mask[row])
+            out[row, allowed[self.calls % len(allowed)]] = 1.0
+        return out
+
+
+def _phase_change_times(cap: int, duration: float = 600.0) -> list[float]:
+    """When a busy signalized t3 light starts a phase change under a flipping policy."""
+    controller = cvtsc_baseline.UniversalLights(change_cap=cap)
+    controller.actor = _FlipsBetweenPhases()  # set: reset loads no weights
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", seed=4, duration=duration,
+                           control="signals", observation="tokens")  # fmt: skip
+    starts = []
+    try:
+        observations, infos = env.reset(seed=4)
+        controller.reset(env)
+        while env.agents:
+            now = env.time
+            observations, _, _, _, infos = env.step(controller.act(observations, infos))
+            if env.agents and env._agents["C"].amber_left == AMBER + ALL_RED:
+                starts.append(now)  # the env began the amber of a change this step
+    finally:
+        env.close()
+    return starts
+
+
+def test_change_cap_allows_k_changes_in_any_k_intervals_and_no_more() -> None:
+    free = _phase_change_times(0)
+    assert len(free) > 600 / 20 * 1.5  # the flipping policy changes as fast as the env lets it
+    for cap in (1, 3):
+        starts = _phase_change_times(cap)
+        window = cap * cvtsc_baseline.UniversalLights.CHANGE_INTERVAL
+        assert len(starts) <= 600 / 20  # at most one change per 20 s over the episode
+        pairs = zip(starts, starts[cap:], strict=False)
+        assert all(later - first >= window for first, later in pairs)
+        assert len(starts) >= 600 / 20 - cap - 1  # the cap is met, not undercut
+    # a burst: the first three changes of cap 3 come as fast as the unlimited ones
+    assert _phase_change_times(3)[:3] == free[:3]
+    with pytest.raises(CvtscError, match="change_cap"):
+        cvtsc_baseline.UniversalLights(change_cap=-1)
+    with pytest.raises(CvtscError, match="change_cap"):
+        cvtsc_baseline.UniversalLights(change_cap=1.5)
+    with pytest.raises(CvtscError, match="change_cap"):
+        cvtsc_baseline.UniversalCvtsc(change_cap=2)  # courtesy has no phases
 
 
 class _PrefersRoadSigns:
