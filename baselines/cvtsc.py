@@ -11,7 +11,6 @@ greedily, and only where a CAV is in the zone.
 from __future__ import annotations
 
 import tomllib
-from collections import deque
 from pathlib import Path
 from typing import Any
 
@@ -321,10 +320,10 @@ class UniversalCvtsc(Controller):
     less than M, so the policy stops flipping between near-equal halts;
     ``switch_margin_for=S`` (with it): only while the kept action has been chosen for less
     than S s in a row, so a young choice is protected from flicker and an old one is not.
-    ``change_cap=K`` (lights only; off by default): at most K phase changes in any
-    ``K * CHANGE_INTERVAL`` s, so a light changes at most once per ``CHANGE_INTERVAL`` s on
-    average over any such window and an episode, yet may change K times in quick
-    succession; a change beyond the cap keeps the phase shown."""
+    ``change_budget=C`` (lights only; off by default): a light earns one phase change per
+    ``CHANGE_INTERVAL`` s from the episode's start and saves at most C; a change spends one,
+    and without one the phase shown stays. So by any time t it has changed at most
+    t / ``CHANGE_INTERVAL`` times, and after a calm spell may change C times in a row."""
 
     name = "cvtsc-universal"
     controls = "cav"
@@ -334,7 +333,7 @@ class UniversalCvtsc(Controller):
     HOLD_COOLDOWN = 10.0
     """s an action stays barred once it reached ``max_hold``."""
     CHANGE_INTERVAL = 20.0
-    """s per phase change on average that ``change_cap`` allows (issue 15's flicker bound)."""
+    """s per phase change on average that ``change_budget`` allows (issue 15's flicker bound)."""
 
     def __init__(
         self,
@@ -343,7 +342,7 @@ class UniversalCvtsc(Controller):
         serve_after: float = 0.0,
         switch_margin: float = 0.0,
         switch_margin_for: float = 0.0,
-        change_cap: int = 0,
+        change_budget: float = 0.0,
     ) -> None:
         self.agent_files = (
             [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
@@ -354,11 +353,11 @@ class UniversalCvtsc(Controller):
         self.switch_margin_for = float(switch_margin_for)
         if self.switch_margin_for < 0:
             raise CvtscError(f"switch_margin_for is in s (0: always), got {switch_margin_for}")
-        self.change_cap = int(change_cap)
-        if self.change_cap < 0 or self.change_cap != float(change_cap):
-            raise CvtscError(f"change_cap is a whole number of changes (0: off), got {change_cap}")
-        if self.change_cap and self.controls != "signals":
-            raise CvtscError(f"{self.name} has no change_cap: it caps a light's phase changes")
+        self.change_budget = float(change_budget)
+        if self.change_budget < 0 or (0 < self.change_budget < 1):
+            raise CvtscError(f"change_budget is at least 1 change (0: off), got {change_budget}")
+        if self.change_budget and self.controls != "signals":
+            raise CvtscError(f"{self.name} has no change_budget: it limits a light's changes")
         self.max_hold = float(max_hold)
         self.serve_after = float(serve_after)
         if self.serve_after < 0:
@@ -396,8 +395,10 @@ class UniversalCvtsc(Controller):
         self.env, self._held, self._barred, self._previous = env, {}, {}, {}
         self._chosen_since: dict[str, float] = {}
         """agent -> since when its previous action has been chosen without a break"""
-        self._changed_at: dict[str, deque[float]] = {}
-        """agent -> the times of its last ``change_cap`` phase changes"""
+        self._credit: dict[str, tuple[float, float]] = {}
+        """agent -> (s of credit it has saved, the time it had that): a change costs
+        ``CHANGE_INTERVAL`` s of credit"""
+        self._start = env.time
         if self.guard is not None:
             self.guard.reset(env)
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
@@ -441,8 +442,8 @@ class UniversalCvtsc(Controller):
             self._previous = {a: actions[a] for a in deciding}
         if self.guard is not None:
             self._guard_waits(observations, infos, actions)
-        if self.change_cap:
-            self._cap_changes(observations, deciding, actions)
+        if self.change_budget:
+            self._spend_budget(observations, deciding, actions)
         if self.max_hold > 0:
             now = self.env.time
             for agent, action in actions.items():
@@ -457,22 +458,24 @@ class UniversalCvtsc(Controller):
             return True
         return self.env.time - self._chosen_since.get(agent, self.env.time) < self.switch_margin_for
 
-    def _cap_changes(
+    def _spend_budget(
         self, observations: dict[str, Any], deciding: list[str], actions: dict[str, int]
     ) -> None:
-        """Keep (in place) the phase shown where a change would be the cap's (K+1)th in
-        ``K * CHANGE_INTERVAL`` s; record the changes that go ahead. A deciding light's
-        green has shown its minimum, so a different phase chosen is a change the env makes."""
-        now, window = self.env.time, self.change_cap * self.CHANGE_INTERVAL
+        """Keep (in place) the phase shown where a light has not saved a whole change; the
+        changes that go ahead spend one. Credit is kept in seconds, exact for whole-second
+        times."""
+        now, most = self.env.time, self.change_budget * self.CHANGE_INTERVAL
         for agent in deciding:
             shown = resting_action(observations[agent], signals=True)
             if actions[agent] == shown:
                 continue
-            changes = self._changed_at.setdefault(agent, deque(maxlen=self.change_cap))
-            if len(changes) == self.change_cap and now - changes[0] < window:
-                actions[agent] = shown
+            saved, since = self._credit.get(agent, (0.0, self._start))
+            saved = min(most, saved + now - since)
+            if saved >= self.CHANGE_INTERVAL:
+                saved -= self.CHANGE_INTERVAL
             else:
-                changes.append(now)
+                actions[agent] = shown
+            self._credit[agent] = (saved, now)
 
     def _guard_waits(
         self, observations: dict[str, Any], infos: dict[str, dict], actions: dict[str, int]

@@ -1,21 +1,22 @@
-"""Tune ``tl-universal``'s hysteresis (``switch_margin``) or its change cap (``change_cap``)
-on training nets (issue 15: at most one phase change per 20 s on average, without giving up
-travel time).
+"""Tune ``tl-universal``'s hysteresis (``switch_margin``) or its change budget
+(``change_budget``) on training nets (issue 15: at most one phase change per 20 s on
+average, without giving up travel time).
 
 A deciding light keeps its phase while the best phase's logit beats it by less than the
-margin; with a cap of K it makes at most K changes in any K x 20 s. Each setting plays the
-same one-hour episode on each net: generated junctions and
-grids from the training seeds (below 1 000 000), their lights run as a user's net has them
-(the greens of netconvert's program, a 5 s minimum green, the junction clearance), as the
-held-out light studies run them. The nets are training nets, so the chosen margin is then
-judged on held-out nets by ``lights_zero_shot.py --agent-option switch_margin=M``.
+margin; with a budget of C it earns one change per 20 s, saves at most C and changes only
+with one saved. Each setting plays the same one-hour episode on each net: generated
+junctions and grids from the training seeds (below 1 000 000), their lights run as a user's
+net has them (the greens of netconvert's program, a 5 s minimum green, the junction
+clearance), as the held-out light studies run them. The nets are training nets, so the
+chosen setting is then judged on held-out nets by ``lights_zero_shot.py --agent-option
+switch_margin=M`` (or ``change_budget=C``).
 
     python experiments/light_switch_margin.py --margins 0,0.5,1,2,4 --junctions 0-7 \\
         --grids 0-7 --workers 2 --out experiments/light-switch-margin-training.json
-    python experiments/light_switch_margin.py --margins 0 --change-caps 0,1,3,6 ...
+    python experiments/light_switch_margin.py --margins 0 --change-budgets 3,10,30 ...
 
-The table gives, per setting (margin, cap), the geometric mean of each net's travel time
-over that of margin 0 with no cap (the policy as it ships), the mean and the largest phase
+The table gives, per setting (margin, budget), the geometric mean of each net's travel time
+over that of margin 0 with no budget (the policy as it ships), the mean and the largest phase
 changes per 20 s and junction, and the collisions.
 """
 
@@ -59,29 +60,29 @@ def margins(text: str) -> list[float]:
     return values
 
 
-def change_caps(text: str) -> list[int]:
+def change_budgets(text: str) -> list[float]:
     try:
-        values = [int(x) for x in text.split(",")]
+        values = [float(x) for x in text.split(",")]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"caps look like 0,3,6, got {text!r}") from None
-    if any(v < 0 for v in values):
-        raise argparse.ArgumentTypeError("a change cap is at least 0 (0: none)")
+        raise argparse.ArgumentTypeError(f"budgets look like 3,10,30, got {text!r}") from None
+    if any(v != 0 and v < 1 for v in values):
+        raise argparse.ArgumentTypeError("a change budget is at least 1 (0: none)")
     return values
 
 
-def play(task: tuple[str, int, float, float, int, str, float, str | None]) -> dict:
+def play(task: tuple[str, int, float, float, float, str, float, str | None]) -> dict:
     """One net at one margin (held for ``margin_for`` s of a choice; 0: always) and change
-    cap: the episode's travel time, throughput, collisions and phase changes per 20 s."""
-    net, net_seed, margin, margin_for, cap, demand, duration, agent = task
+    budget: the episode's travel time, throughput, collisions and phase changes per 20 s."""
+    net, net_seed, margin, margin_for, budget, demand, duration, agent = task
     scenario = as_users_net(get_scenario(net))
-    options = {"switch_margin": margin, "switch_margin_for": margin_for, "change_cap": cap,
+    options = {"switch_margin": margin, "switch_margin_for": margin_for, "change_budget": budget,
                **({"agent_file": agent} if agent else {})}  # fmt: skip
     controller = load_controller("tl-universal", **options)
     usage, summary = phase_usage(scenario, controller, demand, EPISODE_SEED + net_seed, duration)
     return {
         "net": net,
         "margin": margin,
-        "change_cap": cap,
+        "change_budget": budget,
         "travel_time_mean": summary["travel_time_mean"],
         "throughput": summary["throughput"],
         "collisions": summary["collisions"],
@@ -90,21 +91,21 @@ def play(task: tuple[str, int, float, float, int, str, float, str | None]) -> di
 
 
 def summarise(rows: list[dict]) -> list[dict]:
-    """Per (margin, cap): the geometric mean of travel time over margin 0's without a cap,
-    phase changes, collisions."""
+    """Per (margin, budget): the geometric mean of travel time over margin 0's without a
+    budget, phase changes, collisions."""
 
-    def setting(row: dict) -> tuple[float, int]:
-        return row["margin"], row.get("change_cap", 0)
+    def setting(row: dict) -> tuple[float, float]:
+        return row["margin"], row.get("change_budget", 0)
 
     base = {r["net"]: r["travel_time_mean"] for r in rows if setting(r) == (0, 0)}
     out = []
-    for margin, cap in sorted({setting(r) for r in rows}):
-        mine = [r for r in rows if setting(r) == (margin, cap)]
+    for margin, budget in sorted({setting(r) for r in rows}):
+        mine = [r for r in rows if setting(r) == (margin, budget)]
         ratios = [r["travel_time_mean"] / base[r["net"]] for r in mine if r["net"] in base]
         changes = [r["changes_per_20s"] for r in mine]
         out.append({
             "margin": margin,
-            "change_cap": cap,
+            "change_budget": budget,
             "time_vs_margin_0": geometric_mean(ratios) if ratios else None,
             "changes_mean": sum(changes) / len(changes),
             "changes_max": max(changes),
@@ -126,10 +127,10 @@ def main(argv: list[str] | None = None) -> int:
         help="s of a choice the margin protects (switch_margin_for; 0: always)",
     )
     parser.add_argument(
-        "--change-caps",
-        type=change_caps,
-        default=[0],
-        help="change caps to try beside the margins (change_cap; 0: none)",
+        "--change-budgets",
+        type=change_budgets,
+        default=[0.0],
+        help="change budgets to try beside the margins (change_budget; 0: none)",
     )
     parser.add_argument("--agent", help="a light agent file (default: the shipped tl-universal)")
     parser.add_argument("--demand", default="1000-2000")
@@ -139,8 +140,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if 0.0 not in args.margins:
         args.margins.insert(0, 0.0)  # no hysteresis: what every ratio is taken over
-    if 0 not in args.change_caps:
-        args.change_caps.insert(0, 0)
+    if 0 not in args.change_budgets:
+        args.change_budgets.insert(0, 0.0)
     if args.agent and not Path(args.agent).is_file():
         print(f"light_switch_margin: no agent file {args.agent}", file=sys.stderr)
         return 2
@@ -149,14 +150,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.margin_for < 0:
         print("light_switch_margin: --margin-for is in s, at least 0", file=sys.stderr)
         return 2
-    settings = [(m, 0) for m in args.margins] + [(0.0, c) for c in args.change_caps if c]
+    settings = [(m, 0.0) for m in args.margins] + [(0.0, b) for b in args.change_budgets if b]
     tasks = [(net, seed, m, args.margin_for, c, args.demand, args.duration, args.agent)
              for net, seed in nets for m, c in settings]  # fmt: skip
     with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn")) as pool:
         rows = []
         for row in pool.map(play, tasks):
             rows.append(row)
-            print(f"{row['net']:24s} margin {row['margin']:4g} cap {row['change_cap']}"
+            print(f"{row['net']:24s} margin {row['margin']:4g} budget {row['change_budget']:g}"
                   f"  {row['travel_time_mean']:7.1f} s"
                   f"  {row['changes_per_20s']:.2f} changes per 20 s  "
                   f"collisions {row['collisions']}", flush=True)  # fmt: skip
@@ -164,12 +165,13 @@ def main(argv: list[str] | None = None) -> int:
     settings = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()}
     args.out.write_text(json.dumps({"settings": settings, "rows": rows, "summary": summary},
                                    indent=1) + "\n")  # fmt: skip
-    print("\n| margin | change cap | travel time / margin 0 (geometric mean) | changes per "
+    print("\n| margin | change budget | travel time / margin 0 (geometric mean) | changes per "
           "20 s, mean | max | nets above 1 | collisions |\n"
           "|---|---|---|---|---|---|---|")  # fmt: skip
     for s in summary:
+        budget = f"{s['change_budget']:g}" if s["change_budget"] else "-"
         print(
-            f"| {s['margin']:g} | {s['change_cap'] or '-'} | {s['time_vs_margin_0']:.3f} | "
+            f"| {s['margin']:g} | {budget} | {s['time_vs_margin_0']:.3f} | "
             f"{s['changes_mean']:.2f} | {s['changes_max']:.2f} | {s['nets_over_one_change']} | "
             f"{s['collisions']} |"
         )

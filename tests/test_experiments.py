@@ -340,7 +340,10 @@ def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
         for n, m, t, c, k in [("a", 0, 20.0, 1.2, 0), ("b", 0, 40.0, 0.8, 1),
                               ("a", 1, 22.0, 0.9, 0), ("b", 1, 40.0, 0.7, 0)]
     ]  # fmt: skip
-    base, held = study.summarise(rows)
+    budgeted = [{**rows[0], "margin": 0, "change_budget": 10, "travel_time_mean": 24.0}]
+    base, budget, held = study.summarise(rows + budgeted)
+    assert (budget["margin"], budget["change_budget"]) == (0, 10)
+    assert budget["time_vs_margin_0"] == pytest.approx(1.2)  # over its own net's margin 0
     assert base["time_vs_margin_0"] == 1.0 and base["nets_over_one_change"] == 1
     assert held["time_vs_margin_0"] == pytest.approx(1.1**0.5)  # 1.1 and 1.0
     assert held["changes_max"] == 0.9 and held["nets_over_one_change"] == 0
@@ -349,3 +352,6 @@ def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
                          "a margin is at least 0")  # fmt: skip
     _refuses_in_one_line("light_switch_margin.py", ["--margin-for", "-1", "--out", "x.json"],
                          "--margin-for is in s")  # fmt: skip
+    _refuses_in_one_line("light_switch_margin.py",
+                         ["--change-budgets", "0.5", "--out", "x.json"],
+                         "a change budget is at least 1")  # fmt: skip

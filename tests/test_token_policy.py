@@ -335,10 +335,11 @@ def test_switch_margin_keeps_the_previous_action_against_a_smaller_lead() -> Non
 
 
 class _FlipsBetweenPhases:
-    """Logits that rank each light's phases first in turn, one more at each call."""
+    """Logits that rank each light's phases first in turn, one more at each call; for the
+    first ``calm_calls`` calls the phase shown first."""
 
-    def __init__(self) -> None:
-        self.calls = 0
+    def __init__(self, calm_calls: int = 0) -> None:
+        self.calls, self.calm_calls = 0, calm_calls
 
     def logits(self, batch: dict[str, np.ndarray]) -> np.ndarray:
         mask = batch["action_mask"].astype(bool)
@@ -346,15 +347,18 @@ class _FlipsBetweenPhases:
         out = np.where(mask, 0.0, -1e9)
         for row in range(len(out)):
             allowed = np.flatnonzero(mask[row])
-            out[row, allowed[self.calls % len(allowed)]] = 1.0
+            best = allowed[self.calls % len(allowed)]
+            if self.calls <= self.calm_calls:
+                best = int(np.argmax(batch["actions"][row, :, 0]))  # the phase shown
+            out[row, best] = 1.0
         return out
 
 
-def _phase_change_times(cap: int, duration: float = 600.0) -> list[float]:
-    """When a busy signalized t3 light starts a phase change under a flipping policy."""
-    controller = cvtsc_baseline.UniversalLights(change_cap=cap)
-    controller.actor = _FlipsBetweenPhases()  # set: reset loads no weights
-    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", seed=4, duration=duration,
+def _phase_change_times(budget: float = 0.0, calm_calls: int = 0) -> list[float]:
+    """When a busy signalized t3 light starts a phase change in 600 s under a flipping policy."""
+    controller = cvtsc_baseline.UniversalLights(change_budget=budget)
+    controller.actor = _FlipsBetweenPhases(calm_calls)  # set: reset loads no weights
+    env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", seed=4, duration=600,
                            control="signals", observation="tokens")  # fmt: skip
     starts = []
     try:
@@ -370,24 +374,24 @@ def _phase_change_times(cap: int, duration: float = 600.0) -> list[float]:
     return starts
 
 
-def test_change_cap_allows_k_changes_in_any_k_intervals_and_no_more() -> None:
-    free = _phase_change_times(0)
-    assert len(free) > 600 / 20 * 1.5  # the flipping policy changes as fast as the env lets it
-    for cap in (1, 3):
-        starts = _phase_change_times(cap)
-        window = cap * cvtsc_baseline.UniversalLights.CHANGE_INTERVAL
-        assert len(starts) <= 600 / 20  # at most one change per 20 s over the episode
-        pairs = zip(starts, starts[cap:], strict=False)
-        assert all(later - first >= window for first, later in pairs)
-        assert len(starts) >= 600 / 20 - cap - 1  # the cap is met, not undercut
-    # a burst: the first three changes of cap 3 come as fast as the unlimited ones
-    assert _phase_change_times(3)[:3] == free[:3]
-    with pytest.raises(CvtscError, match="change_cap"):
-        cvtsc_baseline.UniversalLights(change_cap=-1)
-    with pytest.raises(CvtscError, match="change_cap"):
-        cvtsc_baseline.UniversalLights(change_cap=1.5)
-    with pytest.raises(CvtscError, match="change_cap"):
-        cvtsc_baseline.UniversalCvtsc(change_cap=2)  # courtesy has no phases
+def test_change_budget_earns_one_change_per_20_s_and_saves_a_few() -> None:
+    free = _phase_change_times()
+    starts = _phase_change_times(budget=3)
+    interval = cvtsc_baseline.UniversalLights.CHANGE_INTERVAL
+    # by any time t at most t / 20 changes, the first at 20 s; and the budget is spent
+    assert all(t >= interval * k for k, t in enumerate(starts, start=1))
+    assert 600 / 20 - 2 <= len(starts) <= 600 / 20 < len(free)
+    # after a calm spell of about 200 s the changes saved (three, and what the budget earns
+    # meanwhile) come as fast as the env lets them, then one per 20 s on average again
+    calm = _phase_change_times(budget=3, calm_calls=200)
+    gaps = np.diff(calm)
+    assert calm[0] >= 200 and max(gaps[:3]) < interval
+    assert all(t >= interval * k for k, t in enumerate(calm, start=1))
+    assert np.mean(gaps[4:]) == pytest.approx(interval, abs=1)
+    with pytest.raises(CvtscError, match="change_budget"):
+        cvtsc_baseline.UniversalLights(change_budget=0.5)
+    with pytest.raises(CvtscError, match="change_budget"):
+        cvtsc_baseline.UniversalCvtsc(change_budget=3)
 
 
 class _PrefersRoadSigns:
