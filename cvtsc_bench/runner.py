@@ -299,10 +299,23 @@ def _result_fields(result: RunResult) -> dict[str, Any]:
         "teleports": s["teleports"],
         "emergency_brakes": s["emergency_brakes"],
         "collisions_by_junction": collisions_by_junction(result),
+        "per_episode": per_episode(result),
         "sumo_version": result.sumo_version,
         "sumo_options": list(result.sumo_options),
         "notes": list(result.notes),
     }
+
+
+EPISODE_FIELDS = ("vehicles", "throughput", "travel_time_mean", "collisions", "teleports")
+
+
+def per_episode(result: RunResult) -> list[dict[str, Any]]:
+    """Each episode's seed and headline figures, in episode order: a pooled mean can hide
+    one jammed episode among free-flowing ones."""
+    return [
+        {"episode": e.index, "seed": e.seed, **{k: e.summary.get(k) for k in EPISODE_FIELDS}}
+        for e in sorted(result.episodes, key=lambda e: e.index)
+    ]
 
 
 COLLISION_FIELDS = ("episode", "time", "junction", "lane", "kind", "collider", "victim")

@@ -36,6 +36,12 @@ def test_run_json_has_the_promised_fields(capsys) -> None:
     assert out["scenario"] == "t3-v0" and out["controller"] == "rs" and out["episodes"] == 2
     assert 0.0 <= out["throughput"] <= 1.0 and out["vehicles"] > 50
     assert out["collisions"] == 0 and out["sumo_version"]
+    # each episode's own figures, which pool to the run's
+    first, second = out["per_episode"]
+    assert (first["episode"], first["seed"], second["seed"]) == (0, 0, 1)
+    assert first["vehicles"] + second["vehicles"] == out["vehicles"]
+    released = first["throughput"] * first["vehicles"] + second["throughput"] * second["vehicles"]
+    assert released == pytest.approx(out["throughput"] * out["vehicles"])
 
 
 @pytest.mark.parametrize(
