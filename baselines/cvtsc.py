@@ -149,6 +149,12 @@ class CvtscAgent(Controller):
         folder = agents_folder(scenario_name)
         return [folder / index[name]["file"] for name in names]
 
+    def declared_settings(self, scenario_name: str) -> dict[str, Any]:
+        """The universal agent's, where it acts with it (part of the leaderboard hash)."""
+        if self._fallback(scenario_name) is None:
+            return {}
+        return UNIVERSAL_CLASSES[self.universal_name]().declared_settings(scenario_name)
+
     def reset(self, env: Any) -> None:
         if self.falls_back_on(env.scenario):
             universal = UNIVERSAL_CLASSES[self.universal_name]
@@ -320,7 +326,8 @@ class UniversalCvtsc(Controller):
     less than M, so the policy stops flipping between near-equal halts;
     ``switch_margin_for=S`` (with it): only while the kept action has been chosen for less
     than S s in a row, so a young choice is protected from flicker and an old one is not.
-    ``change_budget=C`` (lights only; off by default): a light earns one phase change per
+    ``change_budget=C`` (lights only; ``tl-universal``'s default 10, 0 turns it off): a
+    light earns one phase change per
     ``CHANGE_INTERVAL`` s from the episode's start and saves at most C; a change spends one,
     and without one the phase shown stays. So by any time t it has changed at most
     t / ``CHANGE_INTERVAL`` times, and after a calm spell may change C times in a row."""
@@ -334,6 +341,8 @@ class UniversalCvtsc(Controller):
     """s an action stays barred once it reached ``max_hold``."""
     CHANGE_INTERVAL = 20.0
     """s per phase change on average that ``change_budget`` allows (issue 15's flicker bound)."""
+    DEFAULT_CHANGE_BUDGET = 0.0
+    """Courtesy has no phases to change."""
 
     def __init__(
         self,
@@ -342,7 +351,7 @@ class UniversalCvtsc(Controller):
         serve_after: float = 0.0,
         switch_margin: float = 0.0,
         switch_margin_for: float = 0.0,
-        change_budget: float = 0.0,
+        change_budget: float | None = None,
     ) -> None:
         self.agent_files = (
             [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
@@ -353,6 +362,8 @@ class UniversalCvtsc(Controller):
         self.switch_margin_for = float(switch_margin_for)
         if self.switch_margin_for < 0:
             raise CvtscError(f"switch_margin_for is in s (0: always), got {switch_margin_for}")
+        if change_budget is None:
+            change_budget = self.DEFAULT_CHANGE_BUDGET
         self.change_budget = float(change_budget)
         if self.change_budget < 0 or (0 < self.change_budget < 1):
             raise CvtscError(f"change_budget is at least 1 change (0: off), got {change_budget}")
@@ -385,6 +396,11 @@ class UniversalCvtsc(Controller):
 
     def fingerprint_files(self, scenario_name: str) -> list[Path]:
         return self.weight_files()
+
+    def declared_settings(self, scenario_name: str) -> dict[str, Any]:
+        """Defaults that decide its behaviour beside its weights (part of its leaderboard
+        hash): the change budget, where it has one."""
+        return {"change_budget": self.change_budget} if self.change_budget else {}
 
     def reset(self, env: Any) -> None:
         if self.actor is None:
@@ -513,6 +529,9 @@ class UniversalLights(UniversalCvtsc):
     controls = "signals"
     cav_blind = True  # lights apply to everyone; its observation has no CAV flag
     train_hint = "--controller tl-universal"
+    DEFAULT_CHANGE_BUDGET = 10.0
+    """Tuned on training nets (``experiments/light_switch_margin.py``): the flicker bound by
+    construction at 1.01x the time there (docs/tl-universal-runs.md)."""
 
 
 UNIVERSAL_CLASSES: dict[str, type[UniversalCvtsc]] = {

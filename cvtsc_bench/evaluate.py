@@ -42,7 +42,8 @@ def package_version() -> str:
 
 def controller_identity(spec: str, scenario_name: str) -> dict[str, Any]:
     """What decides a controller's behaviour, declared: the class it names, its options, the
-    sha256 of each weight file it may load on the scenario, and, for a one-file submission
+    sha256 of each weight file it may load on the scenario, the defaults it declares beside
+    them (``declared_settings``, where any), and, for a one-file submission
     (``file.py:Class``), that file's sha256. Package source edits (a refactor, a comment)
     leave it alone: whether behaviour changed is the replay test's question
     (``tests/test_leaderboard_replay.py`` re-simulates committed episodes)."""
@@ -57,6 +58,10 @@ def controller_identity(spec: str, scenario_name: str) -> dict[str, Any]:
     extra = getattr(controller, "fingerprint_files", None)
     files = list(extra(scenario_name)) if callable(extra) else []
     identity["weights"] = {Path(f).name: _sha256(Path(f)) for f in files}
+    settings = getattr(controller, "declared_settings", None)
+    declared = settings(scenario_name) if callable(settings) else {}
+    if declared:  # defaults beside the weights that decide behaviour (a change budget)
+        identity["settings"] = declared
     return identity
 
 

@@ -144,6 +144,12 @@ def test_identity_is_what_decides_behaviour_not_the_package_source(tmp_path: Pat
     assert identity["target"] == "cvtsc_bench.baselines.cvtsc:CvtscAgent"
     assert "a5.pt" in identity["weights"] and "source_sha256" not in identity
     assert controller_fingerprint("cvtsc-a5", "t3") != controller_fingerprint("cvtsc", "t3")
+    # a default beside the weights that decides behaviour is declared, also where `tl` falls
+    # back on the universal lights; controllers with none keep the identity they had
+    assert controller_identity("tl-universal", "t3")["settings"] == {"change_budget": 10.0}
+    assert controller_identity("tl", "corridor")["settings"] == {"change_budget": 10.0}
+    assert "settings" not in controller_identity("tl", "t3")  # its specialist
+    assert "settings" not in identity and "settings" not in controller_identity("rs", "t3")
     # a one-file submission is its own behaviour: an edit to it changes the identity
     mine = tmp_path / "mine.py"
     mine.write_text("class Mine:\n    def act(self, observations, infos):\n"

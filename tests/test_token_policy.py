@@ -388,6 +388,10 @@ def test_change_budget_earns_one_change_per_20_s_and_saves_a_few() -> None:
     assert calm[0] >= 200 and max(gaps[:3]) < interval
     assert all(t >= interval * k for k, t in enumerate(calm, start=1))
     assert np.mean(gaps[4:]) == pytest.approx(interval, abs=1)
+    # tl-universal keeps 10 changes' budget unless told otherwise; 0 turns it off
+    assert cvtsc_baseline.UniversalLights().change_budget == 10
+    assert cvtsc_baseline.UniversalLights(change_budget=0).change_budget == 0
+    assert cvtsc_baseline.UniversalCvtsc().change_budget == 0
     with pytest.raises(CvtscError, match="change_budget"):
         cvtsc_baseline.UniversalLights(change_budget=0.5)
     with pytest.raises(CvtscError, match="change_budget"):
