@@ -114,10 +114,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     add_controller_options(parser, "--controller-option", "an option of the controller")
     args = parser.parse_args(argv)
-    scenario = get_scenario(args.scenario)
-    if args.as_users_net:
-        scenario = as_users_net(scenario)
     try:
+        scenario = get_scenario(args.scenario)
+        if args.as_users_net:
+            scenario = as_users_net(scenario)
         controller = load_controller(args.controller, **dict(args.controller_option))
     except CvtscError as exc:
         print(f"phase_usage: {exc}", file=sys.stderr)

@@ -355,3 +355,5 @@ def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
     _refuses_in_one_line("light_switch_margin.py",
                          ["--change-budgets", "0.5", "--out", "x.json"],
                          "a change budget is at least 1")  # fmt: skip
+    _refuses_in_one_line("phase_usage.py", ["--scenario", "tulla-real"],
+                         "unknown scenario 'tulla-real'")  # fmt: skip
