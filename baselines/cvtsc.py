@@ -327,10 +327,10 @@ class UniversalCvtsc(Controller):
     ``switch_margin_for=S`` (with it): only while the kept action has been chosen for less
     than S s in a row, so a young choice is protected from flicker and an old one is not.
     ``change_budget=C`` (lights only; ``tl-universal``'s default 10, 0 turns it off): a
-    light earns one phase change per
-    ``CHANGE_INTERVAL`` s from the episode's start and saves at most C; a change spends one,
-    and without one the phase shown stays. So by any time t it has changed at most
-    t / ``CHANGE_INTERVAL`` times, and after a calm spell may change C times in a row."""
+    light earns one phase change per ``CHANGE_INTERVAL`` s from the episode's start and
+    saves at most C; a change spends one, and without one the phase shown stays. So by any
+    time t it has changed at most t / ``CHANGE_INTERVAL`` times, and after a calm spell it
+    may change C times in a row."""
 
     name = "cvtsc-universal"
     controls = "cav"
