@@ -20,7 +20,6 @@ from cvtsc_bench import shipped
 from cvtsc_bench.baselines.courteous import RuleCourteous
 from cvtsc_bench.controllers import Controller
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path
 from cvtsc_bench.observation import SlotObservation
 from cvtsc_bench.tokens import resting_action
 
@@ -163,6 +162,8 @@ class CvtscAgent(Controller):
             self.agent_name = self.universal_name
             return
         self.universal = None
+        from cvtsc_bench.learn.policy import AgentFile, resolve_agent_path  # torch: only here
+
         scenario = env.scenario.name
         if self.agent_file is not None:
             self.agent_name = str(self.agent_file)
@@ -385,6 +386,8 @@ class UniversalCvtsc(Controller):
     def weight_files(self) -> list[Path]:
         """Every agent file it acts with (several: an ensemble)."""
         if self.agent_files:
+            from cvtsc_bench.learn.policy import resolve_agent_path
+
             return [resolve_agent_path(str(f)) for f in self.agent_files]
         path = universal_weights(self.name)
         if path is None:
@@ -421,6 +424,7 @@ class UniversalCvtsc(Controller):
 
     def _load_actor(self, path: Path) -> Any:
         """A token agent file's numpy actor, checked to be of this controller's kind."""
+        from cvtsc_bench.learn.policy import AgentFile
         from cvtsc_bench.learn.token_policy import TokenActorCritic
 
         policy = AgentFile.load(path).policy

@@ -233,3 +233,26 @@ def test_train_resume_takes_the_settings_given_beside_it(tmp_path: Path, capsys)
         assert main([*args, *extra]) != 0
         err = capsys.readouterr().err
         assert len(err.strip().splitlines()) == 1 and needle in err, err
+
+
+@pytest.mark.parametrize("controller", ["cvtsc", "tl", "cvtsc-universal"])
+def test_rollout_workers_never_import_torch(controller: str) -> None:
+    """A rollout worker plays with numpy actors: making its env (which asks the controller
+    what it drives) and playing an episode load no torch, which costs seconds per worker."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from cvtsc_bench.learn.config import TrainConfig\n"
+        "from cvtsc_bench.learn.rollout import make_env\n"
+        f"env = make_env(TrainConfig(controller={controller!r}), 30, '0-1000', 1)\n"
+        "env.reset(seed=1)\n"
+        "while env.agents:\n"
+        "    env.step(dict.fromkeys(env.agents, 0))\n"
+        "env.close()\n"
+        "print('torch' in sys.modules)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.strip() == "False"
