@@ -16,7 +16,7 @@ switch_margin=M`` (or ``change_budget=C``).
     python experiments/light_switch_margin.py --margins 0 --change-budgets 3,10,30 ...
 
 The table gives, per setting (margin, budget), the geometric mean of each net's travel time
-over that of margin 0 with no budget (the policy as it ships), the mean and the largest phase
+over that of margin 0 with no budget (the bare policy), the mean and the largest phase
 changes per 20 s and junction, and the collisions.
 """
 
@@ -150,9 +150,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.margin_for < 0:
         print("light_switch_margin: --margin-for is in s, at least 0", file=sys.stderr)
         return 2
-    settings = [(m, 0.0) for m in args.margins] + [(0.0, b) for b in args.change_budgets if b]
+    tried = [(m, 0.0) for m in args.margins] + [(0.0, b) for b in args.change_budgets if b]
     tasks = [(net, seed, m, args.margin_for, c, args.demand, args.duration, args.agent)
-             for net, seed in nets for m, c in settings]  # fmt: skip
+             for net, seed in nets for m, c in tried]  # fmt: skip
     with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn")) as pool:
         rows = []
         for row in pool.map(play, tasks):
