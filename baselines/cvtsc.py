@@ -439,7 +439,8 @@ class UniversalCvtsc(Controller):
         from cvtsc_bench.learn.inference import is_allowed_logit, stack
 
         signals = self.controls == "signals"
-        actions = {a: resting_action(obs, signals) for a, obs in observations.items()}
+        resting = {a: resting_action(obs, signals) for a, obs in observations.items()}
+        actions = dict(resting)
         deciding = [a for a in observations if infos[a]["needs_action"]]
         if deciding:
             logits = self.actor.logits(stack([observations[a] for a in deciding]))
@@ -463,7 +464,7 @@ class UniversalCvtsc(Controller):
         if self.guard is not None:
             self._guard_waits(observations, infos, actions)
         if self.change_budget:
-            self._spend_budget(observations, deciding, actions)
+            self._spend_budget(resting, deciding, actions)
         if self.max_hold > 0:
             now = self.env.time
             for agent, action in actions.items():
@@ -479,14 +480,14 @@ class UniversalCvtsc(Controller):
         return self.env.time - self._chosen_since.get(agent, self.env.time) < self.switch_margin_for
 
     def _spend_budget(
-        self, observations: dict[str, Any], deciding: list[str], actions: dict[str, int]
+        self, shown_phases: dict[str, int], deciding: list[str], actions: dict[str, int]
     ) -> None:
         """Keep (in place) the phase shown where a light has not saved a whole change; the
         changes that go ahead spend one. Credit is kept in seconds, exact for whole-second
         times."""
         now, most = self.env.time, self.change_budget * self.CHANGE_INTERVAL
         for agent in deciding:
-            shown = resting_action(observations[agent], signals=True)
+            shown = shown_phases[agent]
             if actions[agent] == shown:
                 continue
             saved, since = self._credit.get(agent, (0.0, self._start))

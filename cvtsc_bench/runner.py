@@ -309,13 +309,17 @@ def _result_fields(result: RunResult) -> dict[str, Any]:
 EPISODE_FIELDS = ("vehicles", "throughput", "travel_time_mean", "collisions", "teleports")
 
 
+def episode_row(episode: EpisodeResult) -> dict[str, Any]:
+    """One episode's index, seed, demand and figures (a row of ``episodes.csv``)."""
+    return {"episode": episode.index, "seed": episode.seed, "demand": episode.demand,
+            **episode.summary}  # fmt: skip
+
+
 def per_episode(result: RunResult) -> list[dict[str, Any]]:
     """Each episode's seed and headline figures, in episode order: a pooled mean can hide
     one jammed episode among free-flowing ones."""
-    return [
-        {"episode": e.index, "seed": e.seed, **{k: e.summary.get(k) for k in EPISODE_FIELDS}}
-        for e in sorted(result.episodes, key=lambda e: e.index)
-    ]
+    keys = ("episode", "seed", *EPISODE_FIELDS)
+    return [{k: row.get(k) for k in keys} for row in map(episode_row, result.episodes)]
 
 
 COLLISION_FIELDS = ("episode", "time", "junction", "lane", "kind", "collider", "victim")
@@ -368,10 +372,7 @@ def write_outputs(result: RunResult, out: Path) -> None:
         _write_csv(
             staging / "episodes.csv",
             episode_fields,
-            [
-                {"episode": e.index, "seed": e.seed, "demand": e.demand, **e.summary}
-                for e in result.episodes
-            ],
+            [episode_row(e) for e in result.episodes],
         )
         _write_csv(
             staging / "vehicles.csv",

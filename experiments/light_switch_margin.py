@@ -50,21 +50,23 @@ def training_seeds(text: str) -> list[int]:
     return list(seed_range(text)) if text else []
 
 
-def margins(text: str) -> list[float]:
+def numbers(text: str, what: str, example: str) -> list[float]:
+    """Comma-separated numbers of an option, or one line saying what they look like."""
     try:
-        values = [float(x) for x in text.split(",")]
+        return [float(x) for x in text.split(",")]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"margins look like 0,0.5,1, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"{what} look like {example}, got {text!r}") from None
+
+
+def margins(text: str) -> list[float]:
+    values = numbers(text, "margins", "0,0.5,1")
     if any(v < 0 for v in values):
         raise argparse.ArgumentTypeError("a margin is at least 0 (0: no hysteresis)")
     return values
 
 
 def change_budgets(text: str) -> list[float]:
-    try:
-        values = [float(x) for x in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"budgets look like 3,10,30, got {text!r}") from None
+    values = numbers(text, "budgets", "3,10,30")
     if any(v != 0 and v < 1 for v in values):
         raise argparse.ArgumentTypeError("a change budget is at least 1 (0: none)")
     return values
