@@ -9,6 +9,7 @@ from typing import Any
 
 import torch
 from torch import nn
+from torch.nn import functional
 
 from cvtsc_bench import shipped
 from cvtsc_bench.errors import CvtscError
@@ -57,9 +58,68 @@ class ActorCritic(nn.Module):
         """One group: the update clips the global norm, as the shipped agents were trained."""
         return [list(self.parameters())]
 
+    def narrowed_to(self, obs: torch.Tensor) -> tuple[NarrowedActorCritic, torch.Tensor]:
+        """(this network reading only the input columns that are non-zero somewhere in
+        ``obs``, those columns of ``obs``) for an update on that batch.
+
+        A slot vector's empty slots and impossible movements are zeros: in a t3 training
+        batch about half of the 803 columns never hold anything else. A zero column adds
+        nothing to the first layers' products and its weights get a zero gradient, so the
+        narrower first layers give the same losses and gradients, at about half their cost
+        (to float rounding: the products are summed in another order).
+        """
+        columns = torch.nonzero((obs != 0).any(dim=0)).squeeze(1)
+        return NarrowedActorCritic(self, columns), obs[:, columns].contiguous()
+
     def frozen(self) -> FrozenPolicy:
         """A numpy copy for acting (rollouts, evaluation, the shipped controller)."""
         return FrozenPolicy.from_layers(_layers(self.policy), _layers(self.value))
+
+
+class _NarrowLinear(torch.autograd.Function):
+    """A linear layer on the ``columns`` of its inputs alone. Its weight's gradient is
+    written into those columns of a zeroed full-size one (autograd's own gather would
+    scatter-add it, which costs more than the narrower products save)."""
+
+    @staticmethod
+    def forward(  # type: ignore[override]
+        ctx: Any, obs: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor,
+        columns: torch.Tensor,
+    ) -> torch.Tensor:  # fmt: skip
+        ctx.save_for_backward(obs, columns)
+        ctx.weight_shape = weight.shape
+        return functional.linear(obs, weight.index_select(1, columns), bias)
+
+    @staticmethod
+    def backward(ctx: Any, grad_out: torch.Tensor) -> tuple[None, torch.Tensor, torch.Tensor, None]:  # type: ignore[override]
+        obs, columns = ctx.saved_tensors
+        grad_weight = grad_out.new_zeros(ctx.weight_shape)
+        grad_weight.index_copy_(1, columns, grad_out.t() @ obs)
+        return None, grad_weight, grad_out.sum(0), None
+
+
+class NarrowedActorCritic:
+    """An :class:`ActorCritic` on inputs narrowed to ``columns`` (see
+    :meth:`ActorCritic.narrowed_to`): the same parameters, whose first layers' weights are
+    read at those columns on every call (gradients reach the full weights)."""
+
+    def __init__(self, net: ActorCritic, columns: torch.Tensor) -> None:
+        self.net, self.columns = net, columns
+        self._rest = {"policy": net.policy[1:], "value": net.value[1:]}
+
+    def _run(self, name: str, obs: torch.Tensor) -> torch.Tensor:
+        first = getattr(self.net, name)[0]
+        hidden = _NarrowLinear.apply(obs, first.weight, first.bias, self.columns)
+        return self._rest[name](hidden)
+
+    def evaluate(self, obs: torch.Tensor) -> tuple[torch.distributions.Categorical, torch.Tensor]:
+        """As :meth:`ActorCritic.evaluate`, on narrowed inputs."""
+        dist = torch.distributions.Categorical(logits=self._run("policy", obs))
+        return dist, self._run("value", obs).squeeze(-1)
+
+    def value_of(self, obs: torch.Tensor) -> torch.Tensor:
+        """As :meth:`ActorCritic.value_of`, on narrowed inputs."""
+        return self._run("value", obs).squeeze(-1)
 
 
 def _layers(net: nn.Sequential) -> Layers:

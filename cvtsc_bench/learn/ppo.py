@@ -196,10 +196,13 @@ def _minibatch_passes(
     ``value_loss`` over all), each group's mean gradient norm over the steps that moved it,
     and ``steps``: the policy's steps."""
     obs = _tensors(batch["obs"])
+    groups = policy.parameter_groups()
+    narrowed_to = getattr(policy, "narrowed_to", None)
+    if callable(narrowed_to):  # a slot policy: its first layers read the used inputs only
+        policy, obs = narrowed_to(obs)
     actions = torch.as_tensor(batch["actions"], dtype=torch.int64)
     returns = torch.as_tensor(batch["returns"], dtype=torch.float32)
     n = len(actions)
-    groups = policy.parameter_groups()
     totals: dict[str, float] = {}
     counts: dict[str, int] = {}
 
