@@ -331,7 +331,10 @@ class UniversalCvtsc(Controller):
     light earns one phase change per ``CHANGE_INTERVAL`` s from the episode's start and
     saves at most C; a change spends one, and without one the phase shown stays. So by any
     time t it has changed at most t / ``CHANGE_INTERVAL`` times, and after a calm spell it
-    may change C times in a row."""
+    may change C times in a row. ``change_budget_start=S`` (with it; default 0): each light
+    starts with S changes saved, and makes at most duration / ``CHANGE_INTERVAL`` in the
+    whole episode, so the bound still holds on the episode's average (by time t: at most
+    S + t / ``CHANGE_INTERVAL``)."""
 
     name = "cvtsc-universal"
     controls = "cav"
@@ -353,6 +356,7 @@ class UniversalCvtsc(Controller):
         switch_margin: float = 0.0,
         switch_margin_for: float = 0.0,
         change_budget: float | None = None,
+        change_budget_start: float = 0.0,
     ) -> None:
         self.agent_files = (
             [Path(f) for f in str(agent_file).split("+")] if agent_file is not None else []
@@ -370,6 +374,12 @@ class UniversalCvtsc(Controller):
             raise CvtscError(f"change_budget is at least 1 change (0: off), got {change_budget}")
         if self.change_budget and self.controls != "signals":
             raise CvtscError(f"{self.name} has no change_budget: it limits a light's changes")
+        self.change_budget_start = float(change_budget_start)
+        if not 0 <= self.change_budget_start <= self.change_budget:
+            raise CvtscError(
+                f"change_budget_start is the changes saved at the start, from 0 to "
+                f"change_budget ({self.change_budget:g}), got {change_budget_start}"
+            )
         self.max_hold = float(max_hold)
         self.serve_after = float(serve_after)
         if self.serve_after < 0:
@@ -403,7 +413,12 @@ class UniversalCvtsc(Controller):
     def declared_settings(self, scenario_name: str) -> dict[str, Any]:
         """Defaults that decide its behaviour beside its weights (part of its leaderboard
         hash): the change budget, where it has one."""
-        return {"change_budget": self.change_budget} if self.change_budget else {}
+        if not self.change_budget:
+            return {}
+        settings = {"change_budget": self.change_budget}
+        if self.change_budget_start:
+            settings["change_budget_start"] = self.change_budget_start
+        return settings
 
     def reset(self, env: Any) -> None:
         if self.actor is None:
@@ -417,7 +432,10 @@ class UniversalCvtsc(Controller):
         self._credit: dict[str, tuple[float, float]] = {}
         """agent -> (s of credit it has saved, the time it had that): a change costs
         ``CHANGE_INTERVAL`` s of credit"""
+        self._changes: dict[str, int] = {}
+        """agent -> the changes it has made this episode"""
         self._start = env.time
+        self._most_changes = int(env.duration // self.CHANGE_INTERVAL + 1e-9)
         if self.guard is not None:
             self.guard.reset(env)
             self._halts = {a: env.intersection(a).actions for a in env.possible_agents}
@@ -486,14 +504,17 @@ class UniversalCvtsc(Controller):
         changes that go ahead spend one. Credit is kept in seconds, exact for whole-second
         times."""
         now, most = self.env.time, self.change_budget * self.CHANGE_INTERVAL
+        first = (self.change_budget_start * self.CHANGE_INTERVAL, self._start)
         for agent in deciding:
             shown = shown_phases[agent]
             if actions[agent] == shown:
                 continue
-            saved, since = self._credit.get(agent, (0.0, self._start))
+            saved, since = self._credit.get(agent, first)
             saved = min(most, saved + now - since)
-            if saved >= self.CHANGE_INTERVAL:
+            made = self._changes.get(agent, 0)
+            if saved >= self.CHANGE_INTERVAL and made < self._most_changes:
                 saved -= self.CHANGE_INTERVAL
+                self._changes[agent] = made + 1
             else:
                 actions[agent] = shown
             self._credit[agent] = (saved, now)

@@ -14,10 +14,12 @@ switch_margin=M`` (or ``change_budget=C``).
     python experiments/light_switch_margin.py --margins 0,0.5,1,2,4 --junctions 0-7 \\
         --grids 0-7 --workers 2 --out experiments/light-switch-margin-training.json
     python experiments/light_switch_margin.py --margins 0 --change-budgets 3,10,30 ...
+    python experiments/light_switch_margin.py --margins 0 --change-budgets 10 \
+        --change-budget-starts 1,3 ...   # each budget also started with changes saved
 
-The table gives, per setting (margin, budget), the geometric mean of each net's travel time
-over that of margin 0 with no budget (the bare policy), the mean and the largest phase
-changes per 20 s and junction, and the collisions.
+The table gives, per setting (margin, budget, changes saved at the start), the geometric
+mean of each net's travel time over that of margin 0 with no budget (the bare policy), the
+mean and the largest phase changes per 20 s and junction, and the collisions.
 """
 
 from __future__ import annotations
@@ -72,12 +74,21 @@ def change_budgets(text: str) -> list[float]:
     return values
 
 
-def play(task: tuple[str, int, float, float, float, str, float, str | None]) -> dict:
-    """One net at one margin (held for ``margin_for`` s of a choice; 0: always) and change
-    budget: the episode's travel time, throughput, collisions and phase changes per 20 s."""
-    net, net_seed, margin, margin_for, budget, demand, duration, agent = task
+def budget_starts(text: str) -> list[float]:
+    values = numbers(text, "starts", "0,1,3")
+    if any(v < 0 for v in values):
+        raise argparse.ArgumentTypeError("the changes saved at the start are at least 0")
+    return values
+
+
+def play(task: tuple[str, int, float, float, float, float, str, float, str | None]) -> dict:
+    """One net at one margin (held for ``margin_for`` s of a choice; 0: always), change
+    budget and changes saved at the start: the episode's travel time, throughput,
+    collisions and phase changes per 20 s."""
+    net, net_seed, margin, margin_for, budget, start, demand, duration, agent = task
     scenario = as_users_net(get_scenario(net))
     options = {"switch_margin": margin, "switch_margin_for": margin_for, "change_budget": budget,
+               "change_budget_start": start,
                **({"agent_file": agent} if agent else {})}  # fmt: skip
     controller = load_controller("tl-universal", **options)
     usage, summary = phase_usage(scenario, controller, demand, EPISODE_SEED + net_seed, duration)
@@ -85,6 +96,7 @@ def play(task: tuple[str, int, float, float, float, str, float, str | None]) -> 
         "net": net,
         "margin": margin,
         "change_budget": budget,
+        "change_budget_start": start,
         "travel_time_mean": summary["travel_time_mean"],
         "throughput": summary["throughput"],
         "collisions": summary["collisions"],
@@ -93,21 +105,22 @@ def play(task: tuple[str, int, float, float, float, str, float, str | None]) -> 
 
 
 def summarise(rows: list[dict]) -> list[dict]:
-    """Per (margin, budget): the geometric mean of travel time over margin 0's without a
-    budget, phase changes, collisions."""
+    """Per (margin, budget, start): the geometric mean of travel time over margin 0's
+    without a budget, phase changes, collisions."""
 
-    def setting(row: dict) -> tuple[float, float]:
-        return row["margin"], row.get("change_budget", 0)
+    def setting(row: dict) -> tuple[float, float, float]:
+        return row["margin"], row.get("change_budget", 0), row.get("change_budget_start", 0)
 
-    base = {r["net"]: r["travel_time_mean"] for r in rows if setting(r) == (0, 0)}
+    base = {r["net"]: r["travel_time_mean"] for r in rows if setting(r) == (0, 0, 0)}
     out = []
-    for margin, budget in sorted({setting(r) for r in rows}):
-        mine = [r for r in rows if setting(r) == (margin, budget)]
+    for margin, budget, start in sorted({setting(r) for r in rows}):
+        mine = [r for r in rows if setting(r) == (margin, budget, start)]
         ratios = [r["travel_time_mean"] / base[r["net"]] for r in mine if r["net"] in base]
         changes = [r["changes_per_20s"] for r in mine]
         out.append({
             "margin": margin,
             "change_budget": budget,
+            "change_budget_start": start,
             "time_vs_margin_0": geometric_mean(ratios) if ratios else None,
             "changes_mean": sum(changes) / len(changes),
             "changes_max": max(changes),
@@ -134,6 +147,12 @@ def main(argv: list[str] | None = None) -> int:
         default=[0.0],
         help="change budgets to try beside the margins (change_budget; 0: none)",
     )
+    parser.add_argument(
+        "--change-budget-starts",
+        type=budget_starts,
+        default=[0.0],
+        help="changes saved at the start to try with each budget (change_budget_start)",
+    )
     parser.add_argument("--agent", help="a light agent file (default: the shipped tl-universal)")
     parser.add_argument("--demand", default="1000-2000")
     parser.add_argument("--duration", type=float, default=3600.0)
@@ -152,14 +171,19 @@ def main(argv: list[str] | None = None) -> int:
     if args.margin_for < 0:
         print("light_switch_margin: --margin-for is in s, at least 0", file=sys.stderr)
         return 2
-    tried = [(m, 0.0) for m in args.margins] + [(0.0, b) for b in args.change_budgets if b]
-    tasks = [(net, seed, m, args.margin_for, c, args.demand, args.duration, args.agent)
-             for net, seed in nets for m, c in tried]  # fmt: skip
+    if any(s > b for s in args.change_budget_starts for b in args.change_budgets if b):
+        print("light_switch_margin: a budget's start is at most the budget", file=sys.stderr)
+        return 2
+    tried = [(m, 0.0, 0.0) for m in args.margins]
+    tried += [(0.0, b, s) for b in args.change_budgets if b for s in args.change_budget_starts]
+    tasks = [(net, seed, m, args.margin_for, c, s, args.demand, args.duration, args.agent)
+             for net, seed in nets for m, c, s in tried]  # fmt: skip
     with ProcessPoolExecutor(args.workers, mp_context=get_context("spawn")) as pool:
         rows = []
         for row in pool.map(play, tasks):
             rows.append(row)
             print(f"{row['net']:24s} margin {row['margin']:4g} budget {row['change_budget']:g}"
+                  f" start {row['change_budget_start']:g}"
                   f"  {row['travel_time_mean']:7.1f} s"
                   f"  {row['changes_per_20s']:.2f} changes per 20 s  "
                   f"collisions {row['collisions']}", flush=True)  # fmt: skip
@@ -167,13 +191,14 @@ def main(argv: list[str] | None = None) -> int:
     settings = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()}
     args.out.write_text(json.dumps({"settings": settings, "rows": rows, "summary": summary},
                                    indent=1) + "\n")  # fmt: skip
-    print("\n| margin | change budget | travel time / margin 0 (geometric mean) | changes per "
-          "20 s, mean | max | nets above 1 | collisions |\n"
-          "|---|---|---|---|---|---|---|")  # fmt: skip
+    print("\n| margin | change budget | saved at the start | travel time / margin 0 (geometric "
+          "mean) | changes per 20 s, mean | max | nets above 1 | collisions |\n"
+          "|---|---|---|---|---|---|---|---|")  # fmt: skip
     for s in summary:
         budget = f"{s['change_budget']:g}" if s["change_budget"] else "-"
+        start = f"{s['change_budget_start']:g}" if s["change_budget"] else "-"
         print(
-            f"| {s['margin']:g} | {budget} | {s['time_vs_margin_0']:.3f} | "
+            f"| {s['margin']:g} | {budget} | {start} | {s['time_vs_margin_0']:.3f} | "
             f"{s['changes_mean']:.2f} | {s['changes_max']:.2f} | {s['nets_over_one_change']} | "
             f"{s['collisions']} |"
         )

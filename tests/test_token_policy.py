@@ -354,9 +354,12 @@ class _FlipsBetweenPhases:
         return out
 
 
-def _phase_change_times(budget: float = 0.0, calm_calls: int = 0) -> list[float]:
-    """When a busy signalized t3 light starts a phase change in 600 s under a flipping policy."""
-    controller = cvtsc_baseline.UniversalLights(change_budget=budget)
+def _phase_change_times(
+    budget: float = 0.0, calm_calls: int = 0, start: float = 0.0
+) -> list[float]:
+    """When a busy signalized t3 light starts a phase change in 600 s under a flipping policy
+    (``start``: the changes saved at the start)."""
+    controller = cvtsc_baseline.UniversalLights(change_budget=budget, change_budget_start=start)
     controller.actor = _FlipsBetweenPhases(calm_calls)  # set: reset loads no weights
     env = CvtscParallelEnv("t3", cav_rate=0.5, demand="1500-2500", seed=4, duration=600,
                            control="signals", observation="tokens")  # fmt: skip
@@ -396,6 +399,21 @@ def test_change_budget_earns_one_change_per_20_s_and_saves_a_few() -> None:
         cvtsc_baseline.UniversalLights(change_budget=0.5)
     with pytest.raises(CvtscError, match="change_budget"):
         cvtsc_baseline.UniversalCvtsc(change_budget=3)
+
+
+def test_a_budget_started_with_changes_saved_keeps_the_episodes_bound() -> None:
+    interval = cvtsc_baseline.UniversalLights.CHANGE_INTERVAL
+    starts = _phase_change_times(budget=3, start=2)
+    # two changes at once, then by time t at most 2 + t / 20; never more than 600 / 20 in all
+    assert starts[0] < interval and starts[1] < interval < starts[2]
+    assert all(t >= interval * (k - 2) for k, t in enumerate(starts, start=1))
+    assert 600 / 20 - 2 <= len(starts) <= 600 / 20
+    assert len(_phase_change_times(budget=3)) <= len(starts)
+    settings = cvtsc_baseline.UniversalLights(change_budget_start=1).declared_settings("t3")
+    assert settings == {"change_budget": 10, "change_budget_start": 1}
+    assert "change_budget_start" not in cvtsc_baseline.UniversalLights().declared_settings("t3")
+    with pytest.raises(CvtscError, match="change_budget_start"):
+        cvtsc_baseline.UniversalLights(change_budget=3, change_budget_start=4)
 
 
 class _PrefersRoadSigns:
