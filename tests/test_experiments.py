@@ -355,5 +355,53 @@ def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
     _refuses_in_one_line("light_switch_margin.py",
                          ["--change-budgets", "0.5", "--out", "x.json"],
                          "a change budget is at least 1")  # fmt: skip
+    _refuses_in_one_line("light_switch_margin.py",
+                         ["--change-budgets", "3", "--change-budget-starts", "4",
+                          "--out", "x.json"], "a budget's start is at most the budget")  # fmt: skip
     _refuses_in_one_line("phase_usage.py", ["--scenario", "tulla-real"],
                          "unknown scenario 'tulla-real'")  # fmt: skip
+
+
+def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Under tl-universal at seed 710012 (the first 720 s of the hour) vehicles stand
+    inside Ingolstadt's gneJ21 from t = 560 s on (a deadlock SUMO without teleports never
+    clears: they stand there to the hour's end); under SUMO's actuated program they keep
+    moving."""
+    study = _experiment("junction_lock")
+    assert study.junction_of(":gneJ21_12_0") == "gneJ21"
+    assert study.junction_of(":cluster_1_2_13_1") == "cluster_1_2"
+    out = tmp_path / "locks.json"
+    ingolstadt = ["--net", "sumo:tools/game/fkk_in/ingolstadt.net.xml.gz"]
+    assert study.main([*ingolstadt, "--controllers", "tl-universal,actuated", "--seed", "710012",
+                       "--episodes", "1", "--until", "720", "--workers", "1",
+                       "--out", str(out)]) == 0  # fmt: skip
+    rows = json.loads(out.read_text())["rows"]
+    (locked,) = rows["tl-universal"]["episodes"]
+    assert next(iter(locked["locks"])) == "gneJ21"  # the first to lock
+    assert locked["locks"]["gneJ21"]["locked_at"] == 680.0
+    assert locked["locks"]["gneJ21"]["standing_inside_at_end"] >= 5
+    assert rows["actuated"]["locked"] == 0
+    # a saved run split on a deadlock: the seeds where the first row's vehicles stand inside
+    episode = {"seed": 1, "travel_time_mean": 30.0, "throughput": 1.0, "locks": {}}
+    deadlocked = {**episode, "seed": 2, "travel_time_mean": 900.0,
+                  "locks": {"J": {"locked_at": 600.0, "standing_inside_at_end": 4}}}  # fmt: skip
+    saved = {"rows": {
+        "a": {"travel_time_mean": 465.0, "locked": 1, "episodes": [episode, deadlocked]},
+        "b": {"travel_time_mean": 50.0, "locked": 0, "episodes": [
+            {**episode, "travel_time_mean": 40.0}, {**episode, "travel_time_mean": 60.0}]},
+    }}  # fmt: skip
+    table = tmp_path / "saved.json"
+    table.write_text(json.dumps(saved))
+    capsys.readouterr()
+    assert study.main(["--table", str(table), "--split-on", "J"]) == 0
+    *_, stuck, free = capsys.readouterr().out.splitlines()
+    assert stuck == "the 1 seeds where a's vehicles stand inside J at the end: a 900.0 s, b 60.0 s"
+    assert free.endswith("do not stand inside J at the end: a 30.0 s, b 40.0 s")
+    _refuses_in_one_line("junction_lock.py", ["--net", "nowhere.net.xml"], "no net file")
+    _refuses_in_one_line("junction_lock.py", [], "give --net")
+    _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--controllers", "nothing"],
+                         "unknown controller")  # fmt: skip
+    _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--stuck", "5"], "--stuck is at least")
+    _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--until", "4000"], "--until lies")

@@ -1,0 +1,274 @@
+"""Junction deadlocks: when vehicles stop inside a junction and never leave it.
+
+The env runs SUMO without teleports (``--time-to-teleport -1``), so a deadlock on a
+junction's internal lanes (vehicles waiting inside it for foes, or for an exit, that wait for
+them in turn) lasts to the episode's end and every queue behind it freezes. This plays one
+net's episodes under each controller as ``cvtsc-bench run`` does and, every 10 s, looks at
+the vehicles standing on internal lanes: a junction *locks* once one of them has stood there
+``--stuck`` s without moving (drivers yielding inside a junction wait seconds, not minutes).
+Per episode: mean travel time, share released, and each locked junction with the time it
+locked and the vehicles standing inside it at the end.
+
+    python experiments/junction_lock.py --net PATH/fkk_in/ingolstadt.net.xml.gz \\
+        --controllers tl-universal,actuated --seed 710008 --episodes 16 --workers 2 \\
+        --out experiments/ingolstadt/junction-locks-seeds-710008-16-episodes.json
+
+``--net`` takes a path, or ``sumo:RELATIVE`` for a net under the installed SUMO's folder
+(``sumo:tools/game/fkk_in/ingolstadt.net.xml.gz``), which is how the JSON records it.
+``--all-red S`` (an experiment) runs the env's lights with S s of all-red after each amber
+instead of ``actuators.ALL_RED``, ``--clearance-max S`` with an all-red extended by at most
+S s instead of ``actuators.CLEARANCE_EXTENSION_MAX`` (the junction clearance).
+``--split-on J`` also gives each row's mean over the seeds where the first row's episode
+ends with vehicles standing inside junction J and over the others (the split is chosen by
+one row's outcome, so it flatters that row on the others); ``--table FILE`` prints a saved
+run so (no simulation).
+``--until T`` ends each episode at T s, its demand still that of the whole ``--duration``
+(the same vehicles as the whole episode's, up to T): locks only, no travel times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from cvtsc_bench import actuators
+from cvtsc_bench import env as env_module
+from cvtsc_bench.controllers import load_controller
+from cvtsc_bench.env import CvtscParallelEnv
+from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.loop import play_episode
+from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
+from cvtsc_bench.runner import control_of, observation_of
+from cvtsc_bench.scenario import custom_scenario
+from cvtsc_bench.sumo_home import ensure_sumo_home
+from cvtsc_bench.workers import process_pool
+
+LOOK_EVERY = 10.0
+"""s between looks at the junctions' internal lanes."""
+STANDING = 0.1
+"""m/s: a vehicle slower than this stands."""
+
+
+def junction_of(internal_lane: str) -> str:
+    """The junction of an internal lane (``:J_3_0`` -> ``J``; junction ids may hold ``_``)."""
+    return internal_lane[1:].rsplit("_", 2)[0]
+
+
+class InsideWatch:
+    """Vehicles standing on internal lanes, and the junctions they lock."""
+
+    def __init__(self, stuck: float) -> None:
+        self.stuck = stuck
+        self.standing_since: dict[str, tuple[str, float]] = {}
+        """vehicle -> (the junction it stands in, since when)"""
+        self.locked_at: dict[str, float] = {}
+        """junction -> when one of its vehicles had first stood ``stuck`` s"""
+        self.inside_at_end: dict[str, int] = {}
+
+    def look(self, api: Any, now: float) -> None:
+        standing: dict[str, tuple[str, float]] = {}
+        for vid in api.vehicle.getIDList():
+            lane = api.vehicle.getLaneID(vid)
+            if not lane.startswith(":") or api.vehicle.getSpeed(vid) >= STANDING:
+                continue
+            junction = junction_of(lane)
+            before = self.standing_since.get(vid)
+            since = before[1] if before is not None and before[0] == junction else now
+            standing[vid] = (junction, since)
+            if now - since >= self.stuck:
+                self.locked_at.setdefault(junction, since + self.stuck)
+        self.standing_since = standing
+        counts: dict[str, int] = {}
+        for junction, _since in standing.values():
+            counts[junction] = counts.get(junction, 0) + 1
+        self.inside_at_end = counts
+
+
+def resolve_net(text: str) -> Path:
+    """``sumo:RELATIVE`` under the installed SUMO's folder, else a path."""
+    if text.startswith("sumo:"):
+        return Path(ensure_sumo_home() or ".") / text.removeprefix("sumo:")
+    return Path(text)
+
+
+def set_light_timing(all_red: int | None, clearance_max: int | None) -> None:
+    """The env's all-red and its longest extension in this process (None: as shipped)."""
+    if all_red is not None:
+        actuators.ALL_RED = env_module.ALL_RED = all_red
+    if clearance_max is not None:
+        actuators.CLEARANCE_EXTENSION_MAX = clearance_max
+
+
+Task = tuple[str, str, int, float, str, float, float, int | None, int | None]
+"""(net, controller, seed, duration, demand, stuck, until, all-red, clearance max)"""
+
+
+def play(task: Task) -> dict[str, Any]:
+    """One episode of ``controller`` on the net (to ``until`` s): its figures (a whole
+    episode only) and the junctions it locked."""
+    net, name, seed, duration, demand, stuck, until, all_red, clearance_max = task
+    set_light_timing(all_red, clearance_max)
+    scenario = custom_scenario(resolve_net(net))
+    controller = load_controller(name)
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=demand, seed=seed, duration=duration,
+                           control=control_of(controller, scenario),
+                           observation=observation_of(controller, scenario))  # fmt: skip
+    watch = InsideWatch(stuck)
+
+    def look(_rewards: dict[str, float]) -> None:
+        if env.agents and env.time % LOOK_EVERY < 1e-9:  # SUMO still runs
+            watch.look(env.sumo, env.time)
+
+    summary: dict[str, Any] = dict.fromkeys(("travel_time_mean", "throughput", "collisions"))
+    try:
+        if until < duration:
+            observations, infos = env.reset(seed=seed)
+            controller.reset(env)
+            while env.time < until:
+                observations, rewards, _, _, infos = env.step(controller.act(observations, infos))
+                look(rewards)
+        else:
+            play_episode(env, seed, controller.act, on_reset=lambda: controller.reset(env),
+                         on_step=look)  # fmt: skip
+            record = env.episode_record()
+            summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
+    finally:
+        env.close()
+    locks = {j: {"locked_at": t, "standing_inside_at_end": watch.inside_at_end.get(j, 0)}
+             for j, t in sorted(watch.locked_at.items(), key=lambda kv: kv[1])}  # fmt: skip
+    return {"seed": seed, "travel_time_mean": summary["travel_time_mean"],
+            "throughput": summary["throughput"], "collisions": summary["collisions"],
+            "locks": locks}  # fmt: skip
+
+
+def stands_inside(episode: dict[str, Any], junction: str) -> bool:
+    """Whether vehicles still stand inside ``junction``, locked, at the episode's end."""
+    lock = episode["locks"].get(junction)
+    return lock is not None and lock["standing_inside_at_end"] > 0
+
+
+def mean_over(row: dict[str, Any], picked: list[int]) -> float:
+    """The mean of a row's episodes' travel times over the episodes ``picked``."""
+    return sum(row["episodes"][k]["travel_time_mean"] for k in picked) / len(picked)
+
+
+def report(rows: dict[str, dict[str, Any]], split_on: str | None = None) -> None:
+    """Each row's mean, locked episodes and every episode's locks; with ``split_on``, each
+    row's mean over the seeds where the first row's episode ends with vehicles standing
+    inside that junction, and over the others."""
+    for name, row in rows.items():
+        mine, mean = row["episodes"], row["travel_time_mean"]
+        print(f"{name:16s} " + (f"{mean:7.1f} s  " if mean is not None else "")
+              + f"locked {row['locked']}/{len(mine)}")  # fmt: skip
+        for e in mine:
+            where = ", ".join(f"{j} at {v['locked_at']:g} s ({v['standing_inside_at_end']} inside "
+                              "at the end)" for j, v in e["locks"].items())  # fmt: skip
+            figures = "" if mean is None else (
+                f"{e['travel_time_mean']:7.1f} s  {100 * e['throughput']:5.1f} %  "
+            )  # fmt: skip
+            print(f"  seed {e['seed']}  {figures}{where or 'no lock'}")
+    if split_on is None or not rows:
+        return
+    first, *_ = rows
+    stuck = [stands_inside(e, split_on) for e in rows[first]["episodes"]]
+    for label, wanted in (("stand", True), ("do not stand", False)):
+        picked = [k for k, s in enumerate(stuck) if s == wanted]
+        if not picked:
+            continue
+
+        means = ", ".join(
+            f"{name} {mean_over(r, picked):.1f} s"
+            for name, r in rows.items()
+            if r["travel_time_mean"] is not None
+        )
+        print(f"the {len(picked)} seeds where {first}'s vehicles {label} inside {split_on} at "
+              f"the end: {means}")  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--net", help="a net file, or sumo:RELATIVE")
+    parser.add_argument("--table", type=Path, help="print a saved run (no simulation)")
+    parser.add_argument(
+        "--split-on", metavar="JUNCTION", help="split the seeds on a deadlock there"
+    )
+    parser.add_argument("--controllers", default="tl-universal,actuated")
+    parser.add_argument("--seed", type=int, default=710_008)
+    parser.add_argument("--episodes", type=int, default=16)
+    parser.add_argument("--duration", type=float, default=3600.0)
+    parser.add_argument("--demand", default="1000-2000")
+    parser.add_argument(
+        "--stuck",
+        type=float,
+        default=120.0,
+        help="s a vehicle stands inside a junction before it counts as locked",
+    )
+    parser.add_argument("--until", type=float, help="end each episode at this time (s)")
+    parser.add_argument("--all-red", type=int, help="s of all-red after each amber")
+    parser.add_argument("--clearance-max", type=int, help="s an all-red is extended at most")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args(argv)
+    if args.table is not None:
+        try:
+            saved = json.loads(args.table.read_text())["rows"]
+        except (OSError, ValueError, KeyError) as exc:
+            print(f"junction_lock: cannot read {args.table}: {exc}", file=sys.stderr)
+            return 2
+        report(saved, args.split_on)
+        return 0
+    if args.net is None:
+        print("junction_lock: give --net (or --table FILE)", file=sys.stderr)
+        return 2
+    if not resolve_net(args.net).is_file():
+        print(f"junction_lock: no net file {resolve_net(args.net)}", file=sys.stderr)
+        return 2
+    if args.stuck < LOOK_EVERY:
+        print(f"junction_lock: --stuck is at least {LOOK_EVERY:g} s", file=sys.stderr)
+        return 2
+    until = args.duration if args.until is None else args.until
+    if not 0 < until <= args.duration:
+        print("junction_lock: --until lies within the episode's --duration", file=sys.stderr)
+        return 2
+    if (args.all_red is not None and args.all_red < 1) or (
+        args.clearance_max is not None and args.clearance_max < 0
+    ):
+        print("junction_lock: --all-red is at least 1 s, --clearance-max at least 0",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    names = args.controllers.split(",")
+    try:
+        for name in names:
+            load_controller(name)
+    except CvtscError as exc:
+        print(f"junction_lock: {exc}", file=sys.stderr)
+        return 2
+    tasks: list[Task] = [
+        (args.net, name, args.seed + k, args.duration, args.demand, args.stuck, until,
+         args.all_red, args.clearance_max)
+        for name in names for k in range(args.episodes)
+    ]  # fmt: skip
+    if args.workers > 1:
+        with process_pool(args.workers) as pool:
+            episodes = list(pool.map(play, tasks))
+    else:
+        episodes = [play(task) for task in tasks]
+    rows = {}
+    whole = until >= args.duration
+    for i, name in enumerate(names):
+        mine = episodes[i * args.episodes : (i + 1) * args.episodes]
+        locked = [e for e in mine if e["locks"]]
+        mean = sum(e["travel_time_mean"] for e in mine) / len(mine) if whole else None
+        rows[name] = {"travel_time_mean": mean, "locked": len(locked), "episodes": mine}
+    report(rows, args.split_on)
+    if args.out:
+        settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
+        args.out.write_text(json.dumps({"settings": settings, "rows": rows}, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
