@@ -13,6 +13,8 @@ locked and the vehicles standing inside it at the end.
         --controllers tl-universal,actuated --seed 710008 --episodes 16 --workers 2 \\
         --out experiments/ingolstadt/junction-locks-seeds-710008-16-episodes.json
 
+``--controllers`` is comma-separated; each is a name with options after it
+(``"fixed-time own_program=0 main=10 other=10"``), as ``--controller-option`` gives them.
 ``--net`` takes a path, or ``sumo:RELATIVE`` for a net under the installed SUMO's folder
 (``sumo:tools/game/fkk_in/ingolstadt.net.xml.gz``), which is how the JSON records it.
 ``--all-red S`` (an experiment) runs the env's lights with S s of all-red after each amber
@@ -87,6 +89,25 @@ class InsideWatch:
         self.inside_at_end = counts
 
 
+def parse_row(text: str) -> tuple[str, dict[str, Any]]:
+    """``NAME opt=value ...`` -> (NAME, {opt: value}); values are numbers where they read
+    as one."""
+    name, *pairs = text.split()
+    options: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep:
+            raise CvtscError(f"controller option {pair!r} of {name} looks like key=value")
+        try:
+            options[key] = int(value)
+        except ValueError:
+            try:
+                options[key] = float(value)
+            except ValueError:
+                options[key] = value
+    return name, options
+
+
 def resolve_net(text: str) -> Path:
     """``sumo:RELATIVE`` under the installed SUMO's folder, else a path."""
     if text.startswith("sumo:"):
@@ -112,7 +133,8 @@ def play(task: Task) -> dict[str, Any]:
     net, name, seed, duration, demand, stuck, until, all_red, clearance_max = task
     set_light_timing(all_red, clearance_max)
     scenario = custom_scenario(resolve_net(net))
-    controller = load_controller(name)
+    spec, options = parse_row(name)
+    controller = load_controller(spec, **options)
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=demand, seed=seed, duration=duration,
                            control=control_of(controller, scenario),
                            observation=observation_of(controller, scenario))  # fmt: skip
@@ -242,7 +264,8 @@ def main(argv: list[str] | None = None) -> int:
     names = args.controllers.split(",")
     try:
         for name in names:
-            load_controller(name)
+            spec, options = parse_row(name)
+            load_controller(spec, **options)
     except CvtscError as exc:
         print(f"junction_lock: {exc}", file=sys.stderr)
         return 2
