@@ -4,12 +4,13 @@ The env runs SUMO without teleports (``--time-to-teleport -1``), so a deadlock o
 junction's internal lanes (vehicles waiting inside it for foes, or for an exit, that wait for
 them in turn) lasts to the episode's end and every queue behind it freezes. This plays one
 net's episodes under each controller as ``cvtsc-bench run`` does and, every 10 s, looks at
-the vehicles standing on internal lanes: a junction *locks* once one of them has stood there
-``--stuck`` s without moving (drivers yielding inside a junction wait seconds, not minutes).
+the vehicles standing on internal lanes: a junction *locks* once one of them has been found
+standing there at every look for ``--stuck`` s (drivers yielding inside a junction wait
+seconds, not minutes).
 Per episode: mean travel time, share released, and each locked junction with the time it
 locked and the vehicles standing inside it at the end.
 
-    python experiments/junction_lock.py --net PATH/fkk_in/ingolstadt.net.xml.gz \\
+    python experiments/junction_lock.py --net sumo:tools/game/fkk_in/ingolstadt.net.xml.gz \\
         --controllers tl-universal,actuated --seed 710008 --episodes 16 --workers 2 \\
         --out experiments/ingolstadt/junction-locks-seeds-710008-16-episodes.json
 
@@ -69,6 +70,7 @@ class InsideWatch:
         self.locked_at: dict[str, float] = {}
         """junction -> when one of its vehicles had first stood ``stuck`` s"""
         self.inside_at_end: dict[str, int] = {}
+        """junction -> the vehicles standing inside it at the last look (the episode's end)"""
 
     def look(self, api: Any, now: float) -> None:
         standing: dict[str, tuple[str, float]] = {}
