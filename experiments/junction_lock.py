@@ -8,7 +8,9 @@ the vehicles standing on internal lanes: a junction *locks* once one of them has
 standing there at every look for ``--stuck`` s (drivers yielding inside a junction wait
 seconds, not minutes).
 Per episode: mean travel time, share released, and each locked junction with the time it
-locked and the vehicles standing inside it at the end.
+locked, the vehicles standing inside it at the end and, where it is a light, the states it
+showed from ``BEFORE_LOCK`` s before its first vehicle stopped to ``AFTER_LOCK`` s after
+(read every second: which change let it lock).
 
     python experiments/junction_lock.py --net sumo:tools/game/fkk_in/ingolstadt.net.xml.gz \\
         --controllers tl-universal,actuated --seed 710008 --episodes 16 --workers 2 \\
@@ -53,6 +55,10 @@ LOOK_EVERY = 10.0
 """s between looks at the junctions' internal lanes."""
 STANDING = 0.1
 """m/s: a vehicle slower than this stands."""
+BEFORE_LOCK = 60.0
+"""s of a light's states kept before its lock began ..."""
+AFTER_LOCK = 30.0
+"""... and after."""
 
 
 def junction_of(internal_lane: str) -> str:
@@ -71,6 +77,27 @@ class InsideWatch:
         """junction -> when one of its vehicles had first stood ``stuck`` s"""
         self.inside_at_end: dict[str, int] = {}
         """junction -> the vehicles standing inside it at the last look (the episode's end)"""
+        self.shown: dict[str, list[tuple[float, str]]] = {}
+        """light -> (since when, state) of each state it showed"""
+        self.since: dict[str, float] = {}
+        """junction -> since when the vehicle that locked it stood"""
+
+    def note_lights(self, api: Any, now: float) -> None:
+        """Every light's state now (called every second), kept where it changed."""
+        for tls in api.trafficlight.getIDList():
+            state = api.trafficlight.getRedYellowGreenState(tls)
+            shown = self.shown.setdefault(tls, [])
+            if not shown or shown[-1][1] != state:
+                shown.append((now, state))
+
+    def states_around(self, junction: str) -> list[tuple[float, str]]:
+        """What light ``junction`` showed from ``BEFORE_LOCK`` s before its lock began to
+        ``AFTER_LOCK`` s after (empty where it is no light)."""
+        start = self.since[junction]
+        shown = self.shown.get(junction, [])
+        kept = [(t, state) for t, state in shown if start - BEFORE_LOCK <= t <= start + AFTER_LOCK]
+        earlier = [(t, state) for t, state in shown if t < start - BEFORE_LOCK]
+        return earlier[-1:] + kept  # the state in force when the window opened, too
 
     def look(self, api: Any, now: float) -> None:
         standing: dict[str, tuple[str, float]] = {}
@@ -82,8 +109,8 @@ class InsideWatch:
             before = self.standing_since.get(vid)
             since = before[1] if before is not None and before[0] == junction else now
             standing[vid] = (junction, since)
-            if now - since >= self.stuck:
-                self.locked_at.setdefault(junction, since + self.stuck)
+            if now - since >= self.stuck and junction not in self.locked_at:
+                self.locked_at[junction], self.since[junction] = since + self.stuck, since
         self.standing_since = standing
         counts: dict[str, int] = {}
         for junction, _since in standing.values():
@@ -143,8 +170,10 @@ def play(task: Task) -> dict[str, Any]:
     watch = InsideWatch(stuck)
 
     def look(_rewards: dict[str, float]) -> None:
-        if env.agents and env.time % LOOK_EVERY < 1e-9:  # SUMO still runs
-            watch.look(env.sumo, env.time)
+        if env.agents:  # SUMO still runs
+            watch.note_lights(env.sumo, env.time)
+            if env.time % LOOK_EVERY < 1e-9:
+                watch.look(env.sumo, env.time)
 
     summary: dict[str, Any] = dict.fromkeys(("travel_time_mean", "throughput", "collisions"))
     try:
@@ -161,7 +190,8 @@ def play(task: Task) -> dict[str, Any]:
             summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
     finally:
         env.close()
-    locks = {j: {"locked_at": t, "standing_inside_at_end": watch.inside_at_end.get(j, 0)}
+    locks = {j: {"locked_at": t, "standing_inside_at_end": watch.inside_at_end.get(j, 0),
+                 "stood_from": watch.since[j], "light_around": watch.states_around(j)}
              for j, t in sorted(watch.locked_at.items(), key=lambda kv: kv[1])}  # fmt: skip
     return {"seed": seed, "travel_time_mean": summary["travel_time_mean"],
             "throughput": summary["throughput"], "collisions": summary["collisions"],

@@ -382,6 +382,13 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
     assert next(iter(locked["locks"])) == "gneJ21"  # the first to lock
     assert locked["locks"]["gneJ21"]["locked_at"] == 680.0
     assert locked["locks"]["gneJ21"]["standing_inside_at_end"] >= 5
+    # what its light showed round the lock: a green held from 485 s, the change at 560 s
+    # as the first vehicle stood, an all-red the clearance extended, then the next green
+    assert locked["locks"]["gneJ21"]["stood_from"] == 560.0
+    shown = locked["locks"]["gneJ21"]["light_around"]
+    assert shown[:2] == [[485.0, "gGgrrrGgrrrrrGrrGr"], [560.0, "yyyrrryyrrrrryrryr"]]
+    assert shown[2][1] == "r" * 18 and shown[3][0] - shown[2][0] > 2  # extended past 2 s
+    assert locked["locks"]["gneJ18"]["light_around"] == []  # no light there
     assert rows["actuated"]["locked"] == 0
     # a saved run split on a deadlock: the seeds where the first row's vehicles stand inside
     episode = {"seed": 1, "travel_time_mean": 30.0, "throughput": 1.0, "locks": {}}
