@@ -212,8 +212,11 @@ class JunctionClearance:
     green that carries on through it where such a vehicle yields to it
     (:meth:`carried_foes`), so that the all-red can clear it."""
 
-    def __init__(self, api: Any) -> None:
+    def __init__(self, api: Any, merge_partners: dict[str, frozenset[str]] | None = None) -> None:
+        """``merge_partners``: internal lane -> the lanes it merges with unwatched (the merge
+        guard, ``Scenario.merge_guard``; None: off)."""
         self._api = api
+        self.merge_partners = merge_partners
         self._chains: dict[str, list[tuple[str, ...]]] = {}
         """light -> per link index, the internal lanes a vehicle crosses the junction on"""
         self._extended: dict[str, int] = {}
@@ -272,6 +275,28 @@ class JunctionClearance:
         foes = set().union(*(self._foes(lane) for lane in stuck))
         return frozenset(k for k, (signal, lanes) in enumerate(zip(state, chains, strict=True))
                          if signal in "Gg" and foes.intersection(lanes))  # fmt: skip
+
+    def merging(self, tls: str, state: str) -> frozenset[int]:
+        """Links green in ``state`` whose lane after the waiting point merges unwatched with
+        an internal lane that holds a vehicle now, while their own such lanes are empty:
+        first come, first served, so the pair never has vehicles side by side."""
+        partners = self.merge_partners
+        if not partners:
+            return frozenset()
+        count = self._api.lane.getLastStepVehicleNumber
+        chains = self._chain(tls)
+        paired = [
+            [lane for lane in lanes if lane in partners] if signal in "Gg" else []
+            for signal, lanes in zip(state, chains, strict=True)
+        ]
+        occupied = {lane for lanes in paired for lane in lanes if count(lane) > 0}
+        if not occupied:
+            return frozenset()
+        return frozenset(
+            k for k, lanes in enumerate(paired)
+            if lanes and not occupied.intersection(lanes)
+            and any(partners[lane] & occupied for lane in lanes)
+        )  # fmt: skip
 
     def _foes(self, lane: str) -> frozenset[str]:
         found = self._internal_foes.get(lane)
@@ -438,8 +463,8 @@ class SignalPhases:
                 amber = red_at(amber, agent.held)
                 agent.held = frozenset()
             tls.setRedYellowGreenState(agent.inter.tls_id, amber)
-        elif agent.held:
-            self._show_green(agent)  # is the stuck vehicle out yet?
+        elif agent.held or (self.clearance is not None and self.clearance.merge_partners):
+            self._show_green(agent)  # is the stuck vehicle out yet? (or a merge taken?)
         if agent.amber_left == 0:
             agent.green_for += 1  # the green shows for the coming second
 
@@ -449,7 +474,7 @@ class SignalPhases:
         green = agent.green_states[agent.phase]
         held = frozenset() if self.clearance is None else self.clearance.crossing(
             agent.inter.tls_id, green
-        )  # fmt: skip
+        ) | self.clearance.merging(agent.inter.tls_id, green)  # fmt: skip
         if held == agent.held and agent.green_for > 0:
             return  # shown already
         agent.held = held
@@ -460,13 +485,15 @@ Actuator = CourtesyStops | SignalPhases | ProgramClearance
 
 
 def make_actuator(
-    control: str, api: Any, clearance: bool = False, light_clearance: bool = False
-) -> Actuator | None:
+    control: str, api: Any, clearance: bool = False, light_clearance: bool = False,
+    merge_partners: dict[str, frozenset[str]] | None = None,
+) -> Actuator | None:  # fmt: skip
     """The actuator of a control kind (``clearance``: the courtesy clearance;
-    ``light_clearance``: the junction clearance); None where lights run their own programs
-    untouched."""
+    ``light_clearance``: the junction clearance, with the merge guard where
+    ``merge_partners`` are given); None where lights run their own programs untouched."""
     if control == "cav":
         return CourtesyStops(api, clearance)
     if control == "signals":
-        return SignalPhases(api, JunctionClearance(api) if light_clearance else None)
+        guard = JunctionClearance(api, merge_partners) if light_clearance else None
+        return SignalPhases(api, guard)
     return ProgramClearance(api) if light_clearance else None

@@ -7,10 +7,11 @@ net's episodes under each controller as ``cvtsc-bench run`` does and, every 10 s
 the vehicles standing on internal lanes: a junction *locks* once one of them has been found
 standing there at every look for ``--stuck`` s (drivers yielding inside a junction wait
 seconds, not minutes).
-Per episode: mean travel time, share released, and each locked junction with the time it
-locked, the vehicles standing inside it at the end and, where it is a light, the states it
-showed from ``BEFORE_LOCK`` s before its first vehicle stopped to ``AFTER_LOCK`` s after
-(read every second: which change let it lock).
+Per row: the mean of its episodes' mean travel times and shares released, the collisions,
+the episodes with a lock. Per episode: mean travel time, share released, and each locked
+junction with the time it locked, the vehicles standing inside it at the end and, where it
+is a light, the states it showed from ``BEFORE_LOCK`` s before its first vehicle stopped
+to ``AFTER_LOCK`` s after (read every second: which change let it lock).
 
     python experiments/junction_lock.py --net sumo:tools/game/fkk_in/ingolstadt.net.xml.gz \\
         --controllers tl-universal,actuated --seed 710008 --episodes 16 --workers 2 \\
@@ -22,7 +23,8 @@ showed from ``BEFORE_LOCK`` s before its first vehicle stopped to ``AFTER_LOCK``
 (``sumo:tools/game/fkk_in/ingolstadt.net.xml.gz``), which is how the JSON records it.
 ``--all-red S`` (an experiment) runs the env's lights with S s of all-red after each amber
 instead of ``actuators.ALL_RED``, ``--clearance-max S`` with an all-red extended by at most
-S s instead of ``actuators.CLEARANCE_EXTENSION_MAX`` (the junction clearance).
+S s instead of ``actuators.CLEARANCE_EXTENSION_MAX`` (the junction clearance);
+``--merge-guard`` turns on the env's merge guard (``Scenario.merge_guard``).
 ``--split-on J`` also gives each row's mean over the seeds where the first row's episode
 ends with vehicles standing inside junction J and over the others (the split is chosen by
 one row's outcome, so it flatters that row on the others); ``--table FILE`` prints a saved
@@ -47,7 +49,7 @@ from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import control_of, observation_of
-from cvtsc_bench.scenario import custom_scenario
+from cvtsc_bench.scenario import custom_scenario, with_overrides
 from cvtsc_bench.sumo_home import ensure_sumo_home
 from cvtsc_bench.workers import process_pool
 
@@ -152,16 +154,17 @@ def set_light_timing(all_red: int | None, clearance_max: int | None) -> None:
         actuators.CLEARANCE_EXTENSION_MAX = clearance_max
 
 
-Task = tuple[str, str, int, float, str, float, float, int | None, int | None]
-"""(net, controller, seed, duration, demand, stuck, until, all-red, clearance max)"""
+Task = tuple[str, str, int, float, str, float, float, int | None, int | None, bool]
+"""(net, controller, seed, duration, demand, stuck, until, all-red, clearance max, merge
+guard)"""
 
 
 def play(task: Task) -> dict[str, Any]:
     """One episode of ``controller`` on the net (to ``until`` s): its figures (a whole
     episode only) and the junctions it locked."""
-    net, name, seed, duration, demand, stuck, until, all_red, clearance_max = task
+    net, name, seed, duration, demand, stuck, until, all_red, clearance_max, merge_guard = task
     set_light_timing(all_red, clearance_max)
-    scenario = custom_scenario(resolve_net(net))
+    scenario = with_overrides(custom_scenario(resolve_net(net)), merge_guard=merge_guard)
     spec, options = parse_row(name)
     controller = load_controller(spec, **options)
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=demand, seed=seed, duration=duration,
@@ -215,8 +218,12 @@ def report(rows: dict[str, dict[str, Any]], split_on: str | None = None) -> None
     inside that junction, and over the others."""
     for name, row in rows.items():
         mine, mean = row["episodes"], row["travel_time_mean"]
-        print(f"{name:16s} " + (f"{mean:7.1f} s  " if mean is not None else "")
-              + f"locked {row['locked']}/{len(mine)}")  # fmt: skip
+        figures = ""
+        if mean is not None:
+            released = sum(e["throughput"] for e in mine) / len(mine)
+            collisions = sum(e["collisions"] for e in mine)
+            figures = f"{mean:7.1f} s  {100 * released:5.1f} % released  {collisions} collisions  "
+        print(f"{name:16s} {figures}locked {row['locked']}/{len(mine)}")
         for e in mine:
             where = ", ".join(f"{j} at {v['locked_at']:g} s ({v['standing_inside_at_end']} inside "
                               "at the end)" for j, v in e["locks"].items())  # fmt: skip
@@ -263,6 +270,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--until", type=float, help="end each episode at this time (s)")
     parser.add_argument("--all-red", type=int, help="s of all-red after each amber")
     parser.add_argument("--clearance-max", type=int, help="s an all-red is extended at most")
+    parser.add_argument("--merge-guard", action="store_true", help="the env's merge guard on")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
@@ -303,7 +311,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     tasks: list[Task] = [
         (args.net, name, args.seed + k, args.duration, args.demand, args.stuck, until,
-         args.all_red, args.clearance_max)
+         args.all_red, args.clearance_max, args.merge_guard)
         for name in names for k in range(args.episodes)
     ]  # fmt: skip
     if args.workers > 1:

@@ -391,7 +391,7 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
     assert locked["locks"]["gneJ18"]["light_around"] == []  # no light there
     assert rows["actuated"]["locked"] == 0
     # a saved run split on a deadlock: the seeds where the first row's vehicles stand inside
-    episode = {"seed": 1, "travel_time_mean": 30.0, "throughput": 1.0, "locks": {}}
+    episode = {"seed": 1, "travel_time_mean": 30.0, "throughput": 1.0, "collisions": 0, "locks": {}}
     deadlocked = {**episode, "seed": 2, "travel_time_mean": 900.0,
                   "locks": {"J": {"locked_at": 600.0, "standing_inside_at_end": 4}}}  # fmt: skip
     saved = {"rows": {
@@ -412,3 +412,32 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
                          "unknown controller")  # fmt: skip
     _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--stuck", "5"], "--stuck is at least")
     _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--until", "4000"], "--until lies")
+
+
+def test_the_merge_guard_keeps_ingolstadt_s_seed_710012_out_of_its_deadlock(
+    tmp_path: Path,
+) -> None:
+    """With ``Scenario.merge_guard`` the env holds a green link red while the lane it merges
+    with unwatched holds a vehicle: gneJ21 (10 such pairs) no longer locks by 720 s at the
+    seed where it locks at 680 s without it (the test above); off by default."""
+    from cvtsc_bench.env import CvtscParallelEnv
+    from cvtsc_bench.scenario import custom_scenario, with_overrides
+
+    study = _experiment("junction_lock")
+    net = study.resolve_net("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
+    scenario = custom_scenario(net)
+    assert scenario.merge_guard is False
+    env = CvtscParallelEnv(with_overrides(scenario, merge_guard=True), control="signals",
+                           duration=60, seed=1)  # fmt: skip
+    try:
+        env.reset(seed=1)
+        partners = env._merge_partners()
+        assert partners is not None and sum(len(p) for p in partners.values()) == 2 * 10
+    finally:
+        env.close()
+    out = tmp_path / "guarded.json"
+    assert study.main(["--net", str(net), "--controllers", "tl-universal", "--seed", "710012",
+                       "--episodes", "1", "--until", "720", "--workers", "1", "--merge-guard",
+                       "--out", str(out)]) == 0  # fmt: skip
+    (episode,) = json.loads(out.read_text())["rows"]["tl-universal"]["episodes"]
+    assert "gneJ21" not in episode["locks"]
