@@ -87,15 +87,18 @@ def held_out_scenarios(
     min_green: float = 0.0,
     grids: int = 0,
     family: str = HELD_OUT_FAMILY,
+    merge_guard: bool = False,
 ) -> list[Scenario]:
     """The held-out nets (the generated ones from ``family``), every one with the junction
     clearance of users' nets and the given ``light_phases`` and ``min_green`` (users' nets
-    have ``USERS_NET_MIN_GREEN``)."""
+    have ``USERS_NET_MIN_GREEN``), and the merge guard where asked (``Scenario.merge_guard``,
+    an experiment)."""
     nets = [get_scenario(f"{family}:{HELD_OUT_SEEDS + k}") for k in range(generated)]
     nets += [get_scenario(f"random-grid:{HELD_OUT_SEEDS + k}") for k in range(grids)]
     nets += [custom_scenario(HERE / "nets" / f"{name}.net.xml") for name in HAND_MADE]
     nets += [custom_scenario(path) for path in real_nets(real)] if real else []
-    return [with_overrides(net, light_clearance=True, light_phases=phases, min_green=min_green)
+    return [with_overrides(net, light_clearance=True, light_phases=phases, min_green=min_green,
+                           merge_guard=merge_guard)
             for net in nets]  # fmt: skip
 
 
@@ -125,6 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--light-phases", choices=LIGHT_PHASES, default="derived")
     held = f"s each green holds (users' nets: {USERS_NET_MIN_GREEN:g})"
     parser.add_argument("--min-green", type=float, default=0.0, help=held)
+    guard = "the env's merge guard on (an experiment: Scenario.merge_guard)"
+    parser.add_argument("--merge-guard", action="store_true", help=guard)
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--demand", default="1000-2000")
@@ -152,9 +157,8 @@ def main(argv: list[str] | None = None) -> int:
     controllers[AGENT] = (("agent_file", args.agent), *args.agent_option)
     results = []
     real = "" if args.real == "none" else args.real
-    nets = held_out_scenarios(
-        args.generated, real, args.light_phases, args.min_green, args.grids, args.family
-    )
+    nets = held_out_scenarios(args.generated, real, args.light_phases, args.min_green,
+                              args.grids, args.family, args.merge_guard)  # fmt: skip
     for position, scenario in enumerate(nets):
         row: dict = {"net": scenario.id}
         reused = earlier[position] if position < len(earlier) else {}
@@ -198,9 +202,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 SAME_SETTINGS = ("generated", "real", "light_phases", "min_green", "episodes", "duration", "demand",
-                 "grids", "family")  # fmt: skip
+                 "grids", "family", "merge_guard")  # fmt: skip
 """The settings a reused baseline must share with this run (the rule rows depend on them)."""
-SETTING_DEFAULTS = {"grids": 0, "family": HELD_OUT_FAMILY}
+SETTING_DEFAULTS = {"grids": 0, "family": HELD_OUT_FAMILY, "merge_guard": False}
 """Settings that runs before them did not write down, as those runs had them."""
 
 

@@ -158,6 +158,15 @@ def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_pat
     assert reused == [{"net": "n", "rs": row["rs"]}, namesake]  # by position: each its own
     with pytest.raises(CvtscError, match="ran other settings: min_green"):
         lights.earlier_baselines(earlier, settings | {"min_green": 5.0})
+    # a run from before the merge guard existed ran without it
+    older = tmp_path / "older.json"
+    before = {k: v for k, v in settings.items() if k != "merge_guard"}
+    older.write_text(json.dumps({"settings": before, "seed": lights.SEED, "nets": nets}))
+    assert lights.earlier_baselines(older, settings | {"merge_guard": False})
+    with pytest.raises(CvtscError, match="ran other settings: merge_guard"):
+        lights.earlier_baselines(older, settings | {"merge_guard": True})
+    (guarded,) = lights.held_out_scenarios(0, "", merge_guard=True)[:1]
+    assert guarded.merge_guard and guarded.light_clearance
 
 
 def test_the_light_study_plays_the_generated_nets_of_the_family_asked_for() -> None:
