@@ -462,6 +462,7 @@ class SignalPhases:
             if agent.held:  # those links were red: they stay red
                 amber = red_at(amber, agent.held)
                 agent.held = frozenset()
+            agent.merge_links, agent.amber_links = {}, frozenset()
             tls.setRedYellowGreenState(agent.inter.tls_id, amber)
         elif agent.held or (self.clearance is not None and self.clearance.merge_partners):
             self._show_green(agent)  # is the stuck vehicle out yet? (or a merge taken?)
@@ -470,15 +471,40 @@ class SignalPhases:
 
     def _show_green(self, agent: AgentState) -> None:
         """Show the agent's green phase, but for the links that cross a vehicle stuck inside
-        the junction (:meth:`JunctionClearance.crossing`), which stay red while it is there."""
+        the junction (:meth:`JunctionClearance.crossing`), which stay red while it is there,
+        and those the merge guard stops (:meth:`_merge_guard`)."""
         green = agent.green_states[agent.phase]
-        held = frozenset() if self.clearance is None else self.clearance.crossing(
-            agent.inter.tls_id, green
-        ) | self.clearance.merging(agent.inter.tls_id, green)  # fmt: skip
-        if held == agent.held and agent.green_for > 0:
+        clearance = self.clearance
+        held = frozenset() if clearance is None else clearance.crossing(agent.inter.tls_id, green)
+        amber: frozenset[int] = frozenset()
+        if clearance is not None and clearance.merge_partners:
+            red, amber = self._merge_guard(agent, clearance.merging(agent.inter.tls_id, green))
+            held |= red
+            amber -= held
+        if (held, amber) == (agent.held, agent.amber_links) and agent.green_for > 0:
             return  # shown already
-        agent.held = held
-        self._api.trafficlight.setRedYellowGreenState(agent.inter.tls_id, red_at(green, held))
+        agent.held, agent.amber_links = held, amber
+        state = "".join("y" if k in amber else c for k, c in enumerate(red_at(green, held)))
+        self._api.trafficlight.setRedYellowGreenState(agent.inter.tls_id, state)
+
+    @staticmethod
+    def _merge_guard(
+        agent: AgentState, wanted: frozenset[int]
+    ) -> tuple[frozenset[int], frozenset[int]]:
+        """(links red, links amber) by the merge guard this second. A link it stops shows
+        AMBER s of amber first (none at the green's start: it was red), then red while the
+        guard wants it; a red one that is no longer wanted goes green again."""
+        links = agent.merge_links
+        for k in list(links):
+            if links[k] > 0:
+                links[k] -= 1  # amber counts down; 0: red from now
+            elif k not in wanted:
+                del links[k]
+        for k in wanted:
+            if k not in links:
+                links[k] = 0 if agent.green_for == 0 else AMBER
+        red = frozenset(k for k, left in links.items() if left == 0)
+        return red, frozenset(links) - red
 
 
 Actuator = CourtesyStops | SignalPhases | ProgramClearance

@@ -172,6 +172,11 @@ class AgentState:
         self.held: frozenset[int] = frozenset()
         """Signalized variant: links of the green shown that stay red while a vehicle stuck
         inside the junction is in their way (``actuators.JunctionClearance.crossing``)."""
+        self.merge_links: dict[int, int] = {}
+        """Signalized variant, merge guard: links of the green shown that the guard stops ->
+        s of amber they still show (0: red; ``actuators.SignalPhases._merge_guard``)."""
+        self.amber_links: frozenset[int] = frozenset()
+        """Signalized variant, merge guard: links of the green shown that show amber now."""
 
 
 def _stops(now: str, nxt: str, stopping: bool) -> bool:

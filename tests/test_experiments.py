@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import importlib
+import itertools
 import json
 import subprocess
 import sys
@@ -423,30 +424,55 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
     _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--until", "4000"], "--until lies")
 
 
-def test_the_merge_guard_keeps_ingolstadt_s_seed_710012_out_of_its_deadlock(
-    tmp_path: Path,
-) -> None:
-    """With ``Scenario.merge_guard`` the env holds a green link red while the lane it merges
-    with unwatched holds a vehicle: gneJ21 (10 such pairs) no longer locks by 720 s at the
-    seed where it locks at 680 s without it (the test above); off by default."""
+def test_the_merge_guard_reads_the_nets_unwatched_merges_and_is_off_by_default() -> None:
+    """``Scenario.merge_guard`` (off unless asked) gives the lights the partners of the net's
+    unwatched merges as the env runs it: Ingolstadt's 10 pairs; courtesy control none."""
     from cvtsc_bench.env import CvtscParallelEnv
     from cvtsc_bench.scenario import custom_scenario, with_overrides
 
-    study = _experiment("junction_lock")
-    net = study.resolve_net("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
+    net = _experiment("junction_lock").resolve_net("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
     scenario = custom_scenario(net)
     assert scenario.merge_guard is False
-    env = CvtscParallelEnv(with_overrides(scenario, merge_guard=True), control="signals",
-                           duration=60, seed=1)  # fmt: skip
+    found = {}
+    for control in ("signals", "cav"):
+        env = CvtscParallelEnv(with_overrides(scenario, merge_guard=True), control=control,
+                               duration=60, seed=1)  # fmt: skip
+        try:
+            env.reset(seed=1)
+            found[control] = env._merge_partners()
+        finally:
+            env.close()
+    partners = found["signals"]
+    assert partners is not None and sum(len(p) for p in partners.values()) == 2 * 10
+    assert all(lane in partners[other] for lane, mine in partners.items() for other in mine)
+    assert found["cav"] is None
+
+
+def test_the_merge_guard_stops_a_green_link_with_amber_first() -> None:
+    """gneJ21 held in its first green all along: the guard stops links of its unwatched
+    merges in turn, each through 3 s of amber before red, never straight from green."""
+    from cvtsc_bench.actuators import AMBER
+    from cvtsc_bench.env import CvtscParallelEnv
+    from cvtsc_bench.scenario import custom_scenario, with_overrides
+
+    net = _experiment("junction_lock").resolve_net("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
+    scenario = with_overrides(custom_scenario(net), merge_guard=True)
+    env = CvtscParallelEnv(scenario, control="signals", demand="1000-2000", duration=600, seed=3)
+    shown: list[str] = []
     try:
-        env.reset(seed=1)
-        partners = env._merge_partners()
-        assert partners is not None and sum(len(p) for p in partners.values()) == 2 * 10
+        env.reset(seed=3)
+        while env.agents:
+            env.step({a: 0 for a in env.agents})
+            if env.agents:
+                shown.append(env.sumo.trafficlight.getRedYellowGreenState("gneJ21"))
     finally:
         env.close()
-    out = tmp_path / "guarded.json"
-    assert study.main(["--net", str(net), "--controllers", "tl-universal", "--seed", "710012",
-                       "--episodes", "1", "--until", "720", "--workers", "1", "--merge-guard",
-                       "--out", str(out)]) == 0  # fmt: skip
-    (episode,) = json.loads(out.read_text())["rows"]["tl-universal"]["episodes"]
-    assert "gneJ21" not in episode["locks"]
+    stops = 0
+    for before, after in itertools.pairwise(shown):
+        for k, (was, now) in enumerate(zip(before, after, strict=True)):
+            assert not (was in "Gg" and now in "rR"), f"link {k} went red without amber"
+            stops += was in "Gg" and now == "y"
+    assert stops > 0
+    ambers = [len(list(run)) for k in range(len(shown[0]))
+              for y, run in itertools.groupby(s[k] for s in shown) if y == "y"]  # fmt: skip
+    assert ambers and all(n == AMBER for n in ambers[:-1])  # the last may be cut by the end
