@@ -279,7 +279,8 @@ class JunctionClearance:
     def merging(self, tls: str, state: str) -> frozenset[int]:
         """Links green in ``state`` whose lane after the waiting point merges unwatched with
         an internal lane that holds a vehicle now, while their own such lanes are empty:
-        first come, first served, so the pair never has vehicles side by side."""
+        first come, first served, so that no second vehicle enters while the first is on its
+        way to the merge (one already past the stop line still meets it)."""
         partners = self.merge_partners
         if not partners:
             return frozenset()

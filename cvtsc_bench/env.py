@@ -157,9 +157,9 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self._next_seed = 0 if seed is None else int(seed)
         self.seed: int | None = None
         self._actuator: Actuator | None = None
+        """what the actions do in SUMO (made at each start; None: lights running themselves)"""
         self._merges: dict[str, frozenset[str]] | None = None
         """the merge guard's partners, read from the net once"""
-        """what the actions do in SUMO (made at each start; None: lights running themselves)"""
         self._positions: dict[str, tuple[float, float]] = {}
         self._zone_reader: ZoneReader
         """reads the zones' vehicles after each step (made when a simulation starts)"""

@@ -100,10 +100,10 @@ class Scenario:
     themselves. On for users' nets; off in the v0 scenarios (the declaration's
     ``[control] light_clearance``)."""
     merge_guard: bool = False
-    """An experiment (off everywhere): with ``light_clearance``, the env's phases also keep a
-    green link red while a vehicle is on an internal lane that its own lane after the
-    waiting point merges with unwatched (``junction_model.unwatched_merges``), the order
-    SUMO's junction model leaves out there (``actuators.JunctionClearance.merging``)."""
+    """An experiment (off everywhere): with ``light_clearance``, the env's phases also stop a
+    green link (amber, then red) while a vehicle is on an internal lane that its own lane
+    after the waiting point merges with unwatched (``junction_model.unwatched_merges``), the
+    order SUMO's junction model leaves out there (``actuators.JunctionClearance.merging``)."""
     own_lights: bool = False
     """The net has traffic lights of its own: light controllers drive those (each light of a
     single junction), not lights added at the priority junctions."""
