@@ -11,9 +11,11 @@ to their programs).
 from __future__ import annotations
 
 from collections.abc import Iterable
+from pathlib import Path
 from typing import Any
 
 from cvtsc_bench.agent import AgentState
+from cvtsc_bench.junction_model import merge_partners
 from cvtsc_bench.records import ZoneRow
 
 STOP_MARGIN = 0.5
@@ -511,16 +513,16 @@ class SignalPhases:
 Actuator = CourtesyStops | SignalPhases | ProgramClearance
 
 
-def make_actuator(
-    control: str, api: Any, clearance: bool = False, light_clearance: bool = False,
-    merge_partners: dict[str, frozenset[str]] | None = None,
-) -> Actuator | None:  # fmt: skip
-    """The actuator of a control kind (``clearance``: the courtesy clearance;
-    ``light_clearance``: the junction clearance, with the merge guard where
-    ``merge_partners`` are given); None where lights run their own programs untouched."""
+def make_actuator(control: str, api: Any, scenario: Any, net_file: Path) -> Actuator | None:
+    """The actuator of a control kind, as ``scenario`` (a :class:`cvtsc_bench.scenario.Scenario`)
+    asks: its ``courtesy_clearance``, its ``light_clearance`` (the junction clearance) and its
+    ``merge_guard`` (from the unwatched merges of ``net_file``, the net SUMO runs); None where
+    lights run their own programs untouched."""
     if control == "cav":
-        return CourtesyStops(api, clearance)
+        return CourtesyStops(api, scenario.courtesy_clearance)
     if control == "signals":
-        guard = JunctionClearance(api, merge_partners) if light_clearance else None
-        return SignalPhases(api, guard)
-    return ProgramClearance(api) if light_clearance else None
+        if not scenario.light_clearance:
+            return SignalPhases(api, None)
+        partners = merge_partners(net_file) if scenario.merge_guard else None
+        return SignalPhases(api, JunctionClearance(api, partners))
+    return ProgramClearance(api) if scenario.light_clearance else None

@@ -158,8 +158,6 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.seed: int | None = None
         self._actuator: Actuator | None = None
         """what the actions do in SUMO (made at each start; None: lights running themselves)"""
-        self._merges: dict[str, frozenset[str]] | None = None
-        """the merge guard's partners, read from the net once"""
         self._positions: dict[str, tuple[float, float]] = {}
         self._zone_reader: ZoneReader
         """reads the zones' vehicles after each step (made when a simulation starts)"""
@@ -368,26 +366,10 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def _start_simulation(self) -> None:
         assert self.seed is not None
         self._episode.start(self.seed)
-        self._actuator = make_actuator(self.control, self._api, self.scenario.courtesy_clearance,
-                                       self.scenario.light_clearance,
-                                       self._merge_partners())  # fmt: skip
+        self._actuator = make_actuator(self.control, self._api, self.scenario,
+                                       Path(self.network.path))  # fmt: skip
         self._connect_zone_reader()
         self._exit_queues.start(self._api)
-
-    def _merge_partners(self) -> dict[str, frozenset[str]] | None:
-        """The unwatched merges of the net this episode runs, each lane's partners (the
-        merge guard, ``Scenario.merge_guard``; None where it is off)."""
-        if not (self.scenario.merge_guard and self.control == "signals"):
-            return None
-        if self._merges is None:
-            from cvtsc_bench.junction_model import unwatched_merges
-
-            partners: dict[str, set[str]] = {}
-            for merge in unwatched_merges(Path(self.network.path)):
-                partners.setdefault(merge.first, set()).add(merge.second)
-                partners.setdefault(merge.second, set()).add(merge.first)
-            self._merges = {lane: frozenset(p) for lane, p in partners.items()}
-        return self._merges
 
     def _connect_zone_reader(self) -> None:
         """The zone reader of the running simulation (a new one per SUMO start)."""

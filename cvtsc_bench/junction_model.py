@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from collections import Counter, defaultdict
+from functools import lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
@@ -57,6 +58,17 @@ def unwatched_merges(net_file: Path) -> list[UnwatchedMerge]:
             merges.extend(UnwatchedMerge(a, b, to) for b in lanes[i + 1 :]
                           if b not in watched[a] and a not in watched[b])  # fmt: skip
     return merges
+
+
+@lru_cache(maxsize=8)
+def merge_partners(net_file: Path) -> dict[str, frozenset[str]]:
+    """Each internal lane of a net's unwatched merges -> the lanes it merges with (the env's
+    merge guard, ``Scenario.merge_guard``); read once per net and process."""
+    partners: dict[str, set[str]] = defaultdict(set)
+    for merge in unwatched_merges(net_file):
+        partners[merge.first].add(merge.second)
+        partners[merge.second].add(merge.first)
+    return {lane: frozenset(found) for lane, found in partners.items()}
 
 
 def merges_by_junction(merges: list[UnwatchedMerge]) -> dict[str, int]:

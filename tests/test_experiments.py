@@ -439,7 +439,8 @@ def test_the_merge_guard_reads_the_nets_unwatched_merges_and_is_off_by_default()
                                duration=60, seed=1)  # fmt: skip
         try:
             env.reset(seed=1)
-            found[control] = env._merge_partners()
+            clearance = getattr(env._actuator, "clearance", None)
+            found[control] = getattr(clearance, "merge_partners", None)
         finally:
             env.close()
     partners = found["signals"]
