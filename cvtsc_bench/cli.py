@@ -42,11 +42,11 @@ def _cav_rate(text: str) -> float:
 def add_controller_options(parser: argparse.ArgumentParser, flag: str, help: str) -> None:
     """A repeatable ``FLAG KEY=VALUE`` option collecting (key, value) pairs for a controller
     (``cvtsc-bench run --controller-option``, the experiments' ``--agent-option``)."""
-    parser.add_argument(flag, type=_controller_option, action="append", default=[],
+    parser.add_argument(flag, type=parse_controller_option, action="append", default=[],
                         metavar="KEY=VALUE", help=help)  # fmt: skip
 
 
-def _controller_option(text: str) -> tuple[str, Any]:
+def parse_controller_option(text: str) -> tuple[str, Any]:
     """``KEY=VALUE`` -> (key, value); the value read as an int, a float, or else a string."""
     key, sep, raw = text.partition("=")
     if not sep or not key.isidentifier():

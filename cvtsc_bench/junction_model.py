@@ -20,7 +20,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
-from cvtsc_bench.network import open_xml
+from cvtsc_bench.network import internal_junction, open_xml
 
 
 class UnwatchedMerge(NamedTuple):
@@ -33,7 +33,7 @@ class UnwatchedMerge(NamedTuple):
     @property
     def junction(self) -> str:
         """The junction the pair lies in (internal lane ``:J_k_l`` lies in junction ``J``)."""
-        return self.first[1:].rsplit("_", 2)[0]
+        return internal_junction(self.first)
 
 
 def unwatched_merges(net_file: Path) -> list[UnwatchedMerge]:

@@ -246,7 +246,7 @@ class Network:
     def junction_of_lane(self, lane: str) -> str:
         """The junction a lane belongs to: the one it is inside (``:J_0_0``) or leads into."""
         if lane.startswith(":"):
-            return lane[1:].rsplit("_", 2)[0]
+            return internal_junction(lane)
         return self.edge_junctions.get(lane.rsplit("_", 1)[0], "")
 
     def require_agents(self, signalized: bool = False, name: str = "") -> Network:
@@ -450,6 +450,12 @@ def _end_node(edge, upstream: bool, agent_ids: set[str]):
             return node
         edge = nxt[0]
     return node
+
+
+def internal_junction(internal_lane: str) -> str:
+    """The junction an internal lane lies in (``:J_3_0`` -> ``J``; junction ids may hold
+    ``_``)."""
+    return internal_lane[1:].rsplit("_", 2)[0]
 
 
 def _movement_name(from_edge, to_edge, used: set[str], agent_ids: set[str]) -> str:

@@ -43,11 +43,13 @@ from typing import Any
 
 from cvtsc_bench import actuators
 from cvtsc_bench import env as env_module
+from cvtsc_bench.cli import parse_controller_option
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.loop import play_episode
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
+from cvtsc_bench.network import internal_junction
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import custom_scenario, with_overrides
 from cvtsc_bench.sumo_home import ensure_sumo_home
@@ -61,11 +63,6 @@ BEFORE_LOCK = 60.0
 """s of a light's states kept before its lock began ..."""
 AFTER_LOCK = 30.0
 """... and after."""
-
-
-def junction_of(internal_lane: str) -> str:
-    """The junction of an internal lane (``:J_3_0`` -> ``J``; junction ids may hold ``_``)."""
-    return internal_lane[1:].rsplit("_", 2)[0]
 
 
 class InsideWatch:
@@ -107,7 +104,7 @@ class InsideWatch:
             lane = api.vehicle.getLaneID(vid)
             if not lane.startswith(":") or api.vehicle.getSpeed(vid) >= STANDING:
                 continue
-            junction = junction_of(lane)
+            junction = internal_junction(lane)
             before = self.standing_since.get(vid)
             since = before[1] if before is not None and before[0] == junction else now
             standing[vid] = (junction, since)
@@ -121,22 +118,13 @@ class InsideWatch:
 
 
 def parse_row(text: str) -> tuple[str, dict[str, Any]]:
-    """``NAME opt=value ...`` -> (NAME, {opt: value}); values are numbers where they read
-    as one."""
+    """``NAME opt=value ...`` -> (NAME, {opt: value}), each option read as
+    ``--controller-option`` reads it."""
     name, *pairs = text.split()
-    options: dict[str, Any] = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep:
-            raise CvtscError(f"controller option {pair!r} of {name} looks like key=value")
-        try:
-            options[key] = int(value)
-        except ValueError:
-            try:
-                options[key] = float(value)
-            except ValueError:
-                options[key] = value
-    return name, options
+    try:
+        return name, dict(parse_controller_option(pair) for pair in pairs)
+    except argparse.ArgumentTypeError as exc:
+        raise CvtscError(f"{name}: {exc}") from None
 
 
 def resolve_net(text: str) -> Path:

@@ -379,9 +379,11 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
     inside Ingolstadt's gneJ21 from t = 560 s on (a deadlock SUMO without teleports never
     clears: they stand there to the hour's end); under SUMO's actuated program they keep
     moving."""
+    from cvtsc_bench.network import internal_junction
+
     study = _experiment("junction_lock")
-    assert study.junction_of(":gneJ21_12_0") == "gneJ21"
-    assert study.junction_of(":cluster_1_2_13_1") == "cluster_1_2"
+    assert internal_junction(":gneJ21_12_0") == "gneJ21"
+    assert internal_junction(":cluster_1_2_13_1") == "cluster_1_2"
     out = tmp_path / "locks.json"
     ingolstadt = ["--net", "sumo:tools/game/fkk_in/ingolstadt.net.xml.gz"]
     assert study.main([*ingolstadt, "--controllers", "tl-universal,actuated", "--seed", "710012",
