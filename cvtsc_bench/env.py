@@ -366,8 +366,7 @@ class CvtscParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def _start_simulation(self) -> None:
         assert self.seed is not None
         self._episode.start(self.seed)
-        self._actuator = make_actuator(self.control, self._api, self.scenario,
-                                       Path(self.network.path))  # fmt: skip
+        self._actuator = make_actuator(self.control, self._api, self.scenario, self.network.path)
         self._connect_zone_reader()
         self._exit_queues.start(self._api)
 

@@ -20,15 +20,17 @@ def play_episode(
     decide: Decide,
     on_reset: Callable[[], None] | None = None,
     on_step: Callable[[dict[str, float]], None] | None = None,
+    until: float | None = None,
 ) -> tuple[Observations, Infos]:
-    """Reset ``env`` with ``seed`` and step it until no agent is left; ``on_reset`` runs once
-    after the reset, ``on_step`` gets each step's rewards. Returns the last observations
-    and infos (a truncated episode's bootstrap needs them); the episode's record stays in
-    the env (``env.episode_record()``)."""
+    """Reset ``env`` with ``seed`` and step it until no agent is left (``until``: or until
+    that time, the episode unfinished); ``on_reset`` runs once after the reset, ``on_step``
+    gets each step's rewards. Returns the last observations and infos (a truncated
+    episode's bootstrap needs them); a finished episode's record stays in the env
+    (``env.episode_record()``)."""
     observations, infos = env.reset(seed=seed)
     if on_reset is not None:
         on_reset()
-    while env.agents:
+    while env.agents and (until is None or env.time < until):
         observations, rewards, _terms, _truncs, infos = env.step(decide(observations, infos))
         if on_step is not None:
             on_step(rewards)

@@ -168,15 +168,9 @@ def play(task: Task) -> dict[str, Any]:
 
     summary: dict[str, Any] = dict.fromkeys(("travel_time_mean", "throughput", "collisions"))
     try:
-        if until < duration:
-            observations, infos = env.reset(seed=seed)
-            controller.reset(env)
-            while env.time < until:
-                observations, rewards, _, _, infos = env.step(controller.act(observations, infos))
-                look(rewards)
-        else:
-            play_episode(env, seed, controller.act, on_reset=lambda: controller.reset(env),
-                         on_step=look)  # fmt: skip
+        play_episode(env, seed, controller.act, on_reset=lambda: controller.reset(env),
+                     on_step=look, until=until)  # fmt: skip
+        if until >= duration:
             record = env.episode_record()
             summary = summarize(passage_rows(record, 0), trip_rows(record, 0), [record.safety])
     finally:
