@@ -39,7 +39,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from cvtsc_bench.scenario import PINNED_SUMO_OPTIONS, reprocessed_net
+from cvtsc_bench.scenario import USERS_NET_SUMO_OPTIONS, reprocessed_net
 from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary, sumo_version
 
 DURATION = 3600
@@ -88,7 +88,7 @@ def phases(net: Path, routes: Path, folder: Path) -> None:
     stepped = time.perf_counter()
     env.close()
     libsumo.start([sumo_binary("sumo"), "-n", str(reprocessed_net(net)), "-r", str(routes),
-                   *PINNED_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION),
+                   *USERS_NET_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION),
                    "--no-step-log", "true", "--no-warnings", "true"])  # fmt: skip
     alone = time.perf_counter()
     while libsumo.simulation.getTime() < DURATION:
@@ -123,8 +123,8 @@ def floor(net: Path, routes: Path, repeats: int) -> None:
     cuts = np.cumsum([0, *sizes]).tolist()
     slices = [(a, cuts[k], cuts[k + 1]) for k, a in enumerate(names)]
     command = [sumo_binary("sumo"), "-n", str(reprocessed_net(net)), "-r", str(routes),
-               *PINNED_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION), "--no-step-log", "true",
-               "--no-warnings", "true"]  # fmt: skip
+               *USERS_NET_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION),
+               "--no-step-log", "true", "--no-warnings", "true"]  # fmt: skip
 
     def episode(reads: bool, outputs: bool) -> float:
         libsumo.start(command)
@@ -244,7 +244,7 @@ def main() -> None:
                    "--collision-output", str(folder / "collisions.xml")]  # fmt: skip
         quiet = ["--no-step-log", "true", "--no-warnings", "true"]
         sumo = [sumo_binary("sumo"), "-n", str(reprocessed_net(net)), "-r", str(routes),
-                *PINNED_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION), *outputs,
+                *USERS_NET_SUMO_OPTIONS, "--seed", "0", "--end", str(DURATION), *outputs,
                 *quiet]  # fmt: skip
         commands = {
             "sumo": sumo,

@@ -394,12 +394,28 @@ def _from_declaration(directory: Path, file_name: str = "scenario.toml") -> Scen
     )
 
 
-USERS_NET_VERSION = 2
-"""How users' nets run (``custom:NAME-v2``): v0 re-processed with netconvert's internal
+USERS_NET_VERSION = 3
+"""How users' nets run (``custom:NAME-v3``): v0 re-processed with netconvert's internal
 junctions for a 1.8 m vehicle; v1 for :data:`INTERNAL_JUNCTION_WIDTH`, also in their
-signalized variants; v2 (today) as v1, with a light's own green states serving the
-movements whose every lane they let go (:func:`cvtsc_bench.network.program_phases`; of
-the SUMO package's lit nets only Ingolstadt's and fokr_bs's phases change)."""
+signalized variants; v2 as v1, with a light's own green states serving the movements
+whose every lane they let go (:func:`cvtsc_bench.network.program_phases`; of the SUMO
+package's lit nets only Ingolstadt's and fokr_bs's phases change); v3 (today) as v2, run
+with :data:`USERS_NET_SUMO_OPTIONS`."""
+JUNCTION_BLOCKER_PATIENCE = 60.0
+"""s a vehicle stands inside a junction before SUMO's other vehicles on a user's net stop
+yielding to it (SUMO's ``--ignore-junction-blocker``, users' nets v3). Without teleports a
+deadlock of SUMO's junction model lasts to the episode's end: at a merge inside a junction
+two vehicles each wait for the other, and every queue behind them freezes (Ingolstadt's
+``gneJ21``, ``experiments/junction_lock.py``). Drivers would sort that out in seconds; after
+this long SUMO's do. It changes who yields, not the room on a lane: a vehicle whose exit is
+full still waits for it; collisions count as ever."""
+USERS_NET_SUMO_OPTIONS: tuple[str, ...] = (
+    *PINNED_SUMO_OPTIONS,
+    "--ignore-junction-blocker",
+    f"{JUNCTION_BLOCKER_PATIENCE:g}",
+)
+"""The options users' nets run with (the plain ``sumo`` runs that benchmarks compare them
+with take the same)."""
 USERS_NET_MIN_GREEN = 5.0
 """s a green of the env's lights shows at least on a user's net (``Scenario.min_green``)."""
 LIGHT_PHASES = ("derived", "program")
@@ -523,6 +539,7 @@ def custom_scenario(
         cav_types=tuple(cav_types),
         own_lights=network.light_junctions > 0,
         reprocess=True,
+        sumo_options=USERS_NET_SUMO_OPTIONS,
         courtesy_clearance=True,
         light_clearance=True,
         min_green=USERS_NET_MIN_GREEN,

@@ -24,7 +24,10 @@ to ``AFTER_LOCK`` s after (read every second: which change let it lock).
 ``--all-red S`` (an experiment) runs the env's lights with S s of all-red after each amber
 instead of ``actuators.ALL_RED``, ``--clearance-max S`` with an all-red extended by at most
 S s instead of ``actuators.CLEARANCE_EXTENSION_MAX`` (the junction clearance);
-``--merge-guard`` turns on the env's merge guard (``Scenario.merge_guard``).
+``--merge-guard`` turns on the env's merge guard (``Scenario.merge_guard``);
+``--ignore-junction-blocker S`` runs SUMO with that option at S s instead of users' nets'
+``scenario.JUNCTION_BLOCKER_PATIENCE`` (its vehicles stop yielding to one that has stood S s
+inside a junction; -1: never, as users' nets v2 ran).
 ``--split-on J`` also gives each row's mean over the seeds where the first row's episode
 ends with vehicles standing inside junction J and over the others (the split is chosen by
 one row's outcome, so it flatters that row on the others); ``--table FILE`` prints a saved
@@ -134,6 +137,12 @@ def resolve_net(text: str) -> Path:
     return Path(text)
 
 
+def with_sumo_option(options: tuple[str, ...], name: str, value: str) -> tuple[str, ...]:
+    """``options`` (SUMO's, as name-value pairs) with ``name`` set to ``value``."""
+    pairs = [(k, v) for k, v in zip(options[::2], options[1::2], strict=True) if k != name]
+    return (*(part for pair in pairs for part in pair), name, value)
+
+
 def set_light_timing(all_red: int | None, clearance_max: int | None) -> None:
     """The env's all-red and its longest extension in this process (None: as shipped)."""
     if all_red is not None:
@@ -142,17 +151,22 @@ def set_light_timing(all_red: int | None, clearance_max: int | None) -> None:
         actuators.CLEARANCE_EXTENSION_MAX = clearance_max
 
 
-Task = tuple[str, str, int, float, str, float, float, int | None, int | None, bool]
+Task = tuple[str, str, int, float, str, float, float, int | None, int | None, bool, float | None]
 """(net, controller, seed, duration, demand, stuck, until, all-red, clearance max, merge
-guard)"""
+guard, SUMO's ignore-junction-blocker)"""
 
 
 def play(task: Task) -> dict[str, Any]:
     """One episode of ``controller`` on the net (to ``until`` s): its figures (a whole
     episode only) and the junctions it locked."""
-    net, name, seed, duration, demand, stuck, until, all_red, clearance_max, merge_guard = task
+    net, name, seed, duration, demand, stuck, until, all_red, clearance_max, merge_guard, ignore = (
+        task
+    )
     set_light_timing(all_red, clearance_max)
     scenario = with_overrides(custom_scenario(resolve_net(net)), merge_guard=merge_guard)
+    if ignore is not None:
+        scenario = with_overrides(scenario, sumo_options=with_sumo_option(
+            scenario.sumo_options, "--ignore-junction-blocker", f"{ignore:g}"))  # fmt: skip
     spec, options = parse_row(name)
     controller = load_controller(spec, **options)
     env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=demand, seed=seed, duration=duration,
@@ -253,6 +267,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--all-red", type=int, help="s of all-red after each amber")
     parser.add_argument("--clearance-max", type=int, help="s an all-red is extended at most")
     parser.add_argument("--merge-guard", action="store_true", help="the env's merge guard on")
+    parser.add_argument(
+        "--ignore-junction-blocker",
+        type=float,
+        metavar="S",
+        help="SUMO's option: stop yielding to one standing S s in a junction (-1: never)",
+    )
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
@@ -283,6 +303,10 @@ def main(argv: list[str] | None = None) -> int:
         print("junction_lock: --all-red is at least 1 s, --clearance-max at least 0",
               file=sys.stderr)  # fmt: skip
         return 2
+    if args.ignore_junction_blocker is not None and args.ignore_junction_blocker < -1:
+        print("junction_lock: --ignore-junction-blocker is at least 0 s (or -1: never)",
+              file=sys.stderr)  # fmt: skip
+        return 2
     names = args.controllers.split(",")
     try:
         for name in names:
@@ -293,7 +317,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     tasks: list[Task] = [
         (args.net, name, args.seed + k, args.duration, args.demand, args.stuck, until,
-         args.all_red, args.clearance_max, args.merge_guard)
+         args.all_red, args.clearance_max, args.merge_guard, args.ignore_junction_blocker)
         for name in names for k in range(args.episodes)
     ]  # fmt: skip
     if args.workers > 1:

@@ -111,7 +111,10 @@ def test_record_and_replay_in_separate_processes(tmp_path: Path) -> None:
 
 def test_custom_net_without_routes_generates_demand(capsys) -> None:
     out = _json_run(capsys, "--net", str(T3_NET), "--episodes", "1", "--duration", "200")
-    assert out["scenario"] == "custom:t3-v2" and out["vehicles"] > 10
+    assert out["scenario"] == "custom:t3-v3" and out["vehicles"] > 10
+    # users' nets v3: SUMO's vehicles stop yielding to one stood 60 s inside a junction
+    options = out["sumo_options"]
+    assert options[options.index("--ignore-junction-blocker") + 1] == "60"
 
 
 def test_custom_net_with_routes_uses_cav_types(tmp_path: Path, capsys) -> None:

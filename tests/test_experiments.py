@@ -375,10 +375,12 @@ def test_the_light_margin_study_sums_each_margin_against_margin_0() -> None:
 def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """Under tl-universal at seed 710012 (the first 720 s of the hour) vehicles stand
-    inside Ingolstadt's gneJ21 from t = 560 s on (a deadlock SUMO without teleports never
-    clears: they stand there to the hour's end); under SUMO's actuated program they keep
-    moving."""
+    """As users' nets v2 ran (SUMO's vehicles yielding to one inside a junction however
+    long it stood there), under tl-universal at seed 710012 (the first 720 s of the hour)
+    vehicles stand inside Ingolstadt's gneJ21 from t = 560 s on (a deadlock SUMO without
+    teleports never clears: they stand there to the hour's end); under SUMO's actuated
+    program they keep moving. As users' nets run now (v3: they stop yielding to one that
+    has stood 60 s), nothing locks there."""
     from cvtsc_bench.network import internal_junction
 
     study = _experiment("junction_lock")
@@ -386,9 +388,13 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
     assert internal_junction(":cluster_1_2_13_1") == "cluster_1_2"
     out = tmp_path / "locks.json"
     ingolstadt = ["--net", "sumo:tools/game/fkk_in/ingolstadt.net.xml.gz"]
-    assert study.main([*ingolstadt, "--controllers", "tl-universal,actuated", "--seed", "710012",
-                       "--episodes", "1", "--until", "720", "--workers", "1",
+    first_720_s = ["--seed", "710012", "--episodes", "1", "--until", "720", "--workers", "1"]
+    assert study.main([*ingolstadt, *first_720_s, "--controllers", "tl-universal",
                        "--out", str(out)]) == 0  # fmt: skip
+    (now,) = json.loads(out.read_text())["rows"]["tl-universal"]["episodes"]
+    assert now["locks"] == {}
+    assert study.main([*ingolstadt, *first_720_s, "--controllers", "tl-universal,actuated",
+                       "--ignore-junction-blocker", "-1", "--out", str(out)]) == 0  # fmt: skip
     rows = json.loads(out.read_text())["rows"]
     (locked,) = rows["tl-universal"]["episodes"]
     assert next(iter(locked["locks"])) == "gneJ21"  # the first to lock
@@ -424,6 +430,8 @@ def test_the_junction_lock_study_finds_ingolstadt_s_deadlock(
                          "unknown controller")  # fmt: skip
     _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--stuck", "5"], "--stuck is at least")
     _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--until", "4000"], "--until lies")
+    _refuses_in_one_line("junction_lock.py", [*ingolstadt, "--ignore-junction-blocker", "-2"],
+                         "--ignore-junction-blocker is at least 0 s")  # fmt: skip
 
 
 def test_the_merge_guard_reads_the_nets_unwatched_merges_and_is_off_by_default() -> None:

@@ -126,14 +126,14 @@ def test_the_zero_shot_light_table_compares_the_agent_with_each_light_baseline(
                  "--episodes", "1", "--duration", "60", "--workers", "1",
                  "--out", str(out)]) == 0  # fmt: skip
     nets = json.loads(out.read_text())["nets"]
-    assert [n["net"] for n in nets] == ["random-junction-v1:1000000", "custom:four-way-2lane-v2",
-                                        "custom:pair-skewed-v2", "custom:cross-v2"]  # fmt: skip
+    assert [n["net"] for n in nets] == ["random-junction-v1:1000000", "custom:four-way-2lane-v3",
+                                        "custom:pair-skewed-v3", "custom:cross-v3"]  # fmt: skip
     for row in nets:
         agent = row["tl-universal"]["travel_time_mean"]
         for name in LIGHTS:
             assert row["ratios"][name] == pytest.approx(agent / row[name]["travel_time_mean"])
         assert 0.0 <= row["changes_per_20s"] <= 20.0 / 6  # a change takes 5 s and a green 1 s
-        assert ("rs" in row) != (row["net"] == "custom:cross-v2")  # cross has lights of its own
+        assert ("rs" in row) != (row["net"] == "custom:cross-v3")  # cross has lights of its own
         (episode,) = row["tl-universal"]["episodes"]  # and episode by episode
         assert episode["seed"] == 710_000
         assert episode["travel_time_mean"] == pytest.approx(agent)
