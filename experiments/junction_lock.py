@@ -42,7 +42,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from cvtsc_bench import actuators
 from cvtsc_bench import env as env_module
@@ -151,9 +151,21 @@ def set_light_timing(all_red: int | None, clearance_max: int | None) -> None:
         actuators.CLEARANCE_EXTENSION_MAX = clearance_max
 
 
-Task = tuple[str, str, int, float, str, float, float, int | None, int | None, bool, float | None]
-"""(net, controller, seed, duration, demand, stuck, until, all-red, clearance max, merge
-guard, SUMO's ignore-junction-blocker)"""
+class Task(NamedTuple):
+    """One episode to play."""
+
+    net: str
+    controller: str
+    seed: int
+    duration: float
+    demand: str
+    stuck: float
+    until: float
+    all_red: int | None
+    clearance_max: int | None
+    merge_guard: bool
+    ignore_junction_blocker: float | None
+    """SUMO's ``--ignore-junction-blocker`` (None: as users' nets run)"""
 
 
 def play(task: Task) -> dict[str, Any]:
@@ -315,9 +327,9 @@ def main(argv: list[str] | None = None) -> int:
     except CvtscError as exc:
         print(f"junction_lock: {exc}", file=sys.stderr)
         return 2
-    tasks: list[Task] = [
-        (args.net, name, args.seed + k, args.duration, args.demand, args.stuck, until,
-         args.all_red, args.clearance_max, args.merge_guard, args.ignore_junction_blocker)
+    tasks = [
+        Task(args.net, name, args.seed + k, args.duration, args.demand, args.stuck, until,
+             args.all_red, args.clearance_max, args.merge_guard, args.ignore_junction_blocker)
         for name in names for k in range(args.episodes)
     ]  # fmt: skip
     if args.workers > 1:
