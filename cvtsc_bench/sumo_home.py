@@ -82,6 +82,15 @@ def sumo_example_nets() -> list[Path]:
     return found
 
 
+def resolve_net_path(text: str) -> Path:
+    """``sumo:RELATIVE``, a file under the installed SUMO's folder
+    (``sumo:tools/game/fkk_in/ingolstadt.net.xml.gz``, as studies record a package net), or
+    else a path as given."""
+    if text.startswith("sumo:"):
+        return Path(ensure_sumo_home() or ".") / text.removeprefix("sumo:")
+    return Path(text)
+
+
 def _has_road(path: Path) -> bool:
     """True if some lane of the net admits passenger cars (read from the raw XML)."""
     import gzip

@@ -55,7 +55,7 @@ from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.network import internal_junction
 from cvtsc_bench.runner import control_of, observation_of
 from cvtsc_bench.scenario import custom_scenario, with_overrides
-from cvtsc_bench.sumo_home import ensure_sumo_home
+from cvtsc_bench.sumo_home import resolve_net_path
 from cvtsc_bench.workers import process_pool
 
 LOOK_EVERY = 10.0
@@ -130,13 +130,6 @@ def parse_row(text: str) -> tuple[str, dict[str, Any]]:
         raise CvtscError(f"{name}: {exc}") from None
 
 
-def resolve_net(text: str) -> Path:
-    """``sumo:RELATIVE`` under the installed SUMO's folder, else a path."""
-    if text.startswith("sumo:"):
-        return Path(ensure_sumo_home() or ".") / text.removeprefix("sumo:")
-    return Path(text)
-
-
 def with_sumo_option(options: tuple[str, ...], name: str, value: str) -> tuple[str, ...]:
     """``options`` (SUMO's, as name-value pairs) with ``name`` set to ``value``."""
     pairs = [(k, v) for k, v in zip(options[::2], options[1::2], strict=True) if k != name]
@@ -175,7 +168,7 @@ def play(task: Task) -> dict[str, Any]:
         task
     )
     set_light_timing(all_red, clearance_max)
-    scenario = with_overrides(custom_scenario(resolve_net(net)), merge_guard=merge_guard)
+    scenario = with_overrides(custom_scenario(resolve_net_path(net)), merge_guard=merge_guard)
     if ignore is not None:
         scenario = with_overrides(scenario, sumo_options=with_sumo_option(
             scenario.sumo_options, "--ignore-junction-blocker", f"{ignore:g}"))  # fmt: skip
@@ -299,8 +292,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.net is None:
         print("junction_lock: give --net (or --table FILE)", file=sys.stderr)
         return 2
-    if not resolve_net(args.net).is_file():
-        print(f"junction_lock: no net file {resolve_net(args.net)}", file=sys.stderr)
+    if not resolve_net_path(args.net).is_file():
+        print(f"junction_lock: no net file {resolve_net_path(args.net)}", file=sys.stderr)
         return 2
     if args.stuck < LOOK_EVERY:
         print(f"junction_lock: --stuck is at least {LOOK_EVERY:g} s", file=sys.stderr)

@@ -14,7 +14,12 @@ python experiments/phase_usage.py --scenario random-grid:1000002 --as-users-net 
 
 ``--as-users-net`` runs the scenario's lights as the held-out light studies do
 (``experiments/lights_zero_shot.py``): the greens of netconvert's program as the env's
-phases, a 5 s minimum green and the junction clearance.
+phases, a 5 s minimum green and the junction clearance. ``--net FILE`` (or
+``sumo:RELATIVE``, a net under the installed SUMO's folder) runs a user's net instead, as
+``cvtsc-bench run --net`` does:
+
+python experiments/phase_usage.py --net sumo:tools/game/grid6/grid6.net.xml \
+    --controller actuated --demand 1000-2000 --seed 710000 --duration 3600
 """
 
 from __future__ import annotations
@@ -29,7 +34,14 @@ from cvtsc_bench.env import ALL_RED, AMBER, CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.metrics import passage_rows, summarize, trip_rows
 from cvtsc_bench.runner import control_of, observation_of
-from cvtsc_bench.scenario import USERS_NET_MIN_GREEN, Scenario, get_scenario, with_overrides
+from cvtsc_bench.scenario import (
+    USERS_NET_MIN_GREEN,
+    Scenario,
+    custom_scenario,
+    get_scenario,
+    with_overrides,
+)
+from cvtsc_bench.sumo_home import resolve_net_path
 
 Usage = dict[str, tuple[int, dict[int, int]]]
 """Junction -> (phase changes, {phase: seconds of green})."""
@@ -103,6 +115,7 @@ def changes_per(usage: Usage, duration: float, window: float = 20.0) -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--scenario", default="corridor")
+    parser.add_argument("--net", help="a user's net instead: a file, or sumo:RELATIVE")
     parser.add_argument("--controller", default="tl")
     parser.add_argument("--demand", default="500-1500")
     parser.add_argument("--seed", type=int, default=300_000)
@@ -115,7 +128,10 @@ def main(argv: list[str] | None = None) -> int:
     add_controller_options(parser, "--controller-option", "an option of the controller")
     args = parser.parse_args(argv)
     try:
-        scenario = get_scenario(args.scenario)
+        if args.net is not None:
+            scenario = custom_scenario(resolve_net_path(args.net))
+        else:
+            scenario = get_scenario(args.scenario)
         if args.as_users_net:
             scenario = as_users_net(scenario)
         controller = load_controller(args.controller, **dict(args.controller_option))
@@ -125,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     usage, _ = phase_usage(scenario, controller, args.demand, args.seed, args.duration)
     options = "".join(f" {k}={v}" for k, v in args.controller_option)
     print(
-        f"{args.scenario} {args.controller}{options} {args.demand} seed {args.seed}, "
+        f"{scenario.id} {args.controller}{options} {args.demand} seed {args.seed}, "
         f"{args.duration:g} s; each change costs {AMBER + ALL_RED} s of amber and all-red"
     )
     for agent, (changes, green) in usage.items():

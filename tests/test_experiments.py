@@ -14,6 +14,7 @@ from types import ModuleType
 import pytest
 
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.sumo_home import resolve_net_path
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -440,7 +441,7 @@ def test_the_merge_guard_reads_the_nets_unwatched_merges_and_is_off_by_default()
     from cvtsc_bench.env import CvtscParallelEnv
     from cvtsc_bench.scenario import custom_scenario, with_overrides
 
-    net = _experiment("junction_lock").resolve_net("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
+    net = resolve_net_path("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
     scenario = custom_scenario(net)
     assert scenario.merge_guard is False
     found = {}
@@ -466,7 +467,7 @@ def test_the_merge_guard_stops_a_green_link_with_amber_first() -> None:
     from cvtsc_bench.env import CvtscParallelEnv
     from cvtsc_bench.scenario import custom_scenario, with_overrides
 
-    net = _experiment("junction_lock").resolve_net("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
+    net = resolve_net_path("sumo:tools/game/fkk_in/ingolstadt.net.xml.gz")
     scenario = with_overrides(custom_scenario(net), merge_guard=True)
     env = CvtscParallelEnv(scenario, control="signals", demand="1000-2000", duration=600, seed=3)
     shown: list[str] = []

@@ -93,6 +93,22 @@ def test_phase_usage_diagnostic_counts_changes_and_green() -> None:
     assert rate == round(changes / (200 / 20), 2)  # one junction: its changes per 20 s
 
 
+def test_phase_usage_runs_a_users_net() -> None:
+    """``--net sumo:RELATIVE``: a net inside the installed SUMO, run as ``run --net`` runs
+    it (users' nets' version in the header); its light's program, as SUMO's actuated one."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "experiments" / "phase_usage.py"
+    args = ["--net", "sumo:tools/game/cross/cross.net.xml", "--controller", "actuated",
+            "--demand", "1000-2000", "--duration", "120"]  # fmt: skip
+    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("custom:cross-v3 actuated 1000-2000")
+    assert "phase changes" in done.stdout and "changes per 20 s and junction" in done.stdout
+
+
 def test_phase_usage_reads_a_program_that_sumo_runs_itself() -> None:
     import sys
     from pathlib import Path
