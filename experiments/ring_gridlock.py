@@ -61,6 +61,7 @@ ROWS: dict[str, tuple[str, dict[str, Any]]] = {
     "gap-out max_green=10": ("gap-out", {"max_green": 10.0}),
     "gap-out spillback=0.3": ("gap-out", {"spillback": 0.3}),
     "env cycle 10 s": ("fixed-time", {"own_program": 0, "main": 10.0, "other": 10.0}),
+    "env cycle 15 s": ("fixed-time", {"own_program": 0, "main": 15.0, "other": 15.0}),
     "env cycle 20 s": ("fixed-time", {"own_program": 0, "main": 20.0, "other": 20.0}),
     "env cycle 10 s shifted (offsets 1)": (
         f"{__file__}:ShiftedCycle",
