@@ -91,6 +91,11 @@ def check_sumo_options(scenario_options: tuple[str, ...], options: tuple[str, ..
     scenario sets already."""
     if not options:
         return
+    own = dict(zip(scenario_options[::2], scenario_options[1::2], strict=False))
+    for name in options[::2]:
+        if name in own:
+            raise CvtscError(f"the scenario sets SUMO's {name} itself (to {own[name]}), "
+                             "and its results are tied to that value")  # fmt: skip
     from cvtsc_bench.sumo_home import ensure_sumo_home, sumo_binary
 
     ensure_sumo_home()

@@ -318,7 +318,7 @@ def test_an_extra_sumo_option_runs_every_episode_and_is_recorded(capsys) -> None
 @pytest.mark.parametrize(
     ("option", "needle"),
     [("no-such-option=1", "No option with the name 'no-such-option'"),
-     ("time-to-impatience=0", "already set")],
+     ("time-to-impatience=0", "sets SUMO's --time-to-impatience itself (to 0)")],
 )  # fmt: skip
 def test_a_sumo_option_sumo_refuses_fails_in_one_line(capsys, option: str, needle: str) -> None:
     # corridor-v1 sets --time-to-impatience 0 itself
