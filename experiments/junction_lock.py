@@ -164,20 +164,20 @@ class Task(NamedTuple):
 def play(task: Task) -> dict[str, Any]:
     """One episode of ``controller`` on the net (to ``until`` s): its figures (a whole
     episode only) and the junctions it locked."""
-    net, name, seed, duration, demand, stuck, until, all_red, clearance_max, merge_guard, ignore = (
-        task
-    )
-    set_light_timing(all_red, clearance_max)
-    scenario = with_overrides(custom_scenario(resolve_net_path(net)), merge_guard=merge_guard)
-    if ignore is not None:
+    seed, duration, until = task.seed, task.duration, task.until
+    set_light_timing(task.all_red, task.clearance_max)
+    scenario = with_overrides(custom_scenario(resolve_net_path(task.net)),
+                              merge_guard=task.merge_guard)  # fmt: skip
+    if task.ignore_junction_blocker is not None:
         scenario = with_overrides(scenario, sumo_options=with_sumo_option(
-            scenario.sumo_options, "--ignore-junction-blocker", f"{ignore:g}"))  # fmt: skip
-    spec, options = parse_row(name)
+            scenario.sumo_options, "--ignore-junction-blocker",
+            f"{task.ignore_junction_blocker:g}"))  # fmt: skip
+    spec, options = parse_row(task.controller)
     controller = load_controller(spec, **options)
-    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=demand, seed=seed, duration=duration,
+    env = CvtscParallelEnv(scenario, cav_rate=0.5, demand=task.demand, seed=seed, duration=duration,
                            control=control_of(controller, scenario),
                            observation=observation_of(controller, scenario))  # fmt: skip
-    watch = InsideWatch(stuck)
+    watch = InsideWatch(task.stuck)
 
     def look(_rewards: dict[str, float]) -> None:
         if env.agents:  # SUMO still runs
