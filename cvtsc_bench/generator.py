@@ -121,6 +121,47 @@ def draw_layout(seed: int) -> JunctionLayout:
     )
 
 
+LAYOUT_FEATURES = (
+    "single", "chain", "three-legs-only", "four-ways-only", "mixed-legs",
+    "two-main-lanes", "two-side-lanes", "crossing-priority", "turn-pockets",
+)  # fmt: skip
+"""What :func:`layout_features` can name: one junction or more; every junction a T, every one
+a four-way, or both kinds; two lanes on the main or on the side roads; a crossing road with
+priority; turn pockets."""
+
+
+def layout_features(layout: JunctionLayout) -> frozenset[str]:
+    """The :data:`LAYOUT_FEATURES` that ``layout`` has."""
+    legs = {len(side) for side in layout.side_legs}
+    found = {
+        "single": layout.junctions == 1,
+        "chain": layout.junctions > 1,
+        "three-legs-only": legs == {1},
+        "four-ways-only": legs == {2},
+        "mixed-legs": legs == {1, 2},
+        "two-main-lanes": layout.main_lanes == 2,
+        "two-side-lanes": layout.side_lanes == 2,
+        "crossing-priority": layout.side_has_priority,
+        "turn-pockets": layout.turn_pockets > 0,
+    }
+    return frozenset(name for name, present in found.items() if present)
+
+
+def seeds_with_features(low: int, high: int, wanted: tuple[str, ...]) -> tuple[int, ...]:
+    """The seeds from ``low`` to ``high`` (both included) whose layout matches at least one
+    of the ``wanted`` alternatives; an alternative is a feature or several joined by ``+``,
+    all of which the layout must have (``single+four-ways-only``)."""
+    alternatives = [frozenset(w.split("+")) for w in wanted]
+    unknown = sorted(set().union(*alternatives) - set(LAYOUT_FEATURES))
+    if unknown:
+        raise CvtscError(f"unknown layout feature(s) {', '.join(unknown)}; "
+                         f"known: {', '.join(LAYOUT_FEATURES)}")  # fmt: skip
+    return tuple(
+        s for s in range(low, high + 1)
+        if any(a <= layout_features(draw_layout(s)) for a in alternatives)
+    )  # fmt: skip
+
+
 def plain_sources(
     layout: JunctionLayout, rotate: float = 0.0, mirror: bool = False, prefix: str = ""
 ) -> tuple[str, str]:

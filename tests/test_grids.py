@@ -12,7 +12,7 @@ import sumolib
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.generator import build_plain_net
+from cvtsc_bench.generator import build_plain_net, draw_layout, seeds_with_features
 from cvtsc_bench.grids import HELD_OUT_SEEDS, draw_grid, generated_grid, grid_sources
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.rollout import MIXTURE, episode_scenario
@@ -127,6 +127,33 @@ def test_generated_seeds_narrow_a_mixture_to_some_training_nets(tmp_path: Path) 
     written = tmp_path / "narrow.toml"
     written.write_text(replace(base, generated_seeds=(10, 12)).to_toml())
     assert TrainConfig.from_toml(written).generated_seeds == (10, 12)
+
+
+def test_generated_features_draw_only_the_nets_of_those_layouts(tmp_path: Path) -> None:
+    """A mixture asked for single four-ways or two-lane side roads plays no other generated
+    net, and the features it names are those of the drawn layouts."""
+    wanted = ("single+four-ways-only", "two-side-lanes")
+    focus = replace(TrainConfig(scenario=MIXTURE, shipped_share=0.0), generated_features=wanted)
+    members = {int(episode_scenario(focus, s).id.rpartition(":")[2]) for s in range(80)}
+    assert len(members) > 40
+    for member in members:
+        layout = draw_layout(member)
+        single_four_way = layout.junctions == 1 and len(layout.side_legs[0]) == 2
+        assert single_four_way or layout.side_lanes == 2
+    assert set(seeds_with_features(0, 999, wanted)) > members
+    assert (
+        len(seeds_with_features(0, 999, ("single",))) + len(seeds_with_features(0, 999, ("chain",)))
+        == 1000
+    )
+    written = tmp_path / "focus.toml"
+    written.write_text(focus.to_toml())
+    assert TrainConfig.from_toml(written).generated_features == wanted
+    with pytest.raises(CvtscError, match=r"unknown layout feature.*four-way;"):
+        Trainer(replace(focus, generated_features=("four-way",)), tmp_path)
+    with pytest.raises(CvtscError, match="no generated net among seeds 0-0"):
+        Trainer(replace(focus, generated_features=("single",), generated_seeds=(0, 0)), tmp_path)
+    with pytest.raises(CvtscError, match="for a mixture"):
+        Trainer(TrainConfig(scenario="t3", generated_features=("chain",)), tmp_path)
 
 
 def test_a_mixture_plays_its_pinned_junction_version(tmp_path: Path) -> None:

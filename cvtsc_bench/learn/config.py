@@ -31,6 +31,11 @@ class TrainConfig:
     generated_seeds: tuple[int, ...] = ()
     """Mixtures only: (low, high), both included: the seeds the generated episodes draw
     their nets from, inside 0-999; empty: all of 0-999, every episode's draw as before."""
+    generated_features: tuple[str, ...] = ()
+    """Mixtures only: the generated episodes draw only nets that match one of these
+    alternatives, each a feature of :data:`cvtsc_bench.generator.LAYOUT_FEATURES` or several
+    joined by ``+`` (e.g. ``["single+four-ways-only", "two-side-lanes"]``), within
+    ``generated_seeds``; empty: every net, each episode's draw as before the field existed."""
     junction_version: int = 1
     """Mixtures only: the ``random-junction`` version whose nets the generated episodes play,
     pinned so that a run's episodes stay the same when the family gets a new version. 1: as
@@ -178,6 +183,8 @@ class TrainConfig:
             data["cav_rate_range"] = tuple(float(r) for r in data["cav_rate_range"])
         if "generated_seeds" in data:
             data["generated_seeds"] = tuple(int(x) for x in data["generated_seeds"])
+        if "generated_features" in data:
+            data["generated_features"] = tuple(str(f) for f in data["generated_features"])
         if "shipped_weights" in data:
             data["shipped_weights"] = tuple(float(w) for w in data["shipped_weights"])
         return cls(**data)

@@ -7,6 +7,7 @@ pending step with gamma^i. Agents of the same junction layout share one policy.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -15,6 +16,7 @@ import numpy as np
 
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.env import CvtscParallelEnv, RewardConfig
+from cvtsc_bench.generator import seeds_with_features
 from cvtsc_bench.learn.config import TrainConfig
 from cvtsc_bench.learn.inference import Actor, Observation, concatenate, stack
 from cvtsc_bench.learn.returns import adaptive_gae, return_scale
@@ -62,7 +64,11 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED, p=shares)))
         else:
             low, high = config.generated_seeds or (0, TRAIN_JUNCTIONS - 1)
-            member = int(rng.integers(low, high + 1))
+            if config.generated_features:
+                members = _members(low, high, config.generated_features)
+                member = members[int(rng.integers(len(members)))]
+            else:
+                member = int(rng.integers(low, high + 1))
             # a stream of its own, so that grid_share = 0 draws every net as before
             grid = np.random.default_rng([seed, 3]).random() < config.grid_share
             family = "random-grid" if grid else f"random-junction-v{config.junction_version}"
@@ -75,6 +81,13 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     if config.min_green > 0:
         scenario = with_overrides(scenario, min_green=config.min_green)
     return scenario
+
+
+@functools.cache
+def _members(low: int, high: int, features: tuple[str, ...]) -> tuple[int, ...]:
+    """The generated seeds a mixture with ``generated_features`` draws from (cached: one
+    scan of the layouts per run)."""
+    return seeds_with_features(low, high, features)
 
 
 def episode_cav_rate(config: TrainConfig, seed: int) -> float:
