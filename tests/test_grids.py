@@ -145,6 +145,13 @@ def test_generated_features_draw_only_the_nets_of_those_layouts(tmp_path: Path) 
         len(seeds_with_features(0, 999, ("single",))) + len(seeds_with_features(0, 999, ("chain",)))
         == 1000
     )
+    half = {
+        int(episode_scenario(replace(focus, generated_features_share=0.5), s).id.rpartition(":")[2])
+        for s in range(80)
+    }
+    assert half - members and half & members
+    with pytest.raises(CvtscError, match="generated_features_share"):
+        Trainer(replace(focus, generated_features_share=1.5), tmp_path)
     written = tmp_path / "focus.toml"
     written.write_text(focus.to_toml())
     assert TrainConfig.from_toml(written).generated_features == wanted

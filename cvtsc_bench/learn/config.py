@@ -36,6 +36,10 @@ class TrainConfig:
     alternatives, each a feature of :data:`cvtsc_bench.generator.LAYOUT_FEATURES` or several
     joined by ``+`` (e.g. ``["single+four-ways-only", "two-side-lanes"]``), within
     ``generated_seeds``; empty: every net, each episode's draw as before the field existed."""
+    generated_features_share: float = 1.0
+    """Mixtures with ``generated_features`` only: share of the generated episodes drawn from
+    the matching nets, on a random stream of its own; the others draw from every net of
+    ``generated_seeds``. 1: all of them from the matching nets."""
     junction_version: int = 1
     """Mixtures only: the ``random-junction`` version whose nets the generated episodes play,
     pinned so that a run's episodes stay the same when the family gets a new version. 1: as

@@ -64,7 +64,8 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED, p=shares)))
         else:
             low, high = config.generated_seeds or (0, TRAIN_JUNCTIONS - 1)
-            if config.generated_features:
+            focus = np.random.default_rng([seed, 5]).random() < config.generated_features_share
+            if config.generated_features and focus:
                 members = _members(low, high, config.generated_features)
                 member = members[int(rng.integers(len(members)))]
             else:

@@ -452,6 +452,8 @@ def _check_settings(config: TrainConfig) -> None:
             f"generated_seeds are a mixture's (low, high) of its nets' seeds, "
             f"0 <= low <= high <= {TRAIN_JUNCTIONS - 1}"
         )
+    if not 0.0 <= config.generated_features_share <= 1.0:
+        raise CvtscError("generated_features_share is a share (0 to 1) of the generated episodes")
     if config.generated_features:
         if config.scenario != MIXTURE:
             raise CvtscError("generated_features is for a mixture's generated episodes")
