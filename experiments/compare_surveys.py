@@ -9,7 +9,17 @@ ratios to the earlier rule and road signs.
 
 ``--before`` takes several files (the four s20 surveys cover nets 0-999 between them); a net
 in the new survey and none of them is an error. Controllers missing on either side are left
-out.
+out. The new side takes several files too, and held-out studies (``universal_zero_shot.py``'s
+``--out``) read the same way; a net in several files (the hand-made nets of every block)
+counts once, from the last:
+
+    python experiments/compare_surveys.py \\
+        experiments/universal-zero-shot-s37-v3-fresh1{3,4,5}.json \\
+        --before experiments/universal-zero-shot-s20-v3-fresh1{3,4,5}.json
+
+The agent's line gives a 90 % interval of its geometric-mean ratio, resampling the nets
+(bootstrap, seeded): with two episodes per net, a move inside it is within what the nets'
+draw swings.
 """
 
 from __future__ import annotations
@@ -20,7 +30,10 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 AGENT, RULE, ROAD_SIGNS = "cvtsc-universal", "courteous", "rs"
+BOOTSTRAP_DRAWS = 2000
 MOVED = 1.2
 """A net counts as slower (faster) when its time is over this times (under 1 / this) the
 earlier."""
@@ -48,6 +61,15 @@ def time_of(row: dict, name: str) -> float:
     return float(row[name]["travel_time_mean"])
 
 
+def bootstrap_interval(ratios: list[float], draws: int = BOOTSTRAP_DRAWS) -> tuple[float, float]:
+    """The 5th and 95th percentiles of the geometric mean of ``ratios`` resampled with
+    replacement (numpy's generator, seed 0)."""
+    logs = np.log(np.asarray(ratios, dtype=float))
+    picks = np.random.default_rng(0).integers(len(logs), size=(draws, len(logs)))
+    means = np.exp(logs[picks].mean(axis=1))
+    return float(np.quantile(means, 0.05)), float(np.quantile(means, 0.95))
+
+
 def compare(after: list[dict], before: dict[str, dict], by_seed: bool = False) -> list[str]:
     """The comparison's lines."""
     missing = [r["net"] for r in after if net_key(r["net"], by_seed) not in before]
@@ -64,7 +86,11 @@ def compare(after: list[dict], before: dict[str, dict], by_seed: bool = False) -
                 sum(r[name]["collisions"] for _, r in pairs))  # fmt: skip
         nets = (sum(bool(r[name]["collisions"]) for r, _ in pairs),
                 sum(bool(r[name]["collisions"]) for _, r in pairs))  # fmt: skip
-        lines.append(f"{name}: travel time {ratio:.3f}x the earlier (geometric mean), "
+        interval = ""
+        if name == AGENT and len(ratios) > 1:
+            low, high = bootstrap_interval(ratios)
+            interval = f" (90 % over nets: {low:.3f}-{high:.3f})"
+        lines.append(f"{name}: travel time {ratio:.3f}x the earlier (geometric mean){interval}, "
                      f"{MOVED:g}x slower on {slower} nets and faster on {faster}; "
                      f"collisions {hits[0]} on {nets[0]} nets "
                      f"(earlier {hits[1]} on {nets[1]})")  # fmt: skip
@@ -85,13 +111,13 @@ def compare(after: list[dict], before: dict[str, dict], by_seed: bool = False) -
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("survey", type=Path)
+    parser.add_argument("survey", type=Path, nargs="+")
     parser.add_argument("--before", type=Path, nargs="+", required=True)
     parser.add_argument("--by-seed", action="store_true",
                         help="pair nets by seed alone (surveys of two versions)")  # fmt: skip
     args = parser.parse_args(argv)
     try:
-        after = json.loads(args.survey.read_text())["results"]
+        after = list(rows_by_net(args.survey).values())
         lines = compare(after, rows_by_net(args.before, args.by_seed), args.by_seed)
     except (OSError, ValueError, KeyError) as exc:
         print(f"compare_surveys: {exc}", file=sys.stderr)

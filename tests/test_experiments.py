@@ -268,6 +268,24 @@ def test_compare_surveys_pairs_nets_and_counts_what_moved(tmp_path: Path) -> Non
     assert lines[-2].startswith("agent now: 0.735x") and lines[-2].endswith("road signs on 1")
     with pytest.raises(ValueError, match="no earlier row for random-junction-v1:3"):
         compare([_survey_row(3, 1, 1, 1)], before)
+    agent = next(line for line in lines if line.startswith("cvtsc-universal:"))
+    # 45/40 and 30/60 resampled: every draw lies between 0.5x and 1.125x
+    low, high = (float(x) for x in agent.split("over nets: ")[1].split(")")[0].split("-"))
+    assert 0.5 <= low < 0.75 < high <= 1.125
+
+
+def test_compare_surveys_reads_several_files_on_each_side_and_counts_a_net_once(
+    tmp_path: Path,
+) -> None:
+    module = _experiment("compare_surveys")
+    paths = []
+    for name, rows in (("a", [(1, 40), (2, 60)]), ("b", [(2, 60), (3, 50)])):
+        path = tmp_path / f"{name}.json"
+        results = [_survey_row(n, 100, 50, agent) for n, agent in rows]
+        path.write_text(json.dumps({"results": results}))
+        paths.append(str(path))
+    assert module.main([*paths, "--before", *paths]) == 0
+    assert len(module.rows_by_net([Path(p) for p in paths])) == 3
 
 
 def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
