@@ -506,3 +506,28 @@ def test_the_merge_guard_stops_a_green_link_with_amber_first() -> None:
     ambers = [len(list(run)) for k in range(len(shown[0]))
               for y, run in itertools.groupby(s[k] for s in shown) if y == "y"]  # fmt: skip
     assert ambers and all(n == AMBER for n in ambers[:-1])  # the last may be cut by the end
+
+
+def test_target_floor_measures_a_held_out_net_below_its_busy_road_signs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The floor (road signs at a light demand) of a held-out net, on the study's settings,
+    lies below what road signs take at the study's busier demand; a bound under the floor
+    reads as no room."""
+    monkeypatch.setenv("CVTSC_BENCH_CACHE", str(tmp_path / "cache"))
+    module = _experiment("target_floor")
+    settings = {"generated": "1", "first": "0", "family": "random-junction-v3",
+                "episodes": "1", "duration": "300.0", "cav_rate": "0.5"}  # fmt: skip
+    net = "random-junction-v3:1000000"
+    times = (("rs", 500.0), ("courteous", 5.0), ("cvtsc-universal", 25.0))
+    cells = {name: {"travel_time_mean": t, "throughput": 1.0, "collisions": 0}
+             for name, t in times}  # fmt: skip
+    study = tmp_path / "study.json"
+    study.write_text(json.dumps({"settings": settings, "results": [{"net": net, **cells}]}))
+    (row,) = module.floor_rows([study], light=60.0, workers=1)
+    assert row["net"] == net and 5.0 < row["floor"] < 200.0
+    # 0.4 x 500 = 200 s lies above the floor, 0.8 x 5 = 4 s below it
+    lines = module.table_lines([row])
+    assert lines[-1].endswith("0.4x road signs on 1, for both bounds on 0")
+    assert lines[2].endswith("| yes | no |")
+    _refuses_in_one_line("target_floor.py", [str(study), "--light", "0"], "--light")
