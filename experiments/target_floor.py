@@ -99,10 +99,15 @@ def table_lines(rows: list[dict]) -> list[str]:
         lines.append(f"| {net_label(r['net'])} | {r['floor']:.1f} | {r['signs_bound']:.1f} | "
                      f"{r['rule_bound']:.1f} | {r['agent']:.1f} | {room} |")  # fmt: skip
     signs = sum(r["signs_bound"] > r["floor"] for r in rows)
-    both = sum(min(r["signs_bound"], r["rule_bound"]) > r["floor"] for r in rows)
+    room = [r for r in rows if min(r["signs_bound"], r["rule_bound"]) > r["floor"]]
+    met = sum(r["agent"] <= min(r["signs_bound"], r["rule_bound"]) for r in room)
+    rule_missed = sum(r["agent"] > r["rule_bound"] for r in room)
+    signs_missed = sum(r["agent"] > r["signs_bound"] for r in room)
     lines.append("")
     lines.append(f"{len(rows)} nets: room above the floor for 0.4x road signs on {signs}, "
-                 f"for both bounds on {both}")  # fmt: skip
+                 f"for both bounds on {len(room)}; of those the agent meets both on {met}, "
+                 f"misses the rule's bound on {rule_missed} and road signs' on "
+                 f"{signs_missed}")  # fmt: skip
     return lines
 
 

@@ -528,6 +528,11 @@ def test_target_floor_measures_a_held_out_net_below_its_busy_road_signs(
     assert row["net"] == net and 5.0 < row["floor"] < 200.0
     # 0.4 x 500 = 200 s lies above the floor, 0.8 x 5 = 4 s below it
     lines = module.table_lines([row])
-    assert lines[-1].endswith("0.4x road signs on 1, for both bounds on 0")
+    assert "0.4x road signs on 1, for both bounds on 0;" in lines[-1]
+    roomy = {**row, "rule_bound": 300.0}  # both bounds above the floor; the agent's 25 s meets them
+    assert (
+        "on 1; of those the agent meets both on 1, misses the rule's bound on 0"
+        in (module.table_lines([roomy])[-1])
+    )
     assert lines[2].endswith("| yes | no |")
     _refuses_in_one_line("target_floor.py", [str(study), "--light", "0"], "--light")
