@@ -106,6 +106,13 @@ def test_a_teacher_that_cannot_teach_this_run_is_refused(fields: dict, message: 
         Trainer(TrainConfig(observation="tokens", **fields), Path("unused"))
 
 
+@pytest.mark.parametrize("count", ["eval_every", "workers", "episodes_per_iteration"])
+def test_a_count_of_zero_is_refused_before_anything_runs(count: str, tmp_path: Path) -> None:
+    with pytest.raises(CvtscError, match=f"{count} is a count, at least 1"):
+        Trainer(TrainConfig(**{count: 0}), tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
 def test_max_pressure_teaches_the_light_policy() -> None:
     """tl-universal's recipe starts from max-pressure: on the signalized variant the rule's
     phases, not the student's, are played and recorded."""

@@ -393,9 +393,18 @@ def imitation_iterations(config: TrainConfig) -> int:
     return config.teacher_iterations + config.dagger_iterations
 
 
+COUNT_FIELDS = ("total_steps", "episodes_per_iteration", "epochs", "minibatch", "eval_every",
+                "eval_episodes", "workers")  # fmt: skip
+"""The config's fields that count something and cannot be 0 (``eval_every = 0`` divided by
+zero at the first iteration's end)."""
+
+
 def _check_settings(config: TrainConfig) -> None:
     """The ``teacher`` and ``rule_reference`` load and act on what this run trains, and the
     fields that go with them are consistent (one line naming the mismatch otherwise)."""
+    for count in COUNT_FIELDS:
+        if getattr(config, count) < 1:
+            raise CvtscError(f"{count} is a count, at least 1 (not {getattr(config, count)})")
     controls = controls_of(config)
     for field_name in ("teacher", "rule_reference"):
         name = getattr(config, field_name)
