@@ -91,7 +91,9 @@ def check_sumo_options(scenario_options: tuple[str, ...], options: tuple[str, ..
     scenario sets already."""
     if not options:
         return
-    own = dict(zip(scenario_options[::2], scenario_options[1::2], strict=False))
+    from cvtsc_bench.sim import sumo_option_pairs
+
+    own = sumo_option_pairs(scenario_options)
     for name in options[::2]:
         if name in own:
             raise CvtscError(f"the scenario sets SUMO's {name} itself (to {own[name]}), "

@@ -156,10 +156,8 @@ def seeds_with_features(low: int, high: int, wanted: tuple[str, ...]) -> tuple[i
     if unknown:
         raise CvtscError(f"unknown layout feature(s) {', '.join(unknown)}; "
                          f"known: {', '.join(LAYOUT_FEATURES)}")  # fmt: skip
-    return tuple(
-        s for s in range(low, high + 1)
-        if any(a <= layout_features(draw_layout(s)) for a in alternatives)
-    )  # fmt: skip
+    found = ((s, layout_features(draw_layout(s))) for s in range(low, high + 1))
+    return tuple(s for s, features in found if any(a <= features for a in alternatives))
 
 
 def plain_sources(

@@ -115,12 +115,18 @@ def read_collisions(path: Path, junction_of_lane: Callable[[str], str]) -> tuple
     )
 
 
+def sumo_option_pairs(options: tuple[str, ...]) -> dict[str, str]:
+    """SUMO's options (name-value pairs, as scenarios and ``--sumo-option`` give them) by
+    name; where a name repeats, its first value."""
+    pairs: dict[str, str] = {}
+    for name, value in zip(options[::2], options[1::2], strict=False):
+        pairs.setdefault(name, value)
+    return pairs
+
+
 def collision_action(options: tuple[str, ...]) -> str:
     """What SUMO does with colliding vehicles under these options (its default: teleport)."""
-    found = list(options)
-    if "--collision.action" in found:
-        return found[found.index("--collision.action") + 1]
-    return "teleport"
+    return sumo_option_pairs(options).get("--collision.action", "teleport")
 
 
 def read_statistics(path: Path) -> dict[str, int]:

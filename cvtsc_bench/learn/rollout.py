@@ -63,10 +63,12 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
             shares = weights / weights.sum() if weights.size else None  # None: the old draw
             scenario = get_scenario(str(rng.choice(MIXTURE_SHIPPED, p=shares)))
         else:
-            low, high = config.generated_seeds or (0, TRAIN_JUNCTIONS - 1)
-            focus = np.random.default_rng([seed, 5]).random() < config.generated_features_share
-            if config.generated_features and focus:
-                members = _members(low, high, config.generated_features)
+            low, high = generated_seed_range(config)
+            # a stream of its own, so that a config without generated_features draws as before
+            if config.generated_features and (
+                np.random.default_rng([seed, 5]).random() < config.generated_features_share
+            ):
+                members = matching_members(low, high, config.generated_features)
                 member = members[int(rng.integers(len(members)))]
             else:
                 member = int(rng.integers(low, high + 1))
@@ -84,10 +86,16 @@ def episode_scenario(config: TrainConfig, seed: int) -> Scenario:
     return scenario
 
 
+def generated_seed_range(config: TrainConfig) -> tuple[int, int]:
+    """(low, high), both included: the seeds a mixture's generated episodes draw from."""
+    low, high = config.generated_seeds or (0, TRAIN_JUNCTIONS - 1)
+    return low, high
+
+
 @functools.cache
-def _members(low: int, high: int, features: tuple[str, ...]) -> tuple[int, ...]:
+def matching_members(low: int, high: int, features: tuple[str, ...]) -> tuple[int, ...]:
     """The generated seeds a mixture with ``generated_features`` draws from (cached: one
-    scan of the layouts per run)."""
+    scan of the layouts per process)."""
     return seeds_with_features(low, high, features)
 
 

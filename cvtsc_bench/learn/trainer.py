@@ -22,7 +22,7 @@ import torch
 from cvtsc_bench.controllers import load_controller
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
-from cvtsc_bench.generator import HELD_OUT_SEEDS, parse_instance, seeds_with_features
+from cvtsc_bench.generator import HELD_OUT_SEEDS, parse_instance
 from cvtsc_bench.generator import VERSIONS as GENERATOR_VERSIONS
 from cvtsc_bench.grids import parse_grid
 from cvtsc_bench.learn.adam import FusedAdam
@@ -43,8 +43,10 @@ from cvtsc_bench.learn.rollout import (
     collect_episode,
     controls_of,
     evaluate_episode,
+    generated_seed_range,
     layout_key,
     make_env,
+    matching_members,
     summarize_eval,
 )
 from cvtsc_bench.learn.token_policy import TokenActorCritic, widen_optimizer_moments
@@ -466,8 +468,8 @@ def _check_settings(config: TrainConfig) -> None:
     if config.generated_features:
         if config.scenario != MIXTURE:
             raise CvtscError("generated_features is for a mixture's generated episodes")
-        low, high = seeds or (0, TRAIN_JUNCTIONS - 1)
-        if not seeds_with_features(low, high, config.generated_features):
+        low, high = generated_seed_range(config)
+        if not matching_members(low, high, config.generated_features):
             raise CvtscError(f"no generated net among seeds {low}-{high} has any of "
                              f"{', '.join(config.generated_features)}")  # fmt: skip
     if config.junction_version not in GENERATOR_VERSIONS:
