@@ -33,6 +33,7 @@ import contextlib
 import multiprocessing
 import shutil
 import tempfile
+import time
 import weakref
 from pathlib import Path
 from typing import Any
@@ -222,7 +223,10 @@ class Lookahead(Controller):
     ``base``: a token controller's name (``cvtsc-universal``); ``agent_file``: its weights;
     ``margin``: estimated seconds of travel time a candidate must save on the base policy's
     own copy to be taken (0: any saving); ``sees``: ``all`` (every vehicle and the demand
-    to come) or ``zone`` (the deciding junction's zone alone)."""
+    to come) or ``zone`` (the deciding junction's zone alone); ``prior``: with K > 0 the
+    base policy is the planner's prior, and only the K allowed actions it ranks highest get
+    a copy beside its own (0: every allowed action), which cuts the copies per choice from
+    one per allowed action plus one to K + 1."""
 
     name = "lookahead"
     controls = "cav"
@@ -237,6 +241,7 @@ class Lookahead(Controller):
         horizon: float = 40.0,
         margin: float = 0.0,
         sees: str = "all",
+        prior: int = 0,
     ) -> None:
         if sees not in SEES:
             raise CvtscError(f"lookahead: sees must be one of {', '.join(SEES)}, got {sees!r}")
@@ -247,11 +252,16 @@ class Lookahead(Controller):
             raise CvtscError(f"lookahead: every must be positive, got {every}")
         if margin < 0:
             raise CvtscError(f"lookahead: margin must be at least 0, got {margin}")
+        if int(prior) != prior or prior < 0:
+            raise CvtscError(f"lookahead: prior is a count of actions (0: all), got {prior}")
+        self.prior = int(prior)
         self.base_name = base
         self.base_options = {} if agent_file is None else {"agent_file": agent_file}
         self.base = load_controller(base, **self.base_options)
         if getattr(self.base, "observation", "slots") != "tokens":
             raise CvtscError(f"lookahead: its base must read tokens; {base!r} does not")
+        if self.prior and not hasattr(self.base, "actor"):
+            raise CvtscError(f"lookahead: prior ranks by a learned base; {base!r} has no policy")
         self.every, self.hold, self.horizon = float(every), float(hold), float(horizon)
         self.margin = float(margin)
         self.helper: BranchHelper | None = None
@@ -264,6 +274,10 @@ class Lookahead(Controller):
         self.gains: list[tuple[float, float]] = []
         """per choice made by the copies (this controller's lifetime): (the base policy's
         copy's cost, what the cheapest copy saves on it)"""
+        self.copies = 0
+        """copies played so far (this controller's lifetime)"""
+        self.planning_seconds = 0.0
+        """wall seconds spent saving branch points and waiting for copies (its lifetime)"""
 
     @property
     def choices(self) -> int:
@@ -301,14 +315,26 @@ class Lookahead(Controller):
                 continue
             candidates = allowed_actions(observations[agent])
             if len(candidates) > 1:
-                due[agent] = candidates
+                due[agent] = self._ranked(observations[agent], candidates)
         if due:
             self._choose(due, actions, now)
         return actions
 
+    def _ranked(self, observation: dict[str, np.ndarray], candidates: list[int]) -> list[int]:
+        """``candidates``, or with ``prior`` the ``prior`` of them the base policy ranks
+        highest (in the order of its logits)."""
+        if not self.prior:
+            return candidates
+        from cvtsc_bench.learn.inference import stack
+
+        logits = self.base.actor.logits(stack([observation]))[0]
+        ranked = sorted(candidates, key=lambda action: -float(logits[action]))
+        return ranked[: self.prior]
+
     def _choose(self, due: dict[str, list[int]], actions: dict[str, int], now: float) -> None:
         """Try each due agent's candidates in copies; take the cheapest."""
         assert self.helper is not None
+        started = time.perf_counter()
         state_file = self.folder / "branch-point.xml"
         saved = save_point(self.env, state_file)
         common = {"state_file": str(state_file), "saved": saved,
@@ -319,6 +345,7 @@ class Lookahead(Controller):
             request = {**common, "agent": agent, "candidates": tried, "holds": self.holding,
                        "actions": dict(actions), "seen": self._seen(agent)}  # fmt: skip
             costs = self.helper.costs(request)
+            self.copies += len(tried)
             cheapest = int(np.argmin(costs))
             gain = costs[0] - costs[cheapest]  # costs[0]: FOLLOW_BASE's copy
             best = tried[cheapest] if gain > self.margin else FOLLOW_BASE
@@ -332,6 +359,7 @@ class Lookahead(Controller):
                 actions[agent] = best
                 self.holding[agent] = (best, now + self.hold)
                 self._held_prices[agent] = priced
+        self.planning_seconds += time.perf_counter() - started
 
     def _seen(self, agent: str) -> list[str] | None:
         """The vehicles a copy may hold for ``agent``'s choice (None: all of them)."""

@@ -17,6 +17,10 @@ counts once, from the last:
         experiments/universal-zero-shot-s37-v3-fresh1{3,4,5}.json \\
         --before experiments/universal-zero-shot-s20-v3-fresh1{3,4,5}.json
 
+``--agent NAME`` compares another controller as the agent on the new side (e.g. ``lookahead``,
+a planner on top of the policy) with ``--before-agent NAME`` on the earlier side (both
+``cvtsc-universal`` unless given); its line is then named ``NAME``.
+
 The agent's line gives a 90 % interval of its geometric-mean ratio, resampling the nets
 (bootstrap, seeded): with two episodes per net, a move inside it is within what the nets'
 draw swings.
@@ -70,8 +74,21 @@ def bootstrap_interval(ratios: list[float], draws: int = BOOTSTRAP_DRAWS) -> tup
     return float(np.quantile(means, 0.05)), float(np.quantile(means, 0.95))
 
 
-def compare(after: list[dict], before: dict[str, dict], by_seed: bool = False) -> list[str]:
-    """The comparison's lines."""
+def renamed(rows: list[dict], name: str) -> list[dict]:
+    """``rows`` with controller ``name``'s figures under :data:`AGENT` (the agent compared);
+    unchanged when ``name`` is the agent already."""
+    if name == AGENT:
+        return rows
+    missing = [r["net"] for r in rows if name not in r]
+    if missing:
+        raise ValueError(f"no {name} row for {', '.join(missing[:5])}")
+    return [{**{k: v for k, v in r.items() if k != AGENT}, AGENT: r[name]} for r in rows]
+
+
+def compare(
+    after: list[dict], before: dict[str, dict], by_seed: bool = False, label: str = AGENT
+) -> list[str]:
+    """The comparison's lines; ``label`` names the agent's."""
     missing = [r["net"] for r in after if net_key(r["net"], by_seed) not in before]
     if missing:
         raise ValueError(f"no earlier row for {', '.join(missing[:5])}")
@@ -90,7 +107,8 @@ def compare(after: list[dict], before: dict[str, dict], by_seed: bool = False) -
         if name == AGENT and len(ratios) > 1:
             low, high = bootstrap_interval(ratios)
             interval = f" (90 % over nets: {low:.3f}-{high:.3f})"
-        lines.append(f"{name}: travel time {ratio:.3f}x the earlier (geometric mean){interval}, "
+        shown = label if name == AGENT else name
+        lines.append(f"{shown}: travel time {ratio:.3f}x the earlier (geometric mean){interval}, "
                      f"{MOVED:g}x slower on {slower} nets and faster on {faster}; "
                      f"collisions {hits[0]} on {nets[0]} nets "
                      f"(earlier {hits[1]} on {nets[1]})")  # fmt: skip
@@ -115,10 +133,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--before", type=Path, nargs="+", required=True)
     parser.add_argument("--by-seed", action="store_true",
                         help="pair nets by seed alone (surveys of two versions)")  # fmt: skip
+    parser.add_argument(
+        "--agent", default=AGENT, help=f"the new side's controller compared as the agent ({AGENT})"
+    )
+    parser.add_argument(
+        "--before-agent",
+        default=AGENT,
+        help=f"the earlier side's controller compared with it ({AGENT})",
+    )
     args = parser.parse_args(argv)
     try:
-        after = list(rows_by_net(args.survey).values())
-        lines = compare(after, rows_by_net(args.before, args.by_seed), args.by_seed)
+        after = renamed(list(rows_by_net(args.survey).values()), args.agent)
+        earlier = rows_by_net(args.before, args.by_seed)
+        earlier = dict(zip(earlier, renamed(list(earlier.values()), args.before_agent),
+                           strict=True))  # fmt: skip
+        lines = compare(after, earlier, args.by_seed, args.agent)
     except (OSError, ValueError, KeyError) as exc:
         print(f"compare_surveys: {exc}", file=sys.stderr)
         return 2

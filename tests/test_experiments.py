@@ -288,6 +288,28 @@ def test_compare_surveys_reads_several_files_on_each_side_and_counts_a_net_once(
     assert len(module.rows_by_net([Path(p) for p in paths])) == 3
 
 
+def test_compare_surveys_compares_another_controller_as_the_agent(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--agent lookahead``: the new side's planner rows against the earlier side's
+    cvtsc-universal rows, its line named after it; a file without its rows is one line."""
+    module = _experiment("compare_surveys")
+    before, after = tmp_path / "before.json", tmp_path / "after.json"
+    before.write_text(json.dumps({"results": [_survey_row(1, 100, 50, 40)]}))
+    planned = _survey_row(1, 100, 50, 40)
+    planned["lookahead"] = planned.pop("cvtsc-universal")
+    planned["lookahead"]["travel_time_mean"] = 20.0
+    after.write_text(json.dumps({"results": [planned]}))
+    assert module.main([str(after), "--before", str(before), "--agent", "lookahead"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("lookahead: travel time 0.500x the earlier") for line in lines)
+    assert any(line.startswith("agent now: 0.400x the earlier rule") for line in lines)
+    assert module.main([str(after), "--before", str(before)]) == 0  # no agent compared
+    assert not any("agent now" in line for line in capsys.readouterr().out.splitlines())
+    assert module.main([str(before), "--before", str(before), "--agent", "lookahead"]) == 2
+    assert "no lookahead row for random-junction-v1:1" in capsys.readouterr().err
+
+
 def test_survey_by_layout_groups_each_net_under_each_feature() -> None:
     table = _experiment("survey_by_layout").table
     from cvtsc_bench.generator import draw_layout

@@ -162,6 +162,41 @@ def test_a_margin_leaves_the_base_policy_in_charge_unless_a_copy_saves_more():
     assert all(gain >= 0 and cost > 0 for cost, gain in controller.gains)
 
 
+def test_the_policy_as_prior_copies_only_the_actions_it_ranks_highest():
+    """``prior=2``: each choice tries the base policy's own copy and the two allowed actions
+    its logits rank highest, in that order; the planner counts its copies and their time."""
+    from cvtsc_bench.learn.inference import stack
+
+    env = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=240, seed=5,
+                           observation="tokens")  # fmt: skip
+    controller = Lookahead(every=20.0, hold=5.0, horizon=20.0, prior=2)
+    observations, infos = env.reset(seed=5)
+    controller.reset(env)
+    asked, real_costs = [], controller.helper.costs
+
+    def spy(request):
+        asked.append((observations["C"], request["candidates"]))
+        return real_costs(request)
+
+    controller.helper.costs = spy
+    try:
+        while env.agents:
+            actions = controller.act(observations, infos)
+            observations, _, _, _, infos = env.step(actions)
+    finally:
+        controller.helper.close()
+        env.close()
+    assert controller.choices == len(asked) >= 3
+    assert controller.copies == sum(len(tried) for _, tried in asked)
+    assert controller.planning_seconds > 0
+    assert any(len(allowed_actions(obs)) > 2 for obs, _ in asked)  # so the prior cut some
+    for obs, tried in asked:
+        allowed = allowed_actions(obs)
+        logits = controller.base.actor.logits(stack([obs]))[0]
+        best = sorted(allowed, key=lambda a: -float(logits[a]))[:2]
+        assert tried == [FOLLOW_BASE, *best]
+
+
 def test_lookahead_says_what_is_wrong_with_its_options():
     with pytest.raises(CvtscError, match="hold must be"):
         Lookahead(hold=90.0, horizon=60.0)
@@ -171,6 +206,10 @@ def test_lookahead_says_what_is_wrong_with_its_options():
         Lookahead(sees="net")
     with pytest.raises(CvtscError, match="must read tokens"):
         Lookahead(base="courteous")
+    with pytest.raises(CvtscError, match="prior is a count of actions"):
+        Lookahead(prior=1.5)
+    with pytest.raises(CvtscError, match="prior is a count of actions"):
+        Lookahead(prior=-1)
 
 
 def test_the_free_flow_time_owed_falls_as_vehicles_drive_on():
