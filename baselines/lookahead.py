@@ -252,7 +252,7 @@ class Lookahead(Controller):
             raise CvtscError(f"lookahead: every must be positive, got {every}")
         if margin < 0:
             raise CvtscError(f"lookahead: margin must be at least 0, got {margin}")
-        if int(prior) != prior or prior < 0:
+        if not isinstance(prior, int | float) or int(prior) != prior or prior < 0:
             raise CvtscError(f"lookahead: prior is a count of actions (0: all), got {prior}")
         self.prior = int(prior)
         self.base_name = base

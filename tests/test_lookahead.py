@@ -210,6 +210,8 @@ def test_lookahead_says_what_is_wrong_with_its_options():
         Lookahead(prior=1.5)
     with pytest.raises(CvtscError, match="prior is a count of actions"):
         Lookahead(prior=-1)
+    with pytest.raises(CvtscError, match="prior is a count of actions"):
+        Lookahead(prior="two")
 
 
 def test_the_free_flow_time_owed_falls_as_vehicles_drive_on():
