@@ -25,6 +25,12 @@ observation lists) and nothing else, no vehicle beyond it and none that departs 
 is a planner a junction with a model of its drivers could run, and a teacher whose choices
 depend on nothing its pupil cannot see. Neither kind knows the drivers' random draws: each
 copy's generators start afresh (``cvtsc_bench/branching.py``).
+
+A zone's copy knows nothing of what comes next, so on a busy approach a halt looks cheaper
+than it is. With ``arrivals=replay`` (``sees=zone`` only) the junction's own count stands in
+for it: the vehicles that entered its zone over the last ``horizon`` seconds enter the copy
+again, at the same place and in the same order, as the next ``horizon`` seconds' arrivals
+(:class:`ZoneArrivals`). Nothing in it is more than a junction can count.
 """
 
 from __future__ import annotations
@@ -36,12 +42,12 @@ import tempfile
 import time
 import weakref
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from cvtsc_bench.baselines.cvtsc import SpecialistOrUniversal
-from cvtsc_bench.branching import branch_arguments, resume_point, save_point
+from cvtsc_bench.branching import branch_arguments, insert_vehicle, resume_point, save_point
 from cvtsc_bench.controllers import Controller, load_controller
 from cvtsc_bench.errors import CvtscError
 
@@ -89,6 +95,8 @@ class FreeFlowTime:
 
 SEES = ("all", "zone")
 """What a copy holds: every vehicle and the demand to come, or the deciding zone alone."""
+ARRIVALS = ("none", "replay")
+"""What enters a zone's copy later: nothing, or the zone's last ``horizon`` s once more."""
 
 
 def forget_unseen(api: Any, seen: set[str]) -> None:
@@ -98,7 +106,77 @@ def forget_unseen(api: Any, seen: set[str]) -> None:
         if vid not in seen:
             api.vehicle.remove(vid)
     for vid in api.simulation.getPendingVehicles():
-        api.vehicle.remove(vid)
+        if vid not in seen:
+            api.vehicle.remove(vid)
+
+
+class Arrival(NamedTuple):
+    """A vehicle as it entered a zone: when, on which lane of which edge and where on it,
+    the rest of its route from there, its vType and whether it is a CAV."""
+
+    time: float
+    edges: tuple[str, ...]
+    lane: int
+    position: float
+    vtype: str
+    is_cav: bool
+
+
+class ZoneArrivals:
+    """What each junction counted entering its zone over the last ``window`` seconds:
+    every vehicle first seen on one of its approaches, as it was then (:class:`Arrival`)."""
+
+    def __init__(self, window: float) -> None:
+        self.window = window
+        self._inside: dict[str, set[str]] = {}
+        """agent -> the vehicles on its approaches after the last step"""
+        self._recent: dict[str, list[Arrival]] = {}
+
+    def observe(self, env: Any, agents: list[str]) -> None:
+        """After a step: note the vehicles that entered each agent's zone, forget the old."""
+        api, now = env.sumo, env.time
+        for agent in agents:
+            zone = [v for v in env.zone_vehicles(agent) if v.on_approach]
+            before = self._inside.get(agent, set())
+            recent = self._recent.setdefault(agent, [])
+            for vehicle in zone:
+                if vehicle.id not in before and not vehicle.lane.startswith(":"):
+                    arrival = self._arrival(api, vehicle, now)
+                    if arrival is not None:
+                        recent.append(arrival)
+            self._inside[agent] = {v.id for v in zone}
+            while recent and recent[0].time <= now - self.window:
+                recent.pop(0)
+
+    @staticmethod
+    def _arrival(api: Any, vehicle: Any, now: float) -> Arrival | None:
+        edge, lane = vehicle.lane.rsplit("_", 1)
+        route, at = api.vehicle.getRoute(vehicle.id), api.vehicle.getRouteIndex(vehicle.id)
+        if not 0 <= at < len(route) or route[at] != edge:
+            return None
+        return Arrival(now, tuple(route[at:]), int(lane), api.vehicle.getLanePosition(vehicle.id),
+                       api.vehicle.getTypeID(vehicle.id), vehicle.is_cav)  # fmt: skip
+
+    def replayed(self, agent: str, now: float) -> list[tuple[float, Arrival]]:
+        """The agent's arrivals of the last ``window`` s as the next ``window`` s', each
+        with the second of the copy before which it enters (the oldest first): one first
+        seen ``window`` - k s ago (so k s after the window opened) is inserted before second
+        k - 1 and is seen after it, k s on, as the vehicle was."""
+        start = now - self.window
+        return [(a.time - start - 1.0, a) for a in self._recent.get(agent, [])]
+
+
+def insert_arrivals(
+    env: Any, due: list[tuple[float, Arrival]], second: int, seen: set[str]
+) -> None:
+    """Put into a copy the replayed arrivals due in its ``second``-th second (and let
+    ``seen`` hold them)."""
+    for k, (offset, arrival) in enumerate(due):
+        if second <= offset < second + 1:
+            vid = f"arrival.{k}"
+            insert_vehicle(env, vid, arrival.edges, arrival.lane, arrival.position,
+                           arrival.vtype, arrival.is_cav)  # fmt: skip
+            seen.add(vid)
 
 
 def allowed_actions(observation: dict[str, np.ndarray]) -> list[int]:
@@ -154,8 +232,11 @@ class BranchRunner:
         if seen is not None:
             forget_unseen(env.sumo, seen)
         steps = int(min(request["horizon"], env.duration - env.time - 1.0))
+        arrivals = [(offset, Arrival(*a)) for offset, a in request.get("arrivals", ())]
         total = 0.0
-        for _ in range(max(steps, 0)):
+        for second in range(max(steps, 0)):
+            if arrivals and seen is not None:
+                insert_arrivals(env, arrivals, second, seen)
             observations, _, _, _, infos = env.step(actions)
             if seen is not None:
                 forget_unseen(env.sumo, seen)
@@ -226,7 +307,9 @@ class Lookahead(Controller):
     to come) or ``zone`` (the deciding junction's zone alone); ``prior``: with K > 0 the
     base policy is the planner's prior, and only the K allowed actions it ranks highest get
     a copy beside its own (0: every allowed action), which cuts the copies per choice from
-    one per allowed action plus one to K + 1."""
+    one per allowed action plus one to K + 1; ``arrivals``: with ``replay`` (``sees=zone``
+    only) a zone's copy gets the vehicles that entered the zone over the last ``horizon`` s
+    once more, as its arrivals to come (``none``: none enter)."""
 
     name = "lookahead"
     controls = "cav"
@@ -242,10 +325,20 @@ class Lookahead(Controller):
         margin: float = 0.0,
         sees: str = "all",
         prior: int = 0,
+        arrivals: str = "none",
     ) -> None:
         if sees not in SEES:
             raise CvtscError(f"lookahead: sees must be one of {', '.join(SEES)}, got {sees!r}")
         self.sees = sees
+        if arrivals not in ARRIVALS:
+            raise CvtscError(f"lookahead: arrivals must be one of {', '.join(ARRIVALS)}, "
+                             f"got {arrivals!r}")  # fmt: skip
+        if arrivals != "none" and sees != "zone":
+            raise CvtscError(
+                "lookahead: arrivals are replayed into a zone's copies; give sees=zone "
+                "(with sees=all the copies hold the demand)"
+            )
+        self.arrivals = arrivals
         if not 0 < hold <= horizon:
             raise CvtscError(f"lookahead: hold must be in (0, horizon], got {hold} and {horizon}")
         if every <= 0:
@@ -263,6 +356,8 @@ class Lookahead(Controller):
         if self.prior and not hasattr(self.base, "actor"):
             raise CvtscError(f"lookahead: prior ranks by a learned base; {base!r} has no policy")
         self.every, self.hold, self.horizon = float(every), float(hold), float(horizon)
+        self.counted: ZoneArrivals | None = None
+        """what each zone saw enter lately (``arrivals=replay``)"""
         self.margin = float(margin)
         self.helper: BranchHelper | None = None
         self.folder = Path(tempfile.mkdtemp(prefix="cvtsc-lookahead-"))
@@ -301,10 +396,13 @@ class Lookahead(Controller):
         self.holding: dict[str, tuple[int, float]] = {}
         self._held_prices: dict[str, dict[int, float]] = {}
         """agent -> the prices of the choice it holds"""
+        self.counted = ZoneArrivals(self.horizon) if self.arrivals == "replay" else None
 
     def act(self, observations: dict[str, Any], infos: dict[str, dict]) -> dict[str, int]:
         actions = self.base.act(observations, infos)
         now = self.env.time
+        if self.counted is not None:
+            self.counted.observe(self.env, list(observations))
         keep_holds(self.holding, actions, observations, now)
         self.priced = {agent: self._held_prices[agent] for agent in self.holding}
         due = {}
@@ -344,6 +442,9 @@ class Lookahead(Controller):
             tried = [FOLLOW_BASE, *candidates]
             request = {**common, "agent": agent, "candidates": tried, "holds": self.holding,
                        "actions": dict(actions), "seen": self._seen(agent)}  # fmt: skip
+            if self.counted is not None:
+                replayed = self.counted.replayed(agent, now)
+                request["arrivals"] = [(offset, tuple(a)) for offset, a in replayed]
             costs = self.helper.costs(request)
             self.copies += len(tried)
             cheapest = int(np.argmin(costs))

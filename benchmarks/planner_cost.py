@@ -2,7 +2,8 @@
 
 Plays the same episode (a generated training net by default, 50 % CAVs, 1000-2000 v/h) with
 the shipped policy, with ``lookahead`` on its zone (``sees=zone``: every allowed action gets
-a copy of the deciding zone) and with the policy as the planner's prior (``prior=K``: only
+a copy of the deciding zone), with the zone's last seconds of arrivals replayed into its
+copies (``arrivals=replay``) and with the policy as the planner's prior (``prior=K``: only
 the K actions it ranks highest get a copy), and prints for each the episode's wall time,
 the choices the copies made, the copies played, the wall seconds per choice and per copy,
 and the mean travel time.
@@ -58,11 +59,13 @@ def main() -> None:
     scenario = with_overrides(get_scenario(args.net), courtesy_clearance=True)
     runs: list[tuple[str, Any]] = [("cvtsc-universal", load_controller("cvtsc-universal"))]
     runs.append(("lookahead sees=zone", load_controller("lookahead", sees="zone")))
+    runs.append(("lookahead sees=zone arrivals=replay",
+                 load_controller("lookahead", sees="zone", arrivals="replay")))  # fmt: skip
     for k in priors:
         runs.append((f"lookahead sees=zone prior={k}",
                      load_controller("lookahead", sees="zone", prior=k)))  # fmt: skip
     print(f"{scenario.id}, {args.duration:g} s, {args.demand} v/h, 50 % CAVs, seed {args.seed}")
-    print(f"{'controller':32} {'wall s':>8} {'choices':>8} {'copies':>7} {'s/choice':>9} "
+    print(f"{'controller':36} {'wall s':>8} {'choices':>8} {'copies':>7} {'s/choice':>9} "
           f"{'s/copy':>7} {'travel s':>9}")  # fmt: skip
     for label, controller in runs:
         result = play(scenario, controller, args)
@@ -71,7 +74,7 @@ def main() -> None:
         planning = getattr(controller, "planning_seconds", 0.0)
         per_choice = f"{planning / choices:9.2f}" if choices else f"{'-':>9}"
         per_copy = f"{planning / copies:7.3f}" if copies else f"{'-':>7}"
-        print(f"{label:32} {result['wall']:8.1f} {choices:8d} {copies:7d} {per_choice} "
+        print(f"{label:36} {result['wall']:8.1f} {choices:8d} {copies:7d} {per_choice} "
               f"{per_copy} {result['travel_time_mean']:9.1f}")  # fmt: skip
         close = getattr(getattr(controller, "helper", None), "close", None)
         if close is not None:

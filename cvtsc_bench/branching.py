@@ -88,3 +88,23 @@ def resume_point(env: Any, state_file: Path, saved: bytes, sumo_arguments: list[
 
     vars(env).update(Unpickler(io.BytesIO(saved)).load())
     env._connect_zone_reader()
+
+
+def insert_vehicle(
+    env: Any,
+    vid: str,
+    edges: tuple[str, ...],
+    lane: int,
+    position: float,
+    vtype: str,
+    is_cav: bool,
+) -> None:
+    """Give a copy a vehicle its episode never had: on lane ``lane`` of ``edges[0]`` at
+    ``position`` (m), driving ``edges``, at the fastest safe speed, known to the env as a CAV
+    or not (so that a halt may hold it). It waits to be inserted while its place is taken."""
+    api = env.sumo
+    route = f"{vid}.route"
+    api.route.add(route, list(edges))
+    api.vehicle.add(vid, route, typeID=vtype, depart="now", departLane=str(lane),
+                    departPos=f"{position:.2f}", departSpeed="max")  # fmt: skip
+    env._episode.log.add(vid, env.time, is_cav, tuple(edges))

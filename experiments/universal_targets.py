@@ -15,9 +15,13 @@
 
     python experiments/universal_targets.py board
     python experiments/universal_targets.py between-rates --agent A.pt [--episodes 10]
+        [--controller lookahead --agent-option sees=zone] [--baselines EARLIER.json]
     python experiments/universal_targets.py real-nets --agent A.pt [--episodes 2]
 
-``between-rates`` and ``real-nets`` write ``experiments/universal-targets-MODE.json``
+``between-rates`` plays ``--controller`` (a controller given the agent file, e.g. ``lookahead``
+planning on top of it) with its ``--agent-option``s, and takes the nearest-rate pick's rows
+from ``--baselines`` where an earlier run with the same episodes has them. ``between-rates``
+and ``real-nets`` write ``experiments/universal-targets-MODE.json``
 (``--out``); every mode prints its table with whether each target holds. ``--table FILE``
 prints a stored run's table (as the README shows it) instead of running anything.
 """
@@ -32,6 +36,7 @@ import time
 from collections.abc import Iterable
 from pathlib import Path
 
+from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario
@@ -113,18 +118,33 @@ def _summary(scenario, controller: str, options: Iterable, **settings) -> dict:
             "wall_s": round(time.perf_counter() - started, 1)}  # fmt: skip
 
 
-def between_rates(agent: str, episodes: int, workers: int) -> list[dict]:
-    """The agent and ``cvtsc``'s nearest-rate pick on t3-v0 at the rates between agents."""
+def tested(row: dict) -> str:
+    """The name of the controller under test in a ``between-rates`` row."""
+    return row.get("controller", AGENT)
+
+
+def between_rates(
+    agent: str,
+    episodes: int,
+    workers: int,
+    controller: str = AGENT,
+    options: Iterable = (),
+    reused: dict | None = None,
+) -> list[dict]:
+    """``controller`` on the agent and ``cvtsc``'s nearest-rate pick on t3-v0 at the rates
+    between agents (the pick's summaries from ``reused``: (rate, demand) -> summary, where
+    given)."""
     t3, results = get_scenario("t3-v0"), []
     for rate in BETWEEN_RATES:
         for level, demand in enumerate(LEVELS):
             settings = dict(cav_rate=rate, demand=demand, episodes=episodes, workers=workers,
                             seed=BETWEEN_SEED + 1000 * level)  # fmt: skip
-            row = {"cav_rate": rate, "demand": demand,
-                   "cvtsc": _summary(t3, "cvtsc", (), **settings),
-                   AGENT: _summary(t3, AGENT, (("agent_file", agent),), **settings)}  # fmt: skip
-            mine, pick = row[AGENT]["travel_time_mean"], row["cvtsc"]["travel_time_mean"]
-            row["holds"] = mine < pick and row[AGENT]["collisions"] == 0
+            pick = (reused or {}).get((rate, demand)) or _summary(t3, "cvtsc", (), **settings)
+            mine = _summary(t3, controller, (("agent_file", agent), *options), **settings)
+            row = {"cav_rate": rate, "demand": demand, "controller": controller,
+                   "cvtsc": pick, controller: mine}  # fmt: skip
+            mine, pick = row[controller]["travel_time_mean"], row["cvtsc"]["travel_time_mean"]
+            row["holds"] = mine < pick and row[controller]["collisions"] == 0
             results.append(row)
             verdict = "holds" if row["holds"] else "does not hold"
             print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
@@ -168,7 +188,7 @@ def between_rates_table(results: list[dict]) -> list[str]:
         shown = []
         for demand in LEVELS:
             row = cells.get((rate, demand))
-            shown.append("-" if row is None else f"{_fmt(row[AGENT]['travel_time_mean'])} / "
+            shown.append("-" if row is None else f"{_fmt(row[tested(row)]['travel_time_mean'])} / "
                          f"{_fmt(row['cvtsc']['travel_time_mean'])}")  # fmt: skip
         lines.append(f"| {rate:.0%} | {' | '.join(shown)} |")
     held = sum(bool(r["holds"]) for r in results)
@@ -192,6 +212,20 @@ def real_nets_table(results: list[dict]) -> list[str]:
     return lines
 
 
+def earlier_picks(path: Path, episodes: int) -> dict[tuple[float, str], dict]:
+    """An earlier ``between-rates`` run's nearest-rate pick summaries, (rate, demand) -> summary.
+    ValueError if it cannot be read or played other episodes per cell."""
+    try:
+        payload = json.loads(path.read_text())
+        played = int(payload["settings"].get("episodes") or 10)
+        picks = {(r["cav_rate"], r["demand"]): r["cvtsc"] for r in payload["results"]}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+        raise ValueError(f"cannot read {path}: {exc}") from None
+    if played != episodes:
+        raise ValueError(f"{path} played {played} episodes per cell, not {episodes}")
+    return picks
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("mode", choices=("board", "between-rates", "real-nets"))
@@ -202,6 +236,15 @@ def main() -> None:
     parser.add_argument("--board", type=Path, default=BOARD)
     parser.add_argument("--out", type=Path)
     parser.add_argument("--table", type=Path, help="print this stored run's table and stop")
+    parser.add_argument(
+        "--controller",
+        default=AGENT,
+        help="between-rates: the controller given --agent (default %(default)s)",
+    )
+    add_controller_options(parser, "--agent-option", "between-rates: an option of --controller")
+    parser.add_argument("--baselines", type=Path,
+                        help="between-rates: an earlier run whose nearest-rate pick rows are "
+                             "reused (the same --episodes)")  # fmt: skip
     args = parser.parse_args()
     if args.table and args.mode == "board":
         parser.error("--table is for between-rates and real-nets (board reads --board)")
@@ -226,7 +269,13 @@ def main() -> None:
     if not args.agent:
         parser.error(f"{args.mode} needs --agent FILE")
     if args.mode == "between-rates":
-        results = between_rates(args.agent, args.episodes or 10, args.workers)
+        episodes = args.episodes or 10
+        try:
+            reused = earlier_picks(args.baselines, episodes) if args.baselines else None
+        except ValueError as exc:
+            parser.error(f"--baselines: {exc}")
+        results = between_rates(args.agent, episodes, args.workers, args.controller,
+                                args.agent_option, reused)  # fmt: skip
     else:
         results = real_nets(args.agent, args.episodes or 2, args.workers, args.nets)
     out = args.out or HERE / f"universal-targets-{args.mode}.json"

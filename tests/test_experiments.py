@@ -130,6 +130,22 @@ def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
     assert lines[2] == "| 20% | 24.0 / 25.0 | - | 30.0 / 25.0 | - | - |"
     assert lines[3] == "| 40% | 20.0 / 25.0 | - | - | - | - |"
     assert lines[-1] == "The target holds in 1 of 3 cells."
+    planned = tmp_path / "planned.json"  # another controller on the agent: its row by its name
+    planned.write_text(json.dumps({"settings": {"episodes": "4"}, "results": [
+        {"cav_rate": 0.2, "demand": "0-1000", "controller": "lookahead", "holds": True,
+         "lookahead": {"travel_time_mean": 23.0, "collisions": 0},
+         "cvtsc": {"travel_time_mean": 25.0, "collisions": 0}},
+    ]}))  # fmt: skip
+    done = subprocess.run([sys.executable, script, "between-rates", "--table", str(planned)],
+                          capture_output=True, text=True, check=True)  # fmt: skip
+    assert done.stdout.splitlines()[2] == "| 20% | 23.0 / 25.0 | - | - | - | - |"
+    picks = _experiment("universal_targets").earlier_picks(planned, 4)
+    assert picks == {(0.2, "0-1000"): {"travel_time_mean": 25.0, "collisions": 0}}
+    _refuses_in_one_line("universal_targets.py", ["between-rates", "--agent", "a.pt",
+                         "--baselines", str(planned), "--episodes", "10"],
+                         "played 4 episodes per cell, not 10")  # fmt: skip
+    _refuses_in_one_line("universal_targets.py", ["between-rates", "--agent", "a.pt",
+                         "--baselines", str(tmp_path)], "--baselines: cannot read")  # fmt: skip
     net = {n: {"trip_time_mean": t, "collisions": c, "wall_s": w}
            for n, t, c, w in (("rs", 60.0, 1, 5.0), ("courteous", 61.0, 0, 6.0),
                               ("cvtsc-universal", 59.0, 0, 9.0))}  # fmt: skip

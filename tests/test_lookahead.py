@@ -11,6 +11,7 @@ from cvtsc_bench.baselines.lookahead import (
     FreeFlowTime,
     Lookahead,
     SpecialistOrLookahead,
+    ZoneArrivals,
     allowed_actions,
     vehicle_seconds_now,
 )
@@ -95,6 +96,48 @@ def test_a_copy_that_sees_the_zone_holds_its_vehicles_alone(tmp_path):
     env.close()
     assert empty == [0.0, 0.0]
     assert all(0 < mine < theirs for mine, theirs in zip(seen, whole, strict=True))
+
+
+def test_a_zone_copy_replays_the_arrivals_its_junction_counted(tmp_path):
+    """``arrivals=replay``: the vehicles first seen on the zone's approaches over the last
+    40 s, each on its lane and route from there, enter the zone's copy again over its 40 s
+    (the oldest first), so every copy costs more than with the zone alone, and the planner
+    sends them with each choice."""
+    env = CvtscParallelEnv("t3", cav_rate=0.6, demand="2000-3000", duration=600, seed=5,
+                           observation="tokens")  # fmt: skip
+    observations, _ = env.reset(seed=5)
+    (agent,) = env.possible_agents
+    counted = ZoneArrivals(40.0)
+    while len(allowed_actions(observations[agent])) < 2 or env.time < 120:
+        observations, *_ = env.step({agent: 0})
+        counted.observe(env, list(observations))
+    due = counted.replayed(agent, env.time)
+    approaches = env.intersection(agent).incoming_edges
+    assert len(due) >= 3 and [o for o, _ in due] == sorted(o for o, _ in due)
+    assert all(0 <= offset < 40 and a.edges[0] in approaches for offset, a in due)
+    assert any(a.is_cav for _, a in due) and not all(a.is_cav for _, a in due)
+    zone = [v.id for v in env.zone_vehicles(agent)]
+    halt = allowed_actions(observations[agent])[1]
+    helper = BranchHelper(env.scenario, env.control, "rs", {})
+    try:
+        request = {**_halt_request(env, agent, halt, tmp_path / "point.xml"), "seen": zone}
+        alone = helper.costs(request)
+        replayed = helper.costs({**request, "arrivals": [(o, tuple(a)) for o, a in due]})
+    finally:
+        helper.close()
+    assert all(mine > theirs for mine, theirs in zip(replayed, alone, strict=True))
+    planner = Lookahead(sees="zone", arrivals="replay", every=20.0, horizon=20.0, hold=5.0)
+    observations, infos = env.reset(seed=5)
+    planner.reset(env)
+    sent, real_costs = [], planner.helper.costs
+    planner.helper.costs = lambda request: sent.append(request["arrivals"]) or real_costs(request)
+    try:
+        while env.time < 200:
+            observations, _, _, _, infos = env.step(planner.act(observations, infos))
+    finally:
+        planner.helper.close()
+        env.close()
+    assert sent and any(sent) and all(0 <= o < 20 for arrivals in sent for o, _ in arrivals)
 
 
 def test_lookahead_acts_on_the_cheapest_copy(tmp_path):
@@ -204,6 +247,10 @@ def test_lookahead_says_what_is_wrong_with_its_options():
         Lookahead(margin=-1.0)
     with pytest.raises(CvtscError, match="sees must be one of all, zone"):
         Lookahead(sees="net")
+    with pytest.raises(CvtscError, match="arrivals must be one of none, replay"):
+        Lookahead(sees="zone", arrivals="counted")
+    with pytest.raises(CvtscError, match="give sees=zone"):
+        Lookahead(arrivals="replay")
     with pytest.raises(CvtscError, match="must read tokens"):
         Lookahead(base="courteous")
     with pytest.raises(CvtscError, match="prior is a count of actions"):
