@@ -41,6 +41,7 @@ import shutil
 import tempfile
 import time
 import weakref
+from collections import deque
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -130,7 +131,7 @@ class ZoneArrivals:
         self.window = window
         self._inside: dict[str, set[str]] = {}
         """agent -> the vehicles on its approaches after the last step"""
-        self._recent: dict[str, list[Arrival]] = {}
+        self._recent: dict[str, deque[Arrival]] = {}
 
     def observe(self, env: Any, agents: list[str]) -> None:
         """After a step: note the vehicles that entered each agent's zone, forget the old."""
@@ -138,7 +139,7 @@ class ZoneArrivals:
         for agent in agents:
             zone = [v for v in env.zone_vehicles(agent) if v.on_approach]
             before = self._inside.get(agent, set())
-            recent = self._recent.setdefault(agent, [])
+            recent = self._recent.setdefault(agent, deque())
             for vehicle in zone:
                 if vehicle.id not in before and not vehicle.lane.startswith(":"):
                     arrival = self._arrival(api, vehicle, now)
@@ -146,7 +147,7 @@ class ZoneArrivals:
                         recent.append(arrival)
             self._inside[agent] = {v.id for v in zone}
             while recent and recent[0].time <= now - self.window:
-                recent.pop(0)
+                recent.popleft()
 
     @staticmethod
     def _arrival(api: Any, vehicle: Any, now: float) -> Arrival | None:

@@ -139,12 +139,12 @@ def between_rates(
         for level, demand in enumerate(LEVELS):
             settings = dict(cav_rate=rate, demand=demand, episodes=episodes, workers=workers,
                             seed=BETWEEN_SEED + 1000 * level)  # fmt: skip
-            pick = (reused or {}).get((rate, demand)) or _summary(t3, "cvtsc", (), **settings)
-            mine = _summary(t3, controller, (("agent_file", agent), *options), **settings)
+            picked = (reused or {}).get((rate, demand)) or _summary(t3, "cvtsc", (), **settings)
+            tried = _summary(t3, controller, (("agent_file", agent), *options), **settings)
             row = {"cav_rate": rate, "demand": demand, "controller": controller,
-                   "cvtsc": pick, controller: mine}  # fmt: skip
-            mine, pick = row[controller]["travel_time_mean"], row["cvtsc"]["travel_time_mean"]
-            row["holds"] = mine < pick and row[controller]["collisions"] == 0
+                   "cvtsc": picked, controller: tried}  # fmt: skip
+            mine, pick = tried["travel_time_mean"], picked["travel_time_mean"]
+            row["holds"] = mine < pick and tried["collisions"] == 0
             results.append(row)
             verdict = "holds" if row["holds"] else "does not hold"
             print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
