@@ -12,11 +12,18 @@
   from departure to arrival; the junction passages' travel time is kept beside it), with collisions
   (seeds 730000+); printed beside them, what the agent's decisions for all agents of the net
   cost per simulated second over road signs (wall time, each worker playing its episodes).
+* ``suite``: ``--controller`` on the agent at settings of a board suite (``--settings``,
+  default all), on the suite's own episodes, judged against the board's bound there (as
+  ``board`` judges the ``cvtsc-universal`` row), so a controller with options the board does
+  not take (e.g. ``lookahead`` with ``sees=zone``) can be judged too. It writes ``--out``
+  after each setting and, run again with the same arguments, goes on where it stopped.
 
     python experiments/universal_targets.py board
     python experiments/universal_targets.py between-rates --agent A.pt [--episodes 10]
         [--controller lookahead --agent-option sees=zone] [--baselines EARLIER.json]
     python experiments/universal_targets.py real-nets --agent A.pt [--episodes 2]
+    python experiments/universal_targets.py suite --suite tulla-real --agent A.pt
+        [--controller lookahead --agent-option sees=zone] [--settings 0.3:morning] --out F
 
 ``between-rates`` plays ``--controller`` (a controller given the agent file, e.g. ``lookahead``
 planning on top of it) with its ``--agent-option``s, and takes the nearest-rate pick's rows
@@ -35,11 +42,14 @@ import math
 import time
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.demand import DENSITY_LEVELS
+from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario
+from cvtsc_bench.suite import get_suite
 from cvtsc_bench.sumo_home import ensure_sumo_home
 
 HERE = Path(__file__).resolve().parent
@@ -87,17 +97,7 @@ def board_targets(
     for suite, rate, demand in settings:
         mine = rows.get((suite, rate, demand, AGENT))
         score = float(mine["score"]) if mine else None
-        if suite.startswith("paper-t3"):
-            light = demand == LEVELS[0]
-            other = rows.get((suite, rate, demand, "rs" if light else "cvtsc"))
-            bound = float(other["score"]) * (1.02 if light else 1.10) if other else None
-            what = "<= rs + 2 %" if light else "<= 1.1 x specialist"
-            if demand == LEVELS[1]:
-                what, bound = NO_TARGET, None
-        else:
-            other = rows.get((suite, rate, demand, "cvtsc"))
-            bound = float(other["score"]) if other else None
-            what = "< shipped cvtsc"
+        what, bound = target_of(rows, suite, rate, demand)
         holds = None if score is None or bound is None else score <= bound
         if mine and int(mine["collisions"]) > 0:
             holds = False
@@ -107,9 +107,28 @@ def board_targets(
     return out
 
 
-def _summary(scenario, controller: str, options: Iterable, **settings) -> dict:
+def target_of(rows: dict, suite: str, rate: float, demand: str) -> tuple[str, float | None]:
+    """(what the target is, its bound on the mean travel time) at one setting of a suite,
+    from the board's rows (the bound None where its row is missing or there is no target).
+    paper-t3: at most road signs + 2 % at 0-1000 v/h, at most 1.1 x the specialist from
+    1000-2000 v/h up; corridor and Tullastraße: at most the shipped ``cvtsc``."""
+    if suite.startswith("paper-t3"):
+        if demand == LEVELS[1]:
+            return NO_TARGET, None
+        light = demand == LEVELS[0]
+        other = rows.get((suite, rate, demand, "rs" if light else "cvtsc"))
+        bound = float(other["score"]) * (1.02 if light else 1.10) if other else None
+        return ("<= rs + 2 %" if light else "<= 1.1 x specialist"), bound
+    other = rows.get((suite, rate, demand, "cvtsc"))
+    return "< shipped cvtsc", float(other["score"]) if other else None
+
+
+def _summary(
+    scenario, controller: str, options: Iterable, duration: float | None = 3600.0, **settings
+) -> dict:
+    """One setting's pooled figures under ``controller`` (``duration`` None: the scenario's)."""
     config = RunConfig(scenario=scenario, controller=controller, controller_options=tuple(options),
-                       duration=3600.0, **settings)  # fmt: skip
+                       duration=duration, **settings)  # fmt: skip
     started = time.perf_counter()
     result = run(config, progress=False)
     keep = ("travel_time_mean", "trip_time_mean", "throughput", "collisions", "vehicles")
@@ -150,6 +169,88 @@ def between_rates(
             print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
                   f"{mine:7.1f} s  {verdict}", flush=True)  # fmt: skip
     return results
+
+
+def suite_setting(
+    suite: Any,
+    rate: float,
+    demand: str,
+    agent: str,
+    controller: str,
+    options: Iterable,
+    workers: int,
+    rows: dict,
+) -> dict:
+    """``controller`` on the agent at one setting of ``suite``, on the suite's own episodes
+    (its seeds, count and duration, as ``cvtsc-bench evaluate`` plays them), judged against
+    the board's bound there; the board's ``cvtsc`` and ``cvtsc-universal`` scores beside it."""
+    k = suite.demands.index(demand)
+    tried = _summary(get_scenario(suite.scenario), controller, (("agent_file", agent), *options),
+                     cav_rate=rate, demand=demand, episodes=suite.episodes, workers=workers,
+                     seed=suite.seed + 1000 * k, duration=suite.duration)  # fmt: skip
+    what, bound = target_of(rows, suite.id, rate, demand)
+    mine = tried["travel_time_mean"]
+    holds = None if bound is None else bool(mine <= bound and tried["collisions"] == 0)
+    board = {name: (float(r["score"]) if (r := rows.get((suite.id, rate, demand, name))) else None)
+             for name in ("cvtsc", AGENT)}  # fmt: skip
+    return {"suite": suite.id, "cav_rate": rate, "demand": demand, "controller": controller,
+            controller: tried, "target": what, "bound": bound, "holds": holds,
+            "board": board}  # fmt: skip
+
+
+def parse_settings(text: str | None, suite: Any) -> list[tuple[float, str]]:
+    """``RATE:DEMAND,...`` (None: every setting of ``suite``, in its order); ValueError
+    naming what is not one of its settings."""
+    every = [(s.cav_rate, s.demand) for s in suite.settings()]
+    if not text:
+        return every
+    chosen = []
+    for item in text.split(","):
+        rate, _, demand = item.partition(":")
+        try:
+            setting = (float(rate), demand)
+        except ValueError:
+            setting = None
+        if setting not in every:
+            raise ValueError(f"{item!r} is not a setting of {suite.id} (RATE:DEMAND, e.g. "
+                             f"{every[0][0]:g}:{every[0][1]})")  # fmt: skip
+        chosen.append(setting)
+    return chosen
+
+
+def resumed_rows(out: Path, identity: dict) -> list[dict]:
+    """The rows an earlier ``suite`` run with the same ``identity`` left in ``out`` (none if
+    there is no file); ValueError if it holds another run or cannot be read."""
+    if not out.exists():
+        return []
+    try:
+        payload = json.loads(out.read_text())
+        earlier, rows = payload["identity"], payload["results"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"cannot resume from {out}: {exc}") from None
+    if earlier != identity:
+        changed = sorted(k for k in identity if earlier.get(k) != identity[k])
+        raise ValueError(f"{out} holds another run (another {', '.join(changed)}); "
+                         "give another --out")  # fmt: skip
+    return rows
+
+
+def suite_table(results: list[dict]) -> list[str]:
+    """Markdown: per setting, the controller's mean travel time, the bound, whether it
+    holds, and the board's ``cvtsc`` and ``cvtsc-universal``."""
+    lines = ["| setting | target | tried | bound | holds | board cvtsc | board cvtsc-universal |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r in results:
+        verdict = {None: "-", True: "holds", False: "**does not hold**"}[r["holds"]]
+        tried = r[tested(r)]["travel_time_mean"]
+        board = r["board"]
+        lines.append(f"| {r['suite']} {r['cav_rate']:g} {r['demand']} | {r['target']} | "
+                     f"{_fmt(tried)} | {_fmt(r['bound'])} | {verdict} | "
+                     f"{_fmt(board['cvtsc'])} | {_fmt(board[AGENT])} |")  # fmt: skip
+    judged = [r for r in results if r["holds"] is not None]
+    held = sum(bool(r["holds"]) for r in judged)
+    lines.append(f"\nThe target holds in {held} of {len(judged)} settings.")
+    return lines
 
 
 def real_nets(agent: str, episodes: int, workers: int, nets: list[str]) -> list[dict]:
@@ -228,20 +329,23 @@ def earlier_picks(path: Path, episodes: int) -> dict[tuple[float, str], dict]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("mode", choices=("board", "between-rates", "real-nets"))
+    parser.add_argument("mode", choices=("board", "between-rates", "real-nets", "suite"))
     parser.add_argument("--agent", help="a layout-free agent file (.pt)")
     parser.add_argument("--episodes", type=int, default=None)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--nets", nargs="+", default=list(REAL_NETS), help="real-nets: which")
+    parser.add_argument("--suite", help="suite: a suite on the board (tulla-real, corridor, ...)")
+    parser.add_argument("--settings", help="suite: RATE:DEMAND,... (default: all of them)")
     parser.add_argument("--board", type=Path, default=BOARD)
     parser.add_argument("--out", type=Path)
     parser.add_argument("--table", type=Path, help="print this stored run's table and stop")
     parser.add_argument(
         "--controller",
         default=AGENT,
-        help="between-rates: the controller given --agent (default %(default)s)",
+        help="between-rates, suite: the controller given --agent (default %(default)s)",
     )
-    add_controller_options(parser, "--agent-option", "between-rates: an option of --controller")
+    add_controller_options(parser, "--agent-option",
+                           "between-rates, suite: an option of --controller")  # fmt: skip
     parser.add_argument("--baselines", type=Path,
                         help="between-rates: an earlier run whose nearest-rate pick rows are "
                              "reused (the same --episodes)")  # fmt: skip
@@ -253,7 +357,9 @@ def main() -> None:
             results = json.loads(args.table.read_text())["results"]
         except (OSError, ValueError, KeyError) as exc:
             parser.error(f"cannot read {args.table}: {exc}")
-        table = between_rates_table if args.mode == "between-rates" else real_nets_table
+        tables = {"between-rates": between_rates_table, "real-nets": real_nets_table,
+                  "suite": suite_table}  # fmt: skip
+        table = tables[args.mode]
         print("\n".join(table(results)))
         return
     if args.mode == "board":
@@ -268,6 +374,9 @@ def main() -> None:
         return
     if not args.agent:
         parser.error(f"{args.mode} needs --agent FILE")
+    if args.mode == "suite":
+        play_suite(parser, args)
+        return
     if args.mode == "between-rates":
         episodes = args.episodes or 10
         try:
@@ -281,6 +390,42 @@ def main() -> None:
     out = args.out or HERE / f"universal-targets-{args.mode}.json"
     payload = {"settings": {k: str(v) for k, v in vars(args).items()}, "results": results}
     out.write_text(json.dumps(payload, indent=2) + "\n")
+
+
+def play_suite(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """The ``suite`` mode: each chosen setting in turn, the file written after each, so
+    that the same command run again goes on where it stopped."""
+    if not args.suite or not args.out:
+        parser.error("suite needs --suite NAME and --out FILE (it resumes from FILE)")
+    try:
+        suite = get_suite(args.suite)
+        chosen = parse_settings(args.settings, suite)
+    except (CvtscError, ValueError) as exc:
+        parser.error(str(exc).splitlines()[0])
+    identity = {"suite": suite.id, "agent": args.agent, "controller": args.controller,
+                "options": [[k, str(v)] for k, v in args.agent_option]}  # fmt: skip
+    try:
+        results = resumed_rows(args.out, identity)
+    except ValueError as exc:
+        parser.error(str(exc))
+    done = {(r["cav_rate"], r["demand"]) for r in results}
+    rows = board_rows(args.board)
+    for rate, demand in chosen:
+        if (rate, demand) in done:
+            continue
+        row = suite_setting(suite, rate, demand, args.agent, args.controller, args.agent_option,
+                            args.workers, rows)  # fmt: skip
+        results.append(row)
+        payload = {"identity": identity, "settings": {k: str(v) for k, v in vars(args).items()},
+                   "results": results}  # fmt: skip
+        partial = args.out.with_name(args.out.name + ".part")
+        partial.write_text(json.dumps(payload, indent=2) + "\n")
+        partial.replace(args.out)  # never half-written
+        tried = row[args.controller]["travel_time_mean"]
+        verdict = {None: "no target", True: "holds", False: "does not hold"}[row["holds"]]
+        print(f"{suite.id} {rate:g} {demand}: {args.controller} {tried:.1f} s, bound "
+              f"{_fmt(row['bound'])} ({row['target']}): {verdict}", flush=True)  # fmt: skip
+    print("\n".join(suite_table(results)))
 
 
 if __name__ == "__main__":

@@ -14,6 +14,8 @@ from types import ModuleType
 import pytest
 
 from cvtsc_bench.errors import CvtscError
+from cvtsc_bench.runner import RunConfig, run
+from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.sumo_home import resolve_net_path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -162,6 +164,50 @@ def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
     board = subprocess.run([sys.executable, script, "board", "--table", str(nets)],
                            capture_output=True, text=True)  # fmt: skip
     assert board.returncode == 2 and "--table is for between-rates" in board.stderr
+
+
+def test_a_suite_is_played_on_its_own_episodes_and_resumes_where_it_stopped(
+    tmp_path: Path,
+) -> None:
+    script = str(ROOT / "experiments" / "universal_targets.py")
+    agent = str(ROOT / "training" / "universal-s20" / "best.pt")
+    board = tmp_path / "board.csv"
+    with open(board, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["suite", "cav_rate", "demand", "name", "score", "collisions"])
+        writer.writerow(["quick-v0", 0.5, "1000-2000", "cvtsc", 1e6, 0])  # a bound it meets
+    out = tmp_path / "quick.json"
+    common = ["suite", "--suite", "quick", "--agent", agent, "--board", str(board),
+              "--workers", "1", "--out", str(out)]  # fmt: skip
+    subprocess.run([sys.executable, script, *common, "--settings", "0.5:1000-2000"],
+                   capture_output=True, text=True, check=True)  # fmt: skip
+    (first,) = json.loads(out.read_text())["results"]
+    assert first["holds"] is True and first["board"] == {"cvtsc": 1e6, "cvtsc-universal": None}
+    # the suite's own episodes: its seeds and duration, as `cvtsc-bench evaluate` plays them
+    scenario = get_scenario("t3-v0")
+    config = RunConfig(scenario=scenario, controller="cvtsc-universal", cav_rate=0.5,
+                       demand="1000-2000", episodes=2, duration=600.0, seed=400_000,
+                       controller_options=(("agent_file", agent),))  # fmt: skip
+    expected = run(config, progress=False).summary["travel_time_mean"]
+    assert first["cvtsc-universal"]["travel_time_mean"] == expected
+    payload = json.loads(out.read_text())
+    payload["results"][0]["cvtsc-universal"]["travel_time_mean"] = 1.0  # a mark: kept, not rerun
+    out.write_text(json.dumps(payload))
+    done = subprocess.run([sys.executable, script, *common], capture_output=True, text=True,
+                          check=True)  # fmt: skip
+    rows = json.loads(out.read_text())["results"]
+    assert [(r["demand"], r["cvtsc-universal"]["travel_time_mean"] == 1.0) for r in rows] == [
+        ("1000-2000", True), ("2000-3000", False)]  # fmt: skip
+    assert rows[1]["holds"] is None  # the board has no bound there
+    assert done.stdout.splitlines()[-1] == "The target holds in 1 of 1 settings."
+    _refuses_in_one_line("universal_targets.py", [*common, "--controller", "lookahead"],
+                         "holds another run (another controller)")  # fmt: skip
+    _refuses_in_one_line("universal_targets.py", [*common[:-1], str(tmp_path / "n.json"),
+                         "--settings", "0.4:1000-2000"],
+                         "'0.4:1000-2000' is not a setting of quick-v0")  # fmt: skip
+    _refuses_in_one_line("universal_targets.py", ["suite", "--agent", agent],
+                         "suite needs --suite NAME and --out FILE")  # fmt: skip
+    assert not (tmp_path / "n.json").exists()
 
 
 def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
