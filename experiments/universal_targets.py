@@ -21,15 +21,18 @@
     python experiments/universal_targets.py board
     python experiments/universal_targets.py between-rates --agent A.pt [--episodes 10]
         [--controller lookahead --agent-option sees=zone] [--baselines EARLIER.json]
+        [--cells 0.2:1000-2000,...]
     python experiments/universal_targets.py real-nets --agent A.pt [--episodes 2]
     python experiments/universal_targets.py suite --suite tulla-real --agent A.pt
         [--controller lookahead --agent-option sees=zone] [--settings 0.3:morning] --out F
 
 ``between-rates`` plays ``--controller`` (a controller given the agent file, e.g. ``lookahead``
-planning on top of it) with its ``--agent-option``s, and takes the nearest-rate pick's rows
-from ``--baselines`` where an earlier run with the same episodes has them. ``between-rates``
-and ``real-nets`` write ``experiments/universal-targets-MODE.json``
-(``--out``); every mode prints its table with whether each target holds. ``--table FILE``
+planning on top of it) with its ``--agent-option``s, on every cell or those of ``--cells``,
+and takes the nearest-rate pick's rows from ``--baselines`` where an earlier run with the
+same episodes has them. ``between-rates`` and ``real-nets`` write
+``experiments/universal-targets-MODE.json`` (``--out``); ``between-rates`` and ``suite``
+write it after each cell and, run again with the same arguments, go on where they stopped.
+Every mode prints its table with whether each target holds. ``--table FILE``
 prints a stored run's table (as the README shows it) instead of running anything.
 """
 
@@ -40,7 +43,7 @@ import csv
 import json
 import math
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -149,26 +152,41 @@ def between_rates(
     controller: str = AGENT,
     options: Iterable = (),
     reused: dict | None = None,
+    cells: list[tuple[float, str]] | None = None,
+    results: list[dict] | None = None,
+    checkpoint: Callable[[list[dict]], None] | None = None,
 ) -> list[dict]:
     """``controller`` on the agent and ``cvtsc``'s nearest-rate pick on t3-v0 at the rates
     between agents (the pick's summaries from ``reused``: (rate, demand) -> summary, where
-    given)."""
-    t3, results = get_scenario("t3-v0"), []
-    for rate in BETWEEN_RATES:
-        for level, demand in enumerate(LEVELS):
-            settings = dict(cav_rate=rate, demand=demand, episodes=episodes, workers=workers,
-                            seed=BETWEEN_SEED + 1000 * level)  # fmt: skip
-            picked = (reused or {}).get((rate, demand)) or _summary(t3, "cvtsc", (), **settings)
-            tried = _summary(t3, controller, (("agent_file", agent), *options), **settings)
-            row = {"cav_rate": rate, "demand": demand, "controller": controller,
-                   "cvtsc": picked, controller: tried}  # fmt: skip
-            mine, pick = tried["travel_time_mean"], picked["travel_time_mean"]
-            row["holds"] = mine < pick and tried["collisions"] == 0
-            results.append(row)
-            verdict = "holds" if row["holds"] else "does not hold"
-            print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
-                  f"{mine:7.1f} s  {verdict}", flush=True)  # fmt: skip
+    given): every cell, or those of ``cells``, after the rows in ``results`` (a run resumed);
+    ``checkpoint`` gets the rows after each cell."""
+    t3, results = get_scenario("t3-v0"), list(results or [])
+    done = {(r["cav_rate"], r["demand"]) for r in results}
+    for rate, demand in cells or between_rate_cells():
+        if (rate, demand) in done:
+            continue
+        settings = dict(cav_rate=rate, demand=demand, episodes=episodes, workers=workers,
+                        seed=BETWEEN_SEED + 1000 * LEVELS.index(demand))  # fmt: skip
+        picked = (reused or {}).get((rate, demand)) or _summary(t3, "cvtsc", (), **settings)
+        tried = _summary(t3, controller, (("agent_file", agent), *options), **settings)
+        row = {"cav_rate": rate, "demand": demand, "controller": controller,
+               "cvtsc": picked, controller: tried}  # fmt: skip
+        mine, pick = tried["travel_time_mean"], picked["travel_time_mean"]
+        row["holds"] = mine < pick and tried["collisions"] == 0
+        results.append(row)
+        if checkpoint is not None:
+            checkpoint(results)
+        verdict = "holds" if row["holds"] else "does not hold"
+        print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
+              f"{mine:7.1f} s  {verdict}", flush=True)  # fmt: skip
     return results
+
+
+def between_rate_cells(text: str | None = None) -> list[tuple[float, str]]:
+    """The cells of ``between-rates`` (rate, demand), or those of ``RATE:DEMAND,...``;
+    ValueError naming one that is not a cell."""
+    every = [(rate, demand) for rate in BETWEEN_RATES for demand in LEVELS]
+    return every if not text else _pick_settings(text, every, "a between-rates cell")
 
 
 def suite_setting(
@@ -202,17 +220,20 @@ def parse_settings(text: str | None, suite: Any) -> list[tuple[float, str]]:
     """``RATE:DEMAND,...`` (None: every setting of ``suite``, in its order); ValueError
     naming what is not one of its settings."""
     every = [(s.cav_rate, s.demand) for s in suite.settings()]
-    if not text:
-        return every
+    return every if not text else _pick_settings(text, every, f"a setting of {suite.id}")
+
+
+def _pick_settings(text: str, every: list[tuple[float, str]], what: str) -> list[tuple[float, str]]:
+    """The (rate, demand) pairs of ``RATE:DEMAND,...``, each one of ``every``."""
     chosen = []
     for item in text.split(","):
         rate, _, demand = item.partition(":")
         try:
-            setting = (float(rate), demand)
+            setting: tuple[float, str] | None = (float(rate), demand)
         except ValueError:
             setting = None
         if setting not in every:
-            raise ValueError(f"{item!r} is not a setting of {suite.id} (RATE:DEMAND, e.g. "
+            raise ValueError(f"{item!r} is not {what} (RATE:DEMAND, e.g. "
                              f"{every[0][0]:g}:{every[0][1]})")  # fmt: skip
         chosen.append(setting)
     return chosen
@@ -225,9 +246,12 @@ def resumed_rows(out: Path, identity: dict) -> list[dict]:
         return []
     try:
         payload = json.loads(out.read_text())
-        earlier, rows = payload["identity"], payload["results"]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
+        earlier, rows = payload.get("identity"), payload["results"]
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
         raise ValueError(f"cannot resume from {out}: {exc}") from None
+    if not isinstance(earlier, dict):
+        raise ValueError(f"{out} holds a run that cannot be resumed (no identity); "
+                         "give another --out")  # fmt: skip
     if earlier != identity:
         changed = sorted(k for k in identity if earlier.get(k) != identity[k])
         raise ValueError(f"{out} holds another run (another {', '.join(changed)}); "
@@ -336,6 +360,7 @@ def main() -> None:
     parser.add_argument("--nets", nargs="+", default=list(REAL_NETS), help="real-nets: which")
     parser.add_argument("--suite", help="suite: a suite on the board (tulla-real, corridor, ...)")
     parser.add_argument("--settings", help="suite: RATE:DEMAND,... (default: all of them)")
+    parser.add_argument("--cells", help="between-rates: RATE:DEMAND,... (default: all 20)")
     parser.add_argument("--board", type=Path, default=BOARD)
     parser.add_argument("--out", type=Path)
     parser.add_argument("--table", type=Path, help="print this stored run's table and stop")
@@ -377,19 +402,40 @@ def main() -> None:
     if args.mode == "suite":
         play_suite(parser, args)
         return
+    out = args.out or HERE / f"universal-targets-{args.mode}.json"
+    settings = {k: str(v) for k, v in vars(args).items()}
     if args.mode == "between-rates":
         episodes = args.episodes or 10
+        identity = {"agent": args.agent, "controller": args.controller, "episodes": episodes,
+                    "options": [[k, str(v)] for k, v in args.agent_option]}  # fmt: skip
         try:
             reused = earlier_picks(args.baselines, episodes) if args.baselines else None
         except ValueError as exc:
             parser.error(f"--baselines: {exc}")
+        try:
+            cells = between_rate_cells(args.cells)
+            earlier = resumed_rows(out, identity)
+        except ValueError as exc:
+            parser.error(str(exc))
+        settings["episodes"] = str(episodes)
+
+        def checkpoint(rows: list[dict]) -> None:
+            _write_json(out, {"identity": identity, "settings": settings, "results": rows})
+
         results = between_rates(args.agent, episodes, args.workers, args.controller,
-                                args.agent_option, reused)  # fmt: skip
-    else:
-        results = real_nets(args.agent, args.episodes or 2, args.workers, args.nets)
-    out = args.out or HERE / f"universal-targets-{args.mode}.json"
-    payload = {"settings": {k: str(v) for k, v in vars(args).items()}, "results": results}
-    out.write_text(json.dumps(payload, indent=2) + "\n")
+                                args.agent_option, reused, cells, earlier,
+                                checkpoint)  # fmt: skip
+        print("\n".join(between_rates_table(results)))
+        return
+    results = real_nets(args.agent, args.episodes or 2, args.workers, args.nets)
+    _write_json(out, {"settings": settings, "results": results})
+
+
+def _write_json(path: Path, payload: dict) -> None:
+    """Write ``payload`` to ``path`` whole: through a file beside it, then renamed."""
+    partial = path.with_name(path.name + ".part")
+    partial.write_text(json.dumps(payload, indent=2) + "\n")
+    partial.replace(path)
 
 
 def play_suite(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
@@ -416,11 +462,9 @@ def play_suite(parser: argparse.ArgumentParser, args: argparse.Namespace) -> Non
         row = suite_setting(suite, rate, demand, args.agent, args.controller, args.agent_option,
                             args.workers, rows)  # fmt: skip
         results.append(row)
-        payload = {"identity": identity, "settings": {k: str(v) for k, v in vars(args).items()},
-                   "results": results}  # fmt: skip
-        partial = args.out.with_name(args.out.name + ".part")
-        partial.write_text(json.dumps(payload, indent=2) + "\n")
-        partial.replace(args.out)  # never half-written
+        _write_json(args.out, {"identity": identity,
+                               "settings": {k: str(v) for k, v in vars(args).items()},
+                               "results": results})  # fmt: skip
         tried = row[args.controller]["travel_time_mean"]
         verdict = {None: "no target", True: "holds", False: "does not hold"}[row["holds"]]
         print(f"{suite.id} {rate:g} {demand}: {args.controller} {tried:.1f} s, bound "

@@ -210,6 +210,39 @@ def test_a_suite_is_played_on_its_own_episodes_and_resumes_where_it_stopped(
     assert not (tmp_path / "n.json").exists()
 
 
+def test_between_rates_plays_the_cells_asked_for_and_resumes_where_it_stopped(
+    tmp_path: Path,
+) -> None:
+    script = str(ROOT / "experiments" / "universal_targets.py")
+    agent = str(ROOT / "training" / "universal-s20" / "best.pt")
+    out = tmp_path / "between.json"
+    common = ["between-rates", "--agent", agent, "--episodes", "1", "--workers", "1",
+              "--out", str(out)]  # fmt: skip
+    subprocess.run([sys.executable, script, *common, "--cells", "0.2:0-1000"],
+                   capture_output=True, text=True, check=True)  # fmt: skip
+    payload = json.loads(out.read_text())
+    assert [(r["cav_rate"], r["demand"]) for r in payload["results"]] == [(0.2, "0-1000")]
+    payload["results"][0]["cvtsc-universal"]["travel_time_mean"] = 1.0  # a mark: kept
+    out.write_text(json.dumps(payload))
+    done = subprocess.run([sys.executable, script, *common, "--cells",
+                           "0.2:0-1000,0.4:0-1000"],
+                          capture_output=True, text=True, check=True)  # fmt: skip
+    rows = json.loads(out.read_text())["results"]
+    assert [(r["cav_rate"], r["cvtsc-universal"]["travel_time_mean"] == 1.0) for r in rows] == [
+        (0.2, True), (0.4, False)]  # fmt: skip
+    assert rows[0]["holds"] is True and "| 40% |" in done.stdout  # the table of both
+    assert _experiment("universal_targets").earlier_picks(out, 1).keys() == {
+        (0.2, "0-1000"), (0.4, "0-1000")}  # fmt: skip
+    _refuses_in_one_line("universal_targets.py", [*common, "--episodes", "2"],
+                         "holds another run (another episodes)")  # fmt: skip
+    _refuses_in_one_line("universal_targets.py", [*common, "--cells", "0.5:0-1000"],
+                         "'0.5:0-1000' is not a between-rates cell")  # fmt: skip
+    older = tmp_path / "older.json"
+    older.write_text(json.dumps({"settings": {}, "results": []}))
+    _refuses_in_one_line("universal_targets.py", [*common[:-1], str(older)],
+                         "cannot be resumed (no identity)")  # fmt: skip
+
+
 def test_light_baselines_are_reused_only_from_a_run_of_the_same_settings(tmp_path: Path) -> None:
     lights = _experiment("lights_zero_shot")
     settings = dict.fromkeys(lights.SAME_SETTINGS, 1) | {"agent": "a.pt"}
