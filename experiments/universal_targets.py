@@ -45,14 +45,13 @@ import math
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any
 
 from cvtsc_bench.cli import add_controller_options
 from cvtsc_bench.demand import DENSITY_LEVELS
 from cvtsc_bench.errors import CvtscError
 from cvtsc_bench.runner import RunConfig, collisions_by_junction, run
 from cvtsc_bench.scenario import custom_scenario, get_scenario
-from cvtsc_bench.suite import get_suite
+from cvtsc_bench.suite import Suite, get_suite
 from cvtsc_bench.sumo_home import ensure_sumo_home
 
 HERE = Path(__file__).resolve().parent
@@ -190,7 +189,7 @@ def between_rate_cells(text: str | None = None) -> list[tuple[float, str]]:
 
 
 def suite_setting(
-    suite: Any,
+    suite: Suite,
     rate: float,
     demand: str,
     agent: str,
@@ -216,7 +215,7 @@ def suite_setting(
             "board": board}  # fmt: skip
 
 
-def parse_settings(text: str | None, suite: Any) -> list[tuple[float, str]]:
+def parse_settings(text: str | None, suite: Suite) -> list[tuple[float, str]]:
     """``RATE:DEMAND,...`` (None: every setting of ``suite``, in its order); ValueError
     naming what is not one of its settings."""
     every = [(s.cav_rate, s.demand) for s in suite.settings()]
@@ -240,8 +239,9 @@ def _pick_settings(text: str, every: list[tuple[float, str]], what: str) -> list
 
 
 def resumed_rows(out: Path, identity: dict) -> list[dict]:
-    """The rows an earlier ``suite`` run with the same ``identity`` left in ``out`` (none if
-    there is no file); ValueError if it holds another run or cannot be read."""
+    """The rows an earlier ``suite`` or ``between-rates`` run with the same ``identity``
+    (what decides its rows) left in ``out``, none if there is no file; ValueError if it
+    holds another run or cannot be read."""
     if not out.exists():
         return []
     try:
