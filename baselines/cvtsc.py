@@ -327,6 +327,9 @@ class UniversalCvtsc(Controller):
     less than M, so the policy stops flipping between near-equal halts;
     ``switch_margin_for=S`` (with it): only while the kept action has been chosen for less
     than S s in a row, so a young choice is protected from flicker and an old one is not.
+    ``halt_margin=M`` (an experiment; off by default; courtesy only): road signs unless a
+    halt's logit beats action 0's by at least M, so a halt the policy barely prefers is not
+    taken.
     ``change_budget=C`` (lights only; ``tl-universal``'s default 10, 0 turns it off): a
     light earns one phase change per ``CHANGE_INTERVAL`` s from the episode's start and
     saves at most C; a change spends one, and without one the phase shown stays. So by any
@@ -355,6 +358,7 @@ class UniversalCvtsc(Controller):
         serve_after: float = 0.0,
         switch_margin: float = 0.0,
         switch_margin_for: float = 0.0,
+        halt_margin: float = 0.0,
         change_budget: float | None = None,
         change_budget_start: float = 0.0,
     ) -> None:
@@ -367,6 +371,11 @@ class UniversalCvtsc(Controller):
         self.switch_margin_for = float(switch_margin_for)
         if self.switch_margin_for < 0:
             raise CvtscError(f"switch_margin_for is in s (0: always), got {switch_margin_for}")
+        self.halt_margin = float(halt_margin)
+        if self.halt_margin < 0:
+            raise CvtscError(f"halt_margin is a logit margin (0: off), got {halt_margin}")
+        if self.halt_margin and self.controls != "cav":
+            raise CvtscError(f"{self.name} has no halt_margin: it keeps courtesy halts rare")
         if change_budget is None:
             change_budget = self.DEFAULT_CHANGE_BUDGET
         self.change_budget = float(change_budget)
@@ -465,6 +474,8 @@ class UniversalCvtsc(Controller):
             if self.max_hold > 0:
                 self._bar_long_holds(deciding, logits)
             for row, (agent, best) in enumerate(zip(deciding, logits.argmax(axis=1), strict=True)):
+                if self.halt_margin > 0 and logits[row, best] - logits[row, 0] < self.halt_margin:
+                    best = 0  # road signs: the halt does not lead by enough
                 actions[agent] = int(best)
                 previous = self._previous.get(agent)
                 if self.switch_margin > 0 and previous is not None and self._young(agent):

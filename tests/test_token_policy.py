@@ -334,6 +334,30 @@ def test_switch_margin_keeps_the_previous_action_against_a_smaller_lead() -> Non
         cvtsc_baseline.UniversalCvtsc(switch_margin=-1)
 
 
+class _HaltLeadsRoadSigns:
+    """Logits that rank halt 1 first, 0.5 above road signs (action 0)."""
+
+    def logits(self, batch: dict[str, np.ndarray]) -> np.ndarray:
+        out = np.full(batch["action_mask"].shape, -1e9)
+        out[:, 0], out[:, 1] = 0.0, 0.5
+        return out
+
+
+def test_halt_margin_keeps_road_signs_against_a_smaller_lead() -> None:
+    def halts(margin: float) -> int:
+        controller = cvtsc_baseline.UniversalCvtsc(halt_margin=margin)
+        controller.actor = _HaltLeadsRoadSigns()  # set: reset loads no weights
+        chosen, _ = _play_t3(controller)
+        return sum(1 for a in chosen if a)
+
+    assert halts(0.0) > 50 and halts(0.25) == halts(0.0)  # a lead above the margin halts
+    assert halts(1.0) == 0  # a smaller lead: road signs
+    with pytest.raises(CvtscError, match="halt_margin is a logit margin"):
+        cvtsc_baseline.UniversalCvtsc(halt_margin=-1)
+    with pytest.raises(CvtscError, match="tl-universal has no halt_margin"):
+        cvtsc_baseline.UniversalLights(halt_margin=1)
+
+
 class _FlipsBetweenPhases:
     """Logits that rank each light's phases first in turn, one more at each call; for the
     first ``calm_calls`` calls the phase shown first."""
