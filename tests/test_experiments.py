@@ -19,6 +19,9 @@ from cvtsc_bench.scenario import get_scenario
 from cvtsc_bench.sumo_home import resolve_net_path
 
 ROOT = Path(__file__).resolve().parents[1]
+TARGETS_SCRIPT = str(ROOT / "experiments" / "universal_targets.py")
+SHIPPED_UNIVERSAL_RUN = str(ROOT / "training" / "universal-s20" / "best.pt")
+"""the run whose weights ship as cvtsc-universal (its best.pt)"""
 
 
 def _experiment(name: str) -> ModuleType:
@@ -169,8 +172,7 @@ def test_saved_target_runs_print_as_the_readmes_tables(tmp_path: Path) -> None:
 def test_a_suite_is_played_on_its_own_episodes_and_resumes_where_it_stopped(
     tmp_path: Path,
 ) -> None:
-    script = str(ROOT / "experiments" / "universal_targets.py")
-    agent = str(ROOT / "training" / "universal-s20" / "best.pt")
+    script, agent = TARGETS_SCRIPT, SHIPPED_UNIVERSAL_RUN
     board = tmp_path / "board.csv"
     with open(board, "w", newline="") as fh:
         writer = csv.writer(fh)
@@ -213,8 +215,7 @@ def test_a_suite_is_played_on_its_own_episodes_and_resumes_where_it_stopped(
 def test_between_rates_plays_the_cells_asked_for_and_resumes_where_it_stopped(
     tmp_path: Path,
 ) -> None:
-    script = str(ROOT / "experiments" / "universal_targets.py")
-    agent = str(ROOT / "training" / "universal-s20" / "best.pt")
+    script, agent = TARGETS_SCRIPT, SHIPPED_UNIVERSAL_RUN
     out = tmp_path / "between.json"
     common = ["between-rates", "--agent", agent, "--episodes", "1", "--workers", "1",
               "--out", str(out)]  # fmt: skip
