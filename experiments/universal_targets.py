@@ -160,10 +160,7 @@ def between_rates(
     given): every cell, or those of ``cells``, after the rows in ``results`` (a run resumed);
     ``checkpoint`` gets the rows after each cell."""
     t3, results = get_scenario("t3-v0"), list(results or [])
-    done = {(r["cav_rate"], r["demand"]) for r in results}
-    for rate, demand in cells or between_rate_cells():
-        if (rate, demand) in done:
-            continue
+    for rate, demand in not_played(cells or between_rate_cells(), results):
         settings = dict(cav_rate=rate, demand=demand, episodes=episodes, workers=workers,
                         seed=BETWEEN_SEED + 1000 * LEVELS.index(demand))  # fmt: skip
         picked = (reused or {}).get((rate, demand)) or _summary(t3, "cvtsc", (), **settings)
@@ -179,6 +176,18 @@ def between_rates(
         print(f"t3 {rate:.0%} {demand:>9s}: nearest-rate cvtsc {pick:7.1f} s  agent "
               f"{mine:7.1f} s  {verdict}", flush=True)  # fmt: skip
     return results
+
+
+def not_played(chosen: list[tuple[float, str]], results: list[dict]) -> list[tuple[float, str]]:
+    """The (rate, demand) cells of ``chosen`` that no row of ``results`` holds yet."""
+    done = {(r["cav_rate"], r["demand"]) for r in results}
+    return [cell for cell in chosen if cell not in done]
+
+
+def run_identity(args: argparse.Namespace, **extra: object) -> dict:
+    """What decides a resumable run's rows: the agent, the controller and its options."""
+    return {"agent": args.agent, "controller": args.controller,
+            "options": [[k, str(v)] for k, v in args.agent_option], **extra}  # fmt: skip
 
 
 def between_rate_cells(text: str | None = None) -> list[tuple[float, str]]:
@@ -406,8 +415,7 @@ def main() -> None:
     settings = {k: str(v) for k, v in vars(args).items()}
     if args.mode == "between-rates":
         episodes = args.episodes or 10
-        identity = {"agent": args.agent, "controller": args.controller, "episodes": episodes,
-                    "options": [[k, str(v)] for k, v in args.agent_option]}  # fmt: skip
+        identity = run_identity(args, episodes=episodes)
         try:
             reused = earlier_picks(args.baselines, episodes) if args.baselines else None
         except ValueError as exc:
@@ -448,23 +456,17 @@ def play_suite(parser: argparse.ArgumentParser, args: argparse.Namespace) -> Non
         chosen = parse_settings(args.settings, suite)
     except (CvtscError, ValueError) as exc:
         parser.error(str(exc).splitlines()[0])
-    identity = {"suite": suite.id, "agent": args.agent, "controller": args.controller,
-                "options": [[k, str(v)] for k, v in args.agent_option]}  # fmt: skip
+    identity = run_identity(args, suite=suite.id)
     try:
         results = resumed_rows(args.out, identity)
     except ValueError as exc:
         parser.error(str(exc))
-    done = {(r["cav_rate"], r["demand"]) for r in results}
-    rows = board_rows(args.board)
-    for rate, demand in chosen:
-        if (rate, demand) in done:
-            continue
+    rows, settings = board_rows(args.board), {k: str(v) for k, v in vars(args).items()}
+    for rate, demand in not_played(chosen, results):
         row = suite_setting(suite, rate, demand, args.agent, args.controller, args.agent_option,
                             args.workers, rows)  # fmt: skip
         results.append(row)
-        _write_json(args.out, {"identity": identity,
-                               "settings": {k: str(v) for k, v in vars(args).items()},
-                               "results": results})  # fmt: skip
+        _write_json(args.out, {"identity": identity, "settings": settings, "results": results})
         tried = row[args.controller]["travel_time_mean"]
         verdict = {None: "no target", True: "holds", False: "does not hold"}[row["holds"]]
         print(f"{suite.id} {rate:g} {demand}: {args.controller} {tried:.1f} s, bound "
